@@ -1,0 +1,169 @@
+#include "denoise/ntf.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "denoise/tensor_field.h"
+#include "mesh/adjacency.h"
+#include "util/parallel.h"
+
+namespace md {
+
+namespace {
+
+constexpr double kDelta = DBL_EPSILON;  // δ of ALGORITHM.md
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Everything the iterations need, allocated once.
+struct Workspace {
+  TensorField field;
+  std::vector<Mat3> smoothed;       // A^{t+1} during tensor smoothing (Jacobi double buffer)
+  std::vector<double> rho;          // ρ_ij = l_ij l⊥_ij per directed edge; 0 = invalid edge (§7)
+  std::vector<Vec3> displacement;   // ΔV_i
+};
+
+// l, l⊥, ρ per directed edge (Eq. 16 text), from the current positions and normals at i.
+void compute_edge_rho(const TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& normals, int threads,
+                      std::vector<double>& rho) {
+  parallel_for(mesh.vertex_count(), threads, [&](std::size_t i) {
+    const Vec3& p = mesh.positions[i];
+    const Vec3& n = normals[i];
+    for (uint32_t s = adj.neighbor_offsets[i]; s < adj.neighbor_offsets[i + 1]; ++s) {
+      const Vec3 d = mesh.positions[adj.neighbors[s]] - p;
+      const double l = d.norm();
+      const double l_perp = (d - n.dot(d) * n).norm();
+      rho[s] = (l > 0.0 && l_perp > kDelta * l) ? l * l_perp : 0.0;
+    }
+  });
+}
+
+// One Jacobi pass of Eq. 17-18 from `current` into `next`; crease and invalid vertices keep A.
+void smooth_tensors_once(const TriMesh& mesh, const Adjacency& adj, const std::vector<FeatureClass>& classes,
+                         const std::vector<double>& rho, int threads, const std::vector<Mat3>& current,
+                         std::vector<Mat3>& next) {
+  parallel_for(mesh.vertex_count(), threads, [&](std::size_t i) {
+    const Mat3& a_i = current[i];
+    next[i] = a_i;
+    if (classes[i] == FeatureClass::kCrease || classes[i] == FeatureClass::kNone) return;
+    Mat3 pull = Mat3::Zero();
+    double weight_sum = 0.0;
+    for (uint32_t s = adj.neighbor_offsets[i]; s < adj.neighbor_offsets[i + 1]; ++s) {
+      if (rho[s] == 0.0) continue;
+      const uint32_t j = adj.neighbors[s];
+      const Vec3 d = mesh.positions[j] - mesh.positions[i];
+      const double kappa = std::sqrt(2.0 * d.dot(a_i * d)) / rho[s];  // ||κ~_ij|| (Eq. 16)
+      const double w = 1.0 / std::max(kappa, kDelta);                 // Eq. 18
+      pull.noalias() += w * (current[j] - a_i);
+      weight_sum += w;
+    }
+    if (weight_sum > 0.0) next[i].noalias() += pull / weight_sum;
+  });
+}
+
+// T passes of smoothing; the result ends in ws.field.tensors.
+void smooth_tensors(const TriMesh& mesh, const Adjacency& adj, int passes, int threads, Workspace& ws) {
+  for (int t = 0; t < passes; ++t) {
+    smooth_tensors_once(mesh, adj, ws.field.classes, ws.rho, threads, ws.field.tensors, ws.smoothed);
+    ws.field.tensors.swap(ws.smoothed);
+  }
+}
+
+// Normative vertex update of ALGORITHM.md §4.6 with the step k_i of Eq. 23.
+void compute_displacements(const TriMesh& mesh, const Adjacency& adj, const Workspace& ws, int threads,
+                           std::vector<Vec3>& displacement) {
+  const std::vector<Mat3>& a = ws.field.tensors;
+  parallel_for(mesh.vertex_count(), threads, [&](std::size_t i) {
+    displacement[i].setZero();
+    if (adj.fixed[i] || ws.field.classes[i] == FeatureClass::kNone) return;
+    Vec3 numerator = Vec3::Zero();
+    double denominator = 0.0;
+    double min_rho_sq = INFINITY;
+    for (uint32_t s = adj.neighbor_offsets[i]; s < adj.neighbor_offsets[i + 1]; ++s) {
+      const double rho = ws.rho[s];
+      if (rho == 0.0) continue;
+      const uint32_t j = adj.neighbors[s];
+      const Vec3 d = mesh.positions[j] - mesh.positions[i];
+      const double rho_sq = rho * rho;
+      const Vec3 a_i_d = a[i] * d;
+      const Vec3 a_j_d = a[j] * d;
+      const double w_ij = 1.0 / std::max(2.0 * d.dot(a_i_d) / rho_sq, kDelta * kDelta);  // Eq. 22
+      const double w_ji = 1.0 / std::max(2.0 * d.dot(a_j_d) / rho_sq, kDelta * kDelta);  // reverse edge, ρ_ij
+      numerator += (w_ij * a_i_d + w_ji * a_j_d) / rho_sq;
+      denominator += w_ij + w_ji;
+      min_rho_sq = std::min(min_rho_sq, rho_sq);
+    }
+    if (denominator > 0.0) {
+      const double k_i = 0.25 * min_rho_sq;  // Eq. 23
+      displacement[i] = (4.0 * k_i / denominator) * numerator;
+    }
+  });
+}
+
+// Applies ΔV (Jacobi) and returns c_n, the mean displacement (Fig. 12).
+double apply_displacements(TriMesh& mesh, const std::vector<Vec3>& displacement, int threads) {
+  parallel_for(mesh.vertex_count(), threads, [&](std::size_t i) { mesh.positions[i] += displacement[i]; });
+  double sum = 0.0;  // serial sum: the same order for every thread count
+  for (const Vec3& d : displacement) sum += d.norm();
+  return mesh.vertex_count() > 0 ? sum / static_cast<double>(mesh.vertex_count()) : 0.0;
+}
+
+}  // namespace
+
+StatusOr<DenoiseResult> denoise_ntf(const TriMesh& input, const NtfOptions& options, const RunControl& control) {
+  MD_RETURN_IF_ERROR(validate_options(options));
+  MD_RETURN_IF_ERROR(validate_mesh(input));
+  const auto start = Clock::now();
+  const int threads = control.threads;
+  const double epsilon = crease_epsilon(options.crease_angle_deg);
+  const Adjacency adj = build_adjacency(input);
+  const double stop_distance = options.stop_tolerance * mean_edge_length(input);
+
+  DenoiseResult result;
+  result.mesh = input;
+  TriMesh& mesh = result.mesh;
+  Workspace ws;
+  ws.field.resize(mesh.vertex_count(), mesh.face_count());
+  ws.smoothed.resize(mesh.vertex_count());
+  ws.rho.resize(adj.neighbors.size());
+  ws.displacement.resize(mesh.vertex_count());
+  result.convergence.reserve(static_cast<std::size_t>(options.iterations));
+
+  for (int n = 0; n < options.iterations; ++n) {
+    if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+    auto t0 = Clock::now();
+    compute_tensor_field(mesh, adj, epsilon, threads, ws.field);
+    result.seconds.tensors += seconds_since(t0);
+    t0 = Clock::now();
+    compute_edge_rho(mesh, adj, ws.field.vertex_normals, threads, ws.rho);
+    result.seconds.edges += seconds_since(t0);
+    t0 = Clock::now();
+    smooth_tensors(mesh, adj, options.tensor_iterations, threads, ws);
+    result.seconds.smoothing += seconds_since(t0);
+    t0 = Clock::now();
+    compute_displacements(mesh, adj, ws, threads, ws.displacement);
+    const double c_n = apply_displacements(mesh, ws.displacement, threads);
+    result.seconds.update += seconds_since(t0);
+    result.convergence.push_back(c_n);
+    result.iterations_run = n + 1;
+    control.report("denoise", n + 1, options.iterations);
+    if (stop_distance > 0.0 && c_n < stop_distance) break;
+  }
+
+  if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+  const auto t0 = Clock::now();
+  compute_tensor_field(mesh, adj, epsilon, threads, ws.field);  // §5: raw tensor of the output
+  result.saliency = saliency_from_field(ws.field);
+  result.seconds.saliency = seconds_since(t0);
+  control.report("saliency", 1, 1);
+  result.seconds.total = seconds_since(start);
+  return result;
+}
+
+}  // namespace md

@@ -1,0 +1,144 @@
+#include "denoise/tensor_field.h"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "denoise/ntf_options.h"
+#include "util/parallel.h"
+
+namespace md {
+
+void TensorField::resize(std::size_t vertices, std::size_t faces) {
+  face_normals.resize(faces);
+  vertex_normals.resize(vertices);
+  tensors.resize(vertices);
+  eigenvalues.resize(vertices);
+  frames.resize(vertices);
+  classes.resize(vertices);
+}
+
+void decompose_tensor(const Mat3& tensor, Vec3& eigenvalues, Mat3& frame) {
+  // Eigen's iterative solver (tridiagonalisation + QR) sorts ascending; we want descending.
+  Eigen::SelfAdjointEigenSolver<Mat3> solver(tensor, Eigen::ComputeEigenvectors);
+  const Vec3& ascending = solver.eigenvalues();
+  const Mat3& vectors = solver.eigenvectors();
+  for (int k = 0; k < 3; ++k) {
+    eigenvalues[k] = std::max(ascending[2 - k], 0.0);  // round-off below 0 (§2)
+    frame.col(k) = vectors.col(2 - k);
+  }
+}
+
+FeatureClass classify_eigenvalues(const Vec3& sigma, double epsilon) {
+  const double surface = sigma[0] - sigma[1];           // Eq. 9
+  const double crease = epsilon * (sigma[1] - sigma[2]);
+  const double corner = epsilon * sigma[2];
+  if (surface >= crease && surface >= corner) return FeatureClass::kSurface;
+  if (crease >= corner) return FeatureClass::kCrease;
+  return FeatureClass::kCorner;
+}
+
+namespace {
+
+void compute_face_normals(const TriMesh& mesh, int threads, std::vector<Vec3>& normals) {
+  parallel_for(mesh.face_count(), threads, [&](std::size_t f) {
+    const Triangle& t = mesh.triangles[f];
+    const Vec3& a = mesh.positions[t[0]];
+    const Vec3 c = (mesh.positions[t[1]] - a).cross(mesh.positions[t[2]] - a);
+    const double len = c.norm();
+    normals[f] = len > 0.0 ? Vec3(c / len) : Vec3::Zero();  // degenerate: no normal (§7)
+  });
+}
+
+// Eq. 7 with Max weights at vertex v, and the Max-weighted vertex normal. Returns false for an
+// invalid vertex (no incident face with positive weight, or a zero normal sum).
+bool accumulate_tensor(const TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& face_normals,
+                       std::size_t v, Mat3& tensor, Vec3& normal) {
+  tensor.setZero();
+  Vec3 normal_sum = Vec3::Zero();
+  double weight_sum = 0.0;
+  const Vec3& p = mesh.positions[v];
+  for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s) {
+    const uint32_t f = adj.face_ids[s];
+    const Vec3& n = face_normals[f];
+    if (n.isZero(0.0)) continue;
+    const Triangle& t = mesh.triangles[f];
+    const int c = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+    const Vec3 e1 = mesh.positions[t[(c + 1) % 3]] - p;
+    const Vec3 e2 = mesh.positions[t[(c + 2) % 3]] - p;
+    const double denom = e1.squaredNorm() * e2.squaredNorm();
+    if (denom <= 0.0) continue;
+    const double w = e1.cross(e2).norm() / denom;  // Max 1999: sin(theta)/(|e1||e2|)
+    tensor.noalias() += w * n * n.transpose();
+    normal_sum += w * n;
+    weight_sum += w;
+  }
+  const double len = normal_sum.norm();
+  if (!(weight_sum > 0.0) || !(len > 0.0) || !std::isfinite(weight_sum)) {
+    tensor.setZero();
+    normal.setZero();
+    return false;
+  }
+  tensor /= weight_sum;  // trace 1 (§2, not in paper)
+  normal = normal_sum / len;
+  return true;
+}
+
+// Section 3.3: orient E1 with the normal, make the frame right-handed, and for a crease vertex
+// replace E1/E2 by the normal orthogonalised against the crease direction E3.
+void reconfigure(const Vec3& normal, FeatureClass cls, const Vec3& sigma, Mat3& frame, Mat3& tensor) {
+  if (frame.col(0).dot(normal) < 0.0) frame.col(0) = -frame.col(0);
+  frame.col(2) = frame.col(0).cross(frame.col(1));
+  if (cls != FeatureClass::kCrease) return;  // A unchanged for surface/corner vertices
+  const Vec3 e3 = frame.col(2);
+  const Vec3 projected = normal - normal.dot(e3) * e3;
+  const double len = projected.norm();
+  if (len >= 1e-12) {
+    frame.col(0) = projected / len;
+    frame.col(1) = e3.cross(frame.col(0));
+  }
+  tensor.noalias() = frame * sigma.asDiagonal() * frame.transpose();
+}
+
+}  // namespace
+
+void compute_tensor_field(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
+                          TensorField& field) {
+  compute_face_normals(mesh, threads, field.face_normals);
+  parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
+    Mat3& tensor = field.tensors[v];
+    if (!accumulate_tensor(mesh, adj, field.face_normals, v, tensor, field.vertex_normals[v])) {
+      field.eigenvalues[v].setZero();
+      field.frames[v].setZero();
+      field.classes[v] = FeatureClass::kNone;
+      return;
+    }
+    decompose_tensor(tensor, field.eigenvalues[v], field.frames[v]);
+    field.classes[v] = classify_eigenvalues(field.eigenvalues[v], epsilon);
+    reconfigure(field.vertex_normals[v], field.classes[v], field.eigenvalues[v], field.frames[v], tensor);
+  });
+}
+
+VertexSaliency saliency_from_field(const TensorField& field) {
+  const std::size_t n = field.classes.size();
+  VertexSaliency out;
+  out.saliency.resize(n);
+  out.classes = field.classes;
+  out.directions.assign(n, Vec3::Zero());
+  for (std::size_t v = 0; v < n; ++v) {
+    const Vec3& s = field.eigenvalues[v];
+    out.saliency[v] = Vec3(s[0] - s[1], s[1] - s[2], s[2]);
+    if (field.classes[v] == FeatureClass::kSurface) out.directions[v] = field.frames[v].col(0);
+    if (field.classes[v] == FeatureClass::kCrease) out.directions[v] = field.frames[v].col(2);
+  }
+  return out;
+}
+
+VertexSaliency compute_saliency(const TriMesh& mesh, double crease_angle_deg, int threads) {
+  const Adjacency adj = build_adjacency(mesh);
+  TensorField field;
+  field.resize(mesh.vertex_count(), mesh.face_count());
+  compute_tensor_field(mesh, adj, crease_epsilon(crease_angle_deg), threads, field);
+  return saliency_from_field(field);
+}
+
+}  // namespace md

@@ -1,0 +1,45 @@
+// Per-vertex normal tensors and their classification (ALGORITHM.md §1-§3): the stage that the
+// denoiser runs every iteration and the saliency output (§5) runs once on the result.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "denoise/run_control.h"
+#include "mesh/adjacency.h"
+#include "mesh/tri_mesh.h"
+
+namespace md {
+
+using Mat3 = Eigen::Matrix3d;
+
+// Flat per-element arrays, sized once and reused by every iteration (no allocation in the loop).
+struct TensorField {
+  std::vector<Vec3> face_normals;      // N^f_k, (0,0,0) for a degenerate face
+  std::vector<Vec3> vertex_normals;    // N^v_i (Max-weighted), (0,0,0) for an invalid vertex
+  std::vector<Mat3> tensors;           // A_i (Eq. 7, normalised, reconfigured by 3.3); 0 if invalid
+  std::vector<Vec3> eigenvalues;       // sigma1 >= sigma2 >= sigma3 >= 0 (Eq. 8)
+  std::vector<Mat3> frames;            // columns E1 E2 E3 after reconfiguration (3.3)
+  std::vector<FeatureClass> classes;   // Eq. 10; kNone for an invalid vertex
+
+  void resize(std::size_t vertices, std::size_t faces);
+};
+
+// Eq. 7-11 and 3.3 for every vertex of `mesh` with classification weight `epsilon`.
+void compute_tensor_field(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
+                          TensorField& field);
+
+// Eigen-decomposition of a symmetric 3x3 tensor, eigenvalues descending and clamped at 0;
+// the columns of `frame` are the matching unit eigenvectors E1 E2 E3.
+void decompose_tensor(const Mat3& tensor, Vec3& eigenvalues, Mat3& frame);
+
+// Eq. 10: argmax{S_Su, eps S_Cr, eps S_Co}, ties to the first (surface, crease, corner).
+FeatureClass classify_eigenvalues(const Vec3& sigma, double epsilon);
+
+// §5 output of a field: saliency triple, class and principal direction per vertex.
+VertexSaliency saliency_from_field(const TensorField& field);
+
+// §5 for a whole mesh: builds adjacency and the raw tensor field of the mesh as it is.
+VertexSaliency compute_saliency(const TriMesh& mesh, double crease_angle_deg, int threads = 0);
+
+}  // namespace md

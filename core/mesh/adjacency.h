@@ -1,0 +1,29 @@
+// Immutable CSR adjacency of a TriMesh, built by count-then-fill in O(|V| + |F|).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/tri_mesh.h"
+
+namespace md {
+
+struct Adjacency {
+  // Vertex -> incident faces: faces of v are face_ids[face_offsets[v] .. face_offsets[v+1]).
+  std::vector<uint32_t> face_offsets;
+  std::vector<uint32_t> face_ids;
+  // Vertex -> neighbour vertices K_V(v), no duplicates, ascending; one slot per directed edge.
+  std::vector<uint32_t> neighbor_offsets;
+  std::vector<uint32_t> neighbors;
+  // Per directed-edge slot: how many faces contain the undirected edge.
+  std::vector<uint32_t> edge_face_count;
+  // Per vertex: 1 if on a boundary or non-manifold edge (position held fixed, ALGORITHM.md §7).
+  std::vector<uint8_t> fixed;
+
+  std::size_t vertex_count() const { return face_offsets.empty() ? 0 : face_offsets.size() - 1; }
+};
+
+// Requires indices in range (validate_mesh). Self-edges of faces with repeated indices are skipped.
+Adjacency build_adjacency(const TriMesh& mesh);
+
+}  // namespace md

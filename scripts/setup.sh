@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs everything meshdenoise needs on a fresh Debian 12 machine (run as root or with sudo).
+# Used by the README's two set-up commands, by .ci/run and by docker/Dockerfile, so that all of
+# them build from the same package list.
+#   scripts/setup.sh            build + runtime packages
+#   scripts/setup.sh --test     also the test tools (npm packages from package-lock.json)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+
+PACKAGES=(
+  cmake g++ make pkg-config ca-certificates
+  libeigen3-dev libtinygltf-dev libdraco-dev draco nlohmann-json3-dev
+  libspdlog-dev libcpp-httplib-dev libcli11-dev libstb-dev
+  libgtest-dev libgmock-dev libbenchmark-dev curl
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  $SUDO apt-get update -q
+  $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+if [ "${1:-}" = "--test" ]; then
+  # Node 20 comes with these machines; a plain Debian 12 has none, so install Debian's there.
+  if ! command -v node >/dev/null 2>&1; then
+    $SUDO apt-get update -q
+    $SUDO apt-get install -y -q --no-install-recommends nodejs npm
+  fi
+  if [ -f package-lock.json ]; then
+    npm ci --no-audit --no-fund --loglevel=error
+  fi
+fi
