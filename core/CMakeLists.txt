@@ -11,11 +11,25 @@ add_library(meshdenoise_core STATIC
 target_include_directories(meshdenoise_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshdenoise_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 
-# meshdenoise_io: file formats. glTF through our own tinygltf build (no Draco inside tinygltf,
-# no image decoding, no file system access), Draco through Debian's libdraco.
+# meshdenoise_io: file formats and the per-file pipeline. glTF through our own tinygltf build
+# (no Draco inside tinygltf, no image decoding, no file system access: see ECOSYSTEM.md),
+# Draco through Debian's libdraco (draco::Decoder is the part built for untrusted input).
 add_library(meshdenoise_io STATIC
   io/off_obj.cpp
   io/ply.cpp
+  io/gltf_tinygltf.cpp
+  io/gltf_accessor.cpp
+  io/gltf_reader.cpp
+  io/gltf_writer.cpp
+  io/draco_codec.cpp
+  io/drc_io.cpp
+  io/mesh_io.cpp
+  pipeline/denoise_document.cpp
 )
 target_include_directories(meshdenoise_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(meshdenoise_io PUBLIC meshdenoise_core)
+target_include_directories(meshdenoise_io PRIVATE /usr/include/nlohmann)
+target_compile_definitions(meshdenoise_io PRIVATE
+  TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_NO_INCLUDE_STB_IMAGE
+  TINYGLTF_NO_INCLUDE_STB_IMAGE_WRITE)
+target_link_libraries(meshdenoise_io PUBLIC meshdenoise_core PRIVATE draco::draco nlohmann_json::nlohmann_json)
+set_source_files_properties(io/gltf_tinygltf.cpp PROPERTIES COMPILE_OPTIONS "-w")

@@ -1,19 +1,109 @@
+// meshdenoise IN OUT: denoise one mesh file with the normal-tensor method.
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <sstream>
-#include "denoise/ntf.h"
-#include "denoise/tensor_field.h"
-#include "eval/metrics.h"
-#include "io/simple_formats.h"
-static std::string slurp(const char* p){std::ifstream f(p,std::ios::binary);std::stringstream s;s<<f.rdbuf();return s.str();}
-int main(int argc,char**argv){
-  auto noisy=md::read_off(slurp(argv[1])); auto clean=md::read_off(slurp(argv[2]));
-  if(!noisy.ok()){printf("%s\n",noisy.status().message().c_str());return 1;}
-  auto cs=md::compute_saliency(clean.value(),10.0); int c[3]={0,0,0};
-  for(auto k:cs.classes) if((int)k<3) c[(int)k]++;
-  printf("clean classes surf %d crease %d corner %d\n",c[0],c[1],c[2]);
-  auto r=md::denoise_ntf(noisy.value());
-  if(!r.ok()){printf("%s\n",r.status().message().c_str());return 1;}
-  printf("in Ea %.3f  out Ea %.3f vol %.3f%%  %.3fs\n", md::mean_normal_error_deg(noisy.value(),clean.value()),
-    md::mean_normal_error_deg(r.value().mesh,clean.value()), md::volume_change_pct(r.value().mesh,clean.value()), r.value().seconds.total);
+
+#include "io/mesh_io.h"
+#include "pipeline/denoise_document.h"
+
+namespace {
+
+struct CliArgs {
+  std::string input, output, saliency_csv;
+  md::NtfOptions ntf;
+  int threads = 0;
+  bool draco = false;
+  int draco_bits = 14;
+  bool quiet = false;
+};
+
+bool read_file(const std::string& path, std::string& out) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return false;
+  std::ostringstream s;
+  s << f.rdbuf();
+  out = s.str();
+  return true;
+}
+
+bool write_file(const std::string& path, const std::string& bytes) {
+  std::ofstream f(path, std::ios::binary);
+  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  return static_cast<bool>(f);
+}
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "meshdenoise: %s\n", message.c_str());
+  return 1;
+}
+
+void draw_progress(const md::Progress& p) {
+  const int width = 40;
+  const int filled = p.total > 0 ? width * p.iteration / p.total : width;
+  std::fprintf(stderr, "\r%-8s [%.*s%*s] %d/%d", p.stage, filled, "########################################",
+               width - filled, "", p.iteration, p.total);
+  std::fflush(stderr);
+}
+
+int run(const CliArgs& args) {
+  const auto in_format = md::format_from_extension(args.input);
+  const auto out_format = md::format_from_extension(args.output);
+  if (!in_format) return fail("cannot tell the format of '" + args.input + "' (use .glb .gltf .drc .off .ply .obj)");
+  if (!out_format) return fail("cannot tell the format of '" + args.output + "' (use .glb .gltf .drc .off .ply .obj)");
+  std::string bytes;
+  if (!read_file(args.input, bytes)) return fail("cannot read '" + args.input + "'");
+  auto doc = md::read_mesh(bytes, *in_format);
+  if (!doc.ok()) return fail(args.input + ": " + doc.status().message());
+
+  md::RunControl control;
+  control.threads = args.threads;
+  const bool show_progress = !args.quiet && isatty(STDERR_FILENO);
+  if (show_progress) control.on_progress = draw_progress;
+  auto result = md::denoise_document(doc.value(), args.ntf, control);
+  if (show_progress) std::fprintf(stderr, "\n");
+  if (!result.ok()) return fail(args.input + ": " + result.status().message());
+
+  md::WriteOptions write;
+  write.format = *out_format;
+  write.draco = args.draco;
+  write.draco_position_bits = args.draco_bits;
+  write.legend_crease_angle_deg = args.ntf.crease_angle_deg;
+  auto out = md::write_mesh(doc.value(), result.value().outputs, write);
+  if (!out.ok()) return fail(args.output + ": " + out.status().message());
+  if (!write_file(args.output, out.value())) return fail("cannot write '" + args.output + "'");
+  if (!args.saliency_csv.empty() && !write_file(args.saliency_csv, md::saliency_csv(result.value().outputs)))
+    return fail("cannot write '" + args.saliency_csv + "'");
+
+  const md::DocumentSummary& s = result.value().summary;
+  if (!args.quiet)
+    std::printf("%s: %zu vertices (%zu welded), %zu faces, %zu crease, %zu corner, %d iterations, %.3f s, "
+                "mean displacement %.6g\n",
+                args.output.c_str(), s.vertices, s.welded_vertices, s.faces, s.crease, s.corner, s.iterations,
+                s.seconds.total, s.mean_displacement);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CliArgs args;
+  CLI::App app{"meshdenoise: feature-preserving mesh denoising (normal tensor framework, Tsuchie & Higashi 2012)"};
+  app.add_option("input", args.input, "input mesh (.glb .gltf .drc .off .ply .obj)")->required();
+  app.add_option("output", args.output, "output mesh; the format follows the extension")->required();
+  app.add_option("--crease-angle", args.ntf.crease_angle_deg, "crease angle phi in degrees (Eq. 11)")
+      ->check(CLI::Range(0.001, 179.999))->capture_default_str();
+  app.add_option("--iterations", args.ntf.iterations, "vertex iterations N")->check(CLI::Range(0, 10000))->capture_default_str();
+  app.add_option("--tensor-iterations", args.ntf.tensor_iterations, "tensor smoothing passes T")
+      ->check(CLI::Range(0, 100))->capture_default_str();
+  app.add_option("--threads", args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024))->capture_default_str();
+  app.add_option("--saliency-csv", args.saliency_csv, "write per-vertex saliency, class and direction as CSV");
+  app.add_flag("--draco", args.draco, "compress glTF output with KHR_draco_mesh_compression");
+  app.add_option("--draco-position-bits", args.draco_bits, "Draco position quantisation bits (0 = lossless)")
+      ->check(CLI::Range(0, 30))->capture_default_str();
+  app.add_flag("-q,--quiet", args.quiet, "no progress bar and no summary line");
+  CLI11_PARSE(app, argc, argv);
+  return run(args);
 }

@@ -1,0 +1,195 @@
+#include "io/draco_codec.h"
+
+#include <draco/compression/decode.h>
+#include <draco/compression/encode.h>
+#include <draco/mesh/mesh.h>
+
+#include <cstring>
+#include <limits>
+
+namespace md {
+
+bool is_saliency_semantic(std::string_view s) {
+  return s == "_SALIENCY" || s == "_FEATURE_CLASS" || s == "_PRINCIPAL_DIR";
+}
+
+StatusOr<std::unique_ptr<draco::Mesh>> decode_draco_mesh(std::string_view bytes, const ReadLimits& limits) {
+  draco::DecoderBuffer buffer;
+  buffer.Init(bytes.data(), bytes.size());
+  auto type = draco::Decoder::GetEncodedGeometryType(&buffer);
+  if (!type.ok()) return InvalidInput("not a Draco stream: " + type.status().error_msg_string());
+  if (type.value() == draco::POINT_CLOUD)
+    return Unprocessable("the Draco stream is a point cloud; meshdenoise needs a triangle mesh");
+  if (type.value() != draco::TRIANGULAR_MESH) return InvalidInput("the Draco stream holds no triangle mesh");
+  draco::Decoder decoder;
+  auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+  if (!decoded.ok()) return InvalidInput("the Draco stream could not be decoded: " + decoded.status().error_msg_string());
+  std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
+  if (mesh->num_points() > limits.max_vertices)
+    return LimitExceeded("the Draco mesh has " + std::to_string(mesh->num_points()) + " vertices; the limit is " +
+                         std::to_string(limits.max_vertices));
+  if (mesh->num_faces() > limits.max_triangles)
+    return LimitExceeded("the Draco mesh has " + std::to_string(mesh->num_faces()) + " triangles; the limit is " +
+                         std::to_string(limits.max_triangles));
+  return mesh;
+}
+
+StatusOr<TriMesh> draco_positions_and_faces(const draco::Mesh& mesh) {
+  const draco::PointAttribute* pos = mesh.GetNamedAttribute(draco::GeometryAttribute::POSITION);
+  if (pos == nullptr || pos->num_components() != 3) return InvalidInput("the Draco mesh has no 3-component POSITION");
+  TriMesh out;
+  out.positions.resize(mesh.num_points());
+  for (uint32_t i = 0; i < mesh.num_points(); ++i) {
+    float p[3];
+    if (!pos->ConvertValue<float>(pos->mapped_index(draco::PointIndex(i)), 3, p))
+      return InvalidInput("the Draco POSITION attribute could not be read");
+    out.positions[i] = Vec3(p[0], p[1], p[2]);
+  }
+  out.triangles.resize(mesh.num_faces());
+  for (uint32_t f = 0; f < mesh.num_faces(); ++f) {
+    const draco::Mesh::Face& face = mesh.face(draco::FaceIndex(f));
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = face[k].value();
+      if (v >= mesh.num_points()) return InvalidInput("a Draco face refers to a point that does not exist");
+      out.triangles[f][k] = v;
+    }
+  }
+  return out;
+}
+
+namespace {
+
+template <typename T>
+bool convert_all(const draco::PointAttribute& att, std::size_t points, int components, uint8_t* out) {
+  T values[16];
+  for (std::size_t i = 0; i < points; ++i) {
+    if (!att.ConvertValue<T>(att.mapped_index(draco::PointIndex(static_cast<uint32_t>(i))),
+                             static_cast<int8_t>(components), values))
+      return false;
+    std::memcpy(out + i * components * sizeof(T), values, components * sizeof(T));
+  }
+  return true;
+}
+
+}  // namespace
+
+StatusOr<RawAttribute> raw_from_draco(const draco::PointAttribute& att, std::size_t points, const std::string& semantic,
+                                      int component_type, int components) {
+  if (components < 1 || components > 16 || att.num_components() != components)
+    return InvalidInput("Draco attribute " + semantic + " has " + std::to_string(att.num_components()) +
+                        " components where " + std::to_string(components) + " are declared");
+  RawAttribute raw;
+  raw.semantic = semantic;
+  raw.component_type = component_type;
+  raw.components = components;
+  raw.count = points;
+  raw.bytes.resize(points * components * component_size(component_type));
+  bool ok = false;
+  switch (component_type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: ok = convert_all<int8_t>(att, points, components, raw.bytes.data()); break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: ok = convert_all<uint8_t>(att, points, components, raw.bytes.data()); break;
+    case TINYGLTF_COMPONENT_TYPE_SHORT: ok = convert_all<int16_t>(att, points, components, raw.bytes.data()); break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: ok = convert_all<uint16_t>(att, points, components, raw.bytes.data()); break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: ok = convert_all<uint32_t>(att, points, components, raw.bytes.data()); break;
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: ok = convert_all<float>(att, points, components, raw.bytes.data()); break;
+    default: return InvalidInput("attribute " + semantic + " has an unsupported component type");
+  }
+  if (!ok) return InvalidInput("Draco attribute " + semantic + " could not be converted");
+  return raw;
+}
+
+namespace {
+
+draco::DataType draco_type(int component_type) {
+  switch (component_type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: return draco::DT_INT8;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return draco::DT_UINT8;
+    case TINYGLTF_COMPONENT_TYPE_SHORT: return draco::DT_INT16;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return draco::DT_UINT16;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return draco::DT_UINT32;
+    default: return draco::DT_FLOAT32;
+  }
+}
+
+draco::GeometryAttribute::Type draco_semantic(const std::string& s) {
+  if (s == "POSITION") return draco::GeometryAttribute::POSITION;
+  if (s == "NORMAL") return draco::GeometryAttribute::NORMAL;
+  if (s.rfind("TEXCOORD_", 0) == 0) return draco::GeometryAttribute::TEX_COORD;
+  if (s.rfind("COLOR_", 0) == 0) return draco::GeometryAttribute::COLOR;
+  return draco::GeometryAttribute::GENERIC;
+}
+
+// Adds one attribute with identity point mapping; GENERIC ones carry metadata name = semantic.
+int add_attribute(draco::Mesh& mesh, const std::string& semantic, int component_type, int components,
+                  const uint8_t* bytes) {
+  const draco::DataType dt = draco_type(component_type);
+  const std::size_t element = component_size(component_type) * components;
+  draco::GeometryAttribute ga;
+  ga.Init(draco_semantic(semantic), nullptr, static_cast<uint8_t>(components), dt, false,
+          static_cast<int64_t>(element), 0);
+  const int id = mesh.AddAttribute(ga, true, mesh.num_points());
+  draco::PointAttribute* att = mesh.attribute(id);
+  for (uint32_t i = 0; i < mesh.num_points(); ++i) att->SetAttributeValue(draco::AttributeValueIndex(i), bytes + i * element);
+  if (ga.attribute_type() == draco::GeometryAttribute::GENERIC) {
+    auto metadata = std::make_unique<draco::AttributeMetadata>();
+    metadata->AddEntryString("name", semantic);
+    mesh.AddAttributeMetadata(id, std::move(metadata));
+  }
+  return id;
+}
+
+}  // namespace
+
+StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles,
+                                              const std::vector<DracoInputAttribute>& attributes,
+                                              const WriteOptions& options) {
+  draco::Mesh mesh;
+  mesh.set_num_points(static_cast<uint32_t>(positions.size()));
+  mesh.SetNumFaces(triangles.size());
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    const Triangle& t = triangles[f];
+    mesh.SetFace(draco::FaceIndex(static_cast<uint32_t>(f)),
+                 {draco::PointIndex(t[0]), draco::PointIndex(t[1]), draco::PointIndex(t[2])});
+  }
+  DracoEncoded out;
+  auto add_vec3 = [&](const std::string& semantic, const std::vector<Vec3>& values) {
+    std::vector<float> floats(values.size() * 3);
+    for (std::size_t i = 0; i < values.size(); ++i)
+      for (int k = 0; k < 3; ++k) floats[3 * i + k] = static_cast<float>(values[i][k]);
+    const int id = add_attribute(mesh, semantic, TINYGLTF_COMPONENT_TYPE_FLOAT, 3, reinterpret_cast<uint8_t*>(floats.data()));
+    out.attribute_ids.emplace_back(semantic, mesh.attribute(id)->unique_id());
+  };
+  add_vec3("POSITION", positions);
+  for (const DracoInputAttribute& a : attributes) {
+    if (a.vec3 != nullptr) {
+      add_vec3(a.semantic, *a.vec3);
+    } else {
+      const int id = add_attribute(mesh, a.semantic, a.raw->component_type, a.raw->components, a.raw->bytes.data());
+      out.attribute_ids.emplace_back(a.semantic, mesh.attribute(id)->unique_id());
+    }
+  }
+  draco::Encoder encoder;
+  if (options.draco_position_bits > 0)
+    encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, options.draco_position_bits);
+  const int speed = 10 - std::clamp(options.draco_compression_level, 0, 10);
+  encoder.SetSpeedOptions(speed, speed);
+  draco::EncoderBuffer buffer;
+  const draco::Status status = encoder.EncodeMeshToBuffer(mesh, &buffer);
+  if (!status.ok()) return Status(StatusCode::kInternal, "Draco encoding failed: " + status.error_msg_string());
+  out.bytes.assign(buffer.data(), buffer.size());
+
+  // The glTF accessors must describe the decoded data: decode once to learn its count and bounds.
+  ReadLimits unlimited;
+  unlimited.max_vertices = unlimited.max_triangles = std::numeric_limits<std::size_t>::max();
+  MD_ASSIGN_OR_RETURN(const std::unique_ptr<draco::Mesh> decoded, decode_draco_mesh(out.bytes, unlimited));
+  MD_ASSIGN_OR_RETURN(const TriMesh check, draco_positions_and_faces(*decoded));
+  out.decoded_points = check.vertex_count();
+  out.position_min = out.position_max = check.positions.empty() ? Vec3::Zero() : check.positions[0];
+  for (const Vec3& p : check.positions) {
+    out.position_min = out.position_min.cwiseMin(p);
+    out.position_max = out.position_max.cwiseMax(p);
+  }
+  return out;
+}
+
+}  // namespace md

@@ -1,0 +1,81 @@
+// Draco .drc files: one triangle mesh with its attributes; saliency is written as GENERIC
+// attributes whose metadata `name` is _SALIENCY, _FEATURE_CLASS or _PRINCIPAL_DIR.
+#include <draco/mesh/mesh.h>
+
+#include "io/draco_codec.h"
+
+namespace md {
+
+namespace {
+
+int gltf_component_type(draco::DataType dt) {
+  switch (dt) {
+    case draco::DT_INT8: return TINYGLTF_COMPONENT_TYPE_BYTE;
+    case draco::DT_UINT8: return TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+    case draco::DT_INT16: return TINYGLTF_COMPONENT_TYPE_SHORT;
+    case draco::DT_UINT16: return TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+    case draco::DT_UINT32: return TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    default: return TINYGLTF_COMPONENT_TYPE_FLOAT;  // int32, float64, bool: stored as float
+  }
+}
+
+// glTF-style name of a Draco attribute: TEXCOORD_n, COLOR_n, or the metadata name of a generic.
+std::string semantic_name(const draco::Mesh& mesh, int att_id, int& texcoords, int& colors, int& generics) {
+  const draco::PointAttribute* att = mesh.attribute(att_id);
+  switch (att->attribute_type()) {
+    case draco::GeometryAttribute::TEX_COORD: return "TEXCOORD_" + std::to_string(texcoords++);
+    case draco::GeometryAttribute::COLOR: return "COLOR_" + std::to_string(colors++);
+    default: break;
+  }
+  const draco::AttributeMetadata* metadata = mesh.GetAttributeMetadataByAttributeId(att_id);
+  std::string name;
+  if (metadata != nullptr && metadata->GetEntryString("name", &name) && !name.empty()) {
+    return name[0] == '_' ? name : "_" + name;  // glTF custom attributes start with '_'
+  }
+  return "_GENERIC_" + std::to_string(generics++);
+}
+
+}  // namespace
+
+StatusOr<MeshDocument> read_drc(std::string_view bytes, const ReadLimits& limits) {
+  MD_ASSIGN_OR_RETURN(const std::unique_ptr<draco::Mesh> mesh, decode_draco_mesh(bytes, limits));
+  MeshDocument doc;
+  doc.format = MeshFormat::kDrc;
+  MD_ASSIGN_OR_RETURN(TriMesh part, draco_positions_and_faces(*mesh));
+  auto state = std::make_shared<DracoState>();
+  int texcoords = 0, colors = 0, generics = 0;
+  for (int id = 0; id < mesh->num_attributes(); ++id) {
+    const draco::PointAttribute* att = mesh->attribute(id);
+    if (att->attribute_type() == draco::GeometryAttribute::POSITION) continue;
+    if (att->attribute_type() == draco::GeometryAttribute::NORMAL) {
+      state->had_normals = true;
+      continue;
+    }
+    const std::string semantic = semantic_name(*mesh, id, texcoords, colors, generics);
+    if (is_saliency_semantic(semantic)) continue;  // regenerated on output
+    MD_ASSIGN_OR_RETURN(RawAttribute raw, raw_from_draco(*att, part.vertex_count(), semantic,
+                                                         gltf_component_type(att->data_type()), att->num_components()));
+    state->attributes.push_back(std::move(raw));
+  }
+  doc.parts.push_back(std::move(part));
+  doc.state = std::move(state);
+  return doc;
+}
+
+StatusOr<std::string> write_drc(const TriMesh& mesh, const std::vector<RawAttribute>& attributes, bool write_normals,
+                                const PartOutput& output, const WriteOptions& options) {
+  const std::vector<Vec3> normals = vertex_normals_by_index({output.positions, mesh.triangles});
+  std::vector<uint8_t> class_bytes(output.saliency.classes.size());
+  for (std::size_t i = 0; i < class_bytes.size(); ++i) class_bytes[i] = static_cast<uint8_t>(output.saliency.classes[i]);
+  const RawAttribute classes{"_FEATURE_CLASS", -1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, 1, class_bytes.size(), class_bytes};
+  std::vector<DracoInputAttribute> inputs;
+  if (write_normals) inputs.push_back({"NORMAL", nullptr, &normals});
+  for (const RawAttribute& raw : attributes) inputs.push_back({raw.semantic, &raw, nullptr});
+  inputs.push_back({"_SALIENCY", nullptr, &output.saliency.saliency});
+  inputs.push_back({"_FEATURE_CLASS", &classes, nullptr});
+  inputs.push_back({"_PRINCIPAL_DIR", nullptr, &output.saliency.directions});
+  MD_ASSIGN_OR_RETURN(DracoEncoded enc, encode_draco_primitive(output.positions, mesh.triangles, inputs, options));
+  return std::move(enc.bytes);
+}
+
+}  // namespace md

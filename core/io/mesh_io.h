@@ -1,0 +1,60 @@
+// Reading and writing meshes in every supported format. A MeshDocument holds the denoisable
+// triangle sets ("parts": each glTF triangle primitive, or the one mesh of a .drc/.off/.ply/.obj)
+// plus what the writer needs to give the rest of the file back unchanged.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "denoise/run_control.h"
+#include "io/read_limits.h"
+#include "mesh/tri_mesh.h"
+#include "util/status.h"
+
+namespace md {
+
+enum class MeshFormat { kGlb, kGltf, kDrc, kOff, kPly, kObj };
+
+std::optional<MeshFormat> format_from_name(std::string_view name);       // "glb", "gltf", ...
+std::optional<MeshFormat> format_from_extension(std::string_view path);  // "scan.glb" -> kGlb
+const char* format_name(MeshFormat format);
+const char* content_type(MeshFormat format);  // model/gltf-binary, model/gltf+json, ...
+
+// Format-specific state kept for the writer (the glTF scene, the Draco attributes).
+struct DocumentState {
+  virtual ~DocumentState() = default;
+};
+
+struct MeshDocument {
+  MeshFormat format = MeshFormat::kOff;
+  std::vector<TriMesh> parts;                  // local space, the file's own vertex layout
+  std::shared_ptr<const DocumentState> state;  // null for OFF/PLY/OBJ
+  std::size_t skipped_primitives = 0;          // glTF POINTS/LINES primitives passed through
+};
+
+// Per part, what the writer stores: new positions and the saliency of §5, in the part's layout.
+struct PartOutput {
+  std::vector<Vec3> positions;
+  VertexSaliency saliency;
+};
+
+struct WriteOptions {
+  MeshFormat format = MeshFormat::kGlb;
+  bool draco = false;               // glTF output: compress with KHR_draco_mesh_compression
+  int draco_position_bits = 14;     // quantisation of positions in Draco output (0 = lossless float)
+  int draco_compression_level = 7;  // 0 (fastest) .. 10 (smallest)
+  std::string legend_method = "ntf";       // recorded in mesh.extras next to the attribute legend
+  double legend_crease_angle_deg = 10.0;
+};
+
+// Reads `bytes` as `format`. Never reads anything but `bytes` (no external URIs, no files).
+StatusOr<MeshDocument> read_mesh(std::string_view bytes, MeshFormat format, const ReadLimits& limits = {});
+
+// Writes `doc` with its parts replaced by `outputs` (one per part, same vertex counts).
+StatusOr<std::string> write_mesh(const MeshDocument& doc, const std::vector<PartOutput>& outputs,
+                                 const WriteOptions& options);
+
+}  // namespace md
