@@ -25,7 +25,7 @@ StatusOr<TriMesh> draco_positions_and_faces(const draco::Mesh& mesh);
 StatusOr<RawAttribute> raw_from_draco(const draco::PointAttribute& attribute, std::size_t points,
                                       const std::string& semantic, int component_type, int components);
 
-// The saliency attributes meshdenoise writes; dropped when read back so they are not doubled.
+// The saliency attributes meshdenoise writes; the writers replace any the input had.
 bool is_saliency_semantic(std::string_view semantic);
 
 }  // namespace md

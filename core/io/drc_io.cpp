@@ -52,7 +52,6 @@ StatusOr<MeshDocument> read_drc(std::string_view bytes, const ReadLimits& limits
       continue;
     }
     const std::string semantic = semantic_name(*mesh, id, texcoords, colors, generics);
-    if (is_saliency_semantic(semantic)) continue;  // regenerated on output
     MD_ASSIGN_OR_RETURN(RawAttribute raw, raw_from_draco(*att, part.vertex_count(), semantic,
                                                          gltf_component_type(att->data_type()), att->num_components()));
     state->attributes.push_back(std::move(raw));
@@ -70,7 +69,8 @@ StatusOr<std::string> write_drc(const TriMesh& mesh, const std::vector<RawAttrib
   const RawAttribute classes{"_FEATURE_CLASS", -1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, 1, class_bytes.size(), class_bytes};
   std::vector<DracoInputAttribute> inputs;
   if (write_normals) inputs.push_back({"NORMAL", nullptr, &normals});
-  for (const RawAttribute& raw : attributes) inputs.push_back({raw.semantic, &raw, nullptr});
+  for (const RawAttribute& raw : attributes)
+    if (!is_saliency_semantic(raw.semantic)) inputs.push_back({raw.semantic, &raw, nullptr});
   inputs.push_back({"_SALIENCY", nullptr, &output.saliency.saliency});
   inputs.push_back({"_FEATURE_CLASS", &classes, nullptr});
   inputs.push_back({"_PRINCIPAL_DIR", nullptr, &output.saliency.directions});

@@ -5,6 +5,8 @@
 
 #include <tiny_gltf.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -30,7 +32,8 @@ struct GltfPrimitiveRef {
   bool had_normals = false;
   bool indexed = true;          // non-indexed TRIANGLES primitives stay non-indexed
   bool rewrite_indices = false; // strips/fans (now triangles), Draco input, synthetic scenes
-  std::vector<RawAttribute> attributes;  // every attribute but POSITION and NORMAL
+  std::vector<RawAttribute> attributes;  // every attribute but POSITION and NORMAL (saliency
+                                         // ones from an earlier run are kept here, not rewritten)
 };
 
 struct GltfState : DocumentState {
@@ -43,6 +46,11 @@ struct DracoState : DocumentState {
   std::vector<RawAttribute> attributes;
   bool had_normals = false;
 };
+
+// The JSON of a .glb (its first chunk) or of a .gltf (all of it), bounds-checked.
+StatusOr<std::string_view> json_text(std::string_view bytes, bool binary);
+// The same container with `doc` as its JSON (GLB: a new JSON chunk, other chunks kept).
+std::string replace_json(std::string_view bytes, bool binary, std::string_view old_json, const nlohmann::json& doc);
 
 // glTF reading and writing (gltf_reader.cpp, gltf_writer.cpp).
 StatusOr<MeshDocument> read_gltf(std::string_view bytes, bool binary, const ReadLimits& limits);

@@ -26,6 +26,8 @@ const std::set<std::string> kSupportedRequired = {
     "KHR_materials_iridescence", "KHR_materials_anisotropy", "KHR_materials_variants", "KHR_lights_punctual",
     "EXT_texture_webp", "EXT_mesh_gpu_instancing"};
 
+}  // namespace
+
 // The JSON of a .glb (first chunk), or the whole text of a .gltf.
 StatusOr<std::string_view> json_text(std::string_view bytes, bool binary) {
   if (!binary) return bytes;
@@ -37,6 +39,8 @@ StatusOr<std::string_view> json_text(std::string_view bytes, bool binary) {
   if (chunk > bytes.size() - 20) return InvalidInput("GLB: the JSON chunk is longer than the file");
   return bytes.substr(20, chunk);
 }
+
+namespace {
 
 Status check_uris(const json& doc, const char* array) {
   if (!doc.contains(array) || !doc[array].is_array()) return Status::Ok();
@@ -114,8 +118,9 @@ bool strip_draco_indices(json& doc) {
   return changed;
 }
 
-// The same container with a new JSON chunk (GLB) or the new JSON text (.gltf).
-std::string replace_json(std::string_view bytes, bool binary, std::string_view old_json, const json& doc) {
+}  // namespace
+
+std::string replace_json(std::string_view bytes, bool binary, std::string_view old_json, const nlohmann::json& doc) {
   std::string text = doc.dump();
   if (!binary) return text;
   while (text.size() % 4 != 0) text += ' ';
@@ -131,6 +136,8 @@ std::string replace_json(std::string_view bytes, bool binary, std::string_view o
   out.append(rest);
   return out;
 }
+
+namespace {
 
 // File system callbacks that refuse everything: nothing outside the upload is ever read.
 bool deny_exists(const std::string&, void*) { return false; }
@@ -170,7 +177,7 @@ Status extract_plain_primitive(const tinygltf::Model& model, const tinygltf::Pri
   MD_ASSIGN_OR_RETURN(mesh.positions, read_positions(model, pos->second, limits));
   const std::size_t n = mesh.positions.size();
   for (const auto& [semantic, accessor] : prim.attributes) {
-    if (semantic == "POSITION" || is_saliency_semantic(semantic)) continue;
+    if (semantic == "POSITION") continue;
     if (semantic == "NORMAL") {
       ref.had_normals = true;
       continue;
@@ -217,7 +224,7 @@ StatusOr<DracoPrimitive> decode_draco_primitive(const tinygltf::Model& model, co
   DracoPrimitive out;
   MD_ASSIGN_OR_RETURN(out.mesh, draco_positions_and_faces(*dmesh));
   for (const std::string& semantic : attributes.Keys()) {
-    if (semantic == "POSITION" || is_saliency_semantic(semantic)) continue;
+    if (semantic == "POSITION") continue;
     if (semantic == "NORMAL") {
       out.had_normals = true;
       continue;

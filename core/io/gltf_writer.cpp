@@ -4,6 +4,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "io/draco_codec.h"
 #include "io/gltf_model.h"
 
 namespace tinygltf {
@@ -138,7 +139,8 @@ void write_plain_part(ModelAppender& out, const tinygltf::Model& source, const G
   attributes["_SALIENCY"] = out.add_accessor(view, sal_at, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
   attributes["_FEATURE_CLASS"] = out.add_accessor(view, sal_at + 12, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_SCALAR, n);
   attributes["_PRINCIPAL_DIR"] = out.add_accessor(view, sal_at + 16, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
-  for (const RawAttribute& raw : ref.attributes) attributes[raw.semantic] = write_raw_attribute(out, source, raw);
+  for (const RawAttribute& raw : ref.attributes)
+    if (!is_saliency_semantic(raw.semantic)) attributes[raw.semantic] = write_raw_attribute(out, source, raw);
   if (ref.rewrite_indices) prim.indices = write_index_accessor(out, part.triangles);
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   prim.attributes = std::move(attributes);
@@ -153,7 +155,8 @@ Status write_draco_part(ModelAppender& out, const tinygltf::Model& source, const
                        feature_class_bytes(output.saliency)};
   std::vector<DracoInputAttribute> inputs;
   if (ref.had_normals) inputs.push_back({"NORMAL", nullptr, &normals});
-  for (const RawAttribute& raw : ref.attributes) inputs.push_back({raw.semantic, &raw, nullptr});
+  for (const RawAttribute& raw : ref.attributes)
+    if (!is_saliency_semantic(raw.semantic)) inputs.push_back({raw.semantic, &raw, nullptr});
   inputs.push_back({"_SALIENCY", nullptr, &output.saliency.saliency});
   inputs.push_back({"_FEATURE_CLASS", &classes, nullptr});
   inputs.push_back({"_PRINCIPAL_DIR", nullptr, &output.saliency.directions});
@@ -220,6 +223,26 @@ bool embed_image_bytes(const std::string*, const std::string*, const tinygltf::I
   return true;
 }
 
+// tinygltf 2.7 serialises an empty object ({}: a joint node, a default sampler) as null, which
+// no loader accepts. Put the empty objects back in the top-level arrays.
+StatusOr<std::string> restore_empty_objects(std::string bytes, bool binary) {
+  MD_ASSIGN_OR_RETURN(const std::string_view text, json_text(bytes, binary));
+  nlohmann::json doc = nlohmann::json::parse(text.begin(), text.end(), nullptr, false);
+  if (doc.is_discarded()) return Status(StatusCode::kInternal, "tinygltf wrote invalid JSON");
+  bool changed = false;
+  for (auto& [key, value] : doc.items()) {
+    if (!value.is_array()) continue;
+    for (nlohmann::json& item : value) {
+      if (item.is_null()) {
+        item = nlohmann::json::object();
+        changed = true;
+      }
+    }
+  }
+  if (!changed) return bytes;
+  return replace_json(bytes, binary, text, doc);
+}
+
 }  // namespace
 
 StatusOr<std::string> write_gltf(const GltfState& state, const std::vector<TriMesh>& parts,
@@ -249,7 +272,7 @@ StatusOr<std::string> write_gltf(const GltfState& state, const std::vector<TriMe
   std::ostringstream stream;
   if (!writer.WriteGltfSceneToStream(&model, stream, false, binary))
     return Status(StatusCode::kInternal, "writing the glTF failed");
-  return stream.str();
+  return restore_empty_objects(stream.str(), binary);
 }
 
 GltfState make_single_mesh_state(std::vector<RawAttribute> attributes, bool had_normals) {

@@ -1,0 +1,215 @@
+// Readers and writers: round trips keep vertices, triangles, UVs and saliency; bad input gets
+// a status, never a crash (every truncation of small files is tried).
+#include <gtest/gtest.h>
+
+#include "helpers.h"
+#include "io/gltf_model.h"
+#include "io/mesh_io.h"
+#include "io/simple_formats.h"
+#include "pipeline/denoise_document.h"
+
+namespace md {
+namespace {
+
+MeshDocument document_of(const TriMesh& mesh) {
+  MeshDocument doc;
+  doc.parts.push_back(mesh);
+  return doc;
+}
+
+DocumentResult denoise(const MeshDocument& doc, int iterations = 5) {
+  NtfOptions o;
+  o.iterations = iterations;
+  auto r = denoise_document(doc, o, {});
+  EXPECT_TRUE(r.ok()) << r.status().message();
+  return std::move(r).value();
+}
+
+const RawAttribute* find_attribute(const MeshDocument& doc, std::size_t part, const std::string& semantic) {
+  const auto* state = dynamic_cast<const GltfState*>(doc.state.get());
+  const std::vector<RawAttribute>* list = nullptr;
+  if (state) list = &state->refs[part].attributes;
+  if (const auto* d = dynamic_cast<const DracoState*>(doc.state.get())) list = &d->attributes;
+  if (!list) return nullptr;
+  for (const RawAttribute& a : *list)
+    if (a.semantic == semantic) return &a;
+  return nullptr;
+}
+
+TEST(SimpleFormats, OffObjPlyRoundTripExactly) {
+  const TriMesh mesh = test::add_noise(test::subdivided_octahedron(2), 0.3, 1);
+  for (MeshFormat f : {MeshFormat::kOff, MeshFormat::kObj, MeshFormat::kPly}) {
+    const std::string bytes = f == MeshFormat::kOff ? write_off(mesh) : f == MeshFormat::kObj ? write_obj(mesh) : write_ply(mesh);
+    auto back = read_mesh(bytes, f);
+    ASSERT_TRUE(back.ok()) << format_name(f) << ": " << back.status().message();
+    EXPECT_EQ(back.value().parts[0].positions, mesh.positions) << format_name(f);
+    EXPECT_EQ(back.value().parts[0].triangles, mesh.triangles) << format_name(f);
+  }
+}
+
+TEST(SimpleFormats, PolygonsAreFanTriangulatedAndExtraPropertiesIgnored) {
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "property uchar red\nelement face 1\nproperty list uchar int vertex_indices\nproperty float quality\n"
+      "end_header\n0 0 0 9\n1 0 0 9\n1 1 0 9\n0 1 0 9\n4 0 1 2 3 0.5\n";
+  auto p = read_ply(ply);
+  ASSERT_TRUE(p.ok()) << p.status().message();
+  EXPECT_EQ(p.value().triangles, (std::vector<Triangle>{{0, 1, 2}, {0, 2, 3}}));
+  auto o = read_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1 -1/1\n");
+  ASSERT_TRUE(o.ok()) << o.status().message();
+  EXPECT_EQ(o.value().triangles, (std::vector<Triangle>{{0, 1, 2}, {0, 2, 3}}));
+  auto off = read_off("OFF\n# comment\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3 255 0 0\n");
+  ASSERT_TRUE(off.ok()) << off.status().message();
+  EXPECT_EQ(off.value().triangles.size(), 2u);
+}
+
+TEST(SimpleFormats, LyingCountsAreRefusedBeforeAllocating) {
+  EXPECT_EQ(read_off("OFF\n1000000000 1 0\n0 0 0\n").status().code(), StatusCode::kLimitExceeded);
+  EXPECT_EQ(read_off("OFF\n1000 1000 0\n0 0 0\n").status().code(), StatusCode::kInvalidInput);
+  EXPECT_EQ(read_ply("ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\nend_header\n")
+                .status().code(), StatusCode::kInvalidInput);
+  EXPECT_EQ(read_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n").status().code(), StatusCode::kInvalidInput);
+  EXPECT_EQ(read_obj("v 0 0 0\nf 1 2 3\n").status().code(), StatusCode::kInvalidInput);
+  EXPECT_EQ(read_mesh("nonsense", MeshFormat::kGlb).status().code(), StatusCode::kInvalidInput);
+  EXPECT_EQ(read_mesh("nonsense", MeshFormat::kDrc).status().code(), StatusCode::kInvalidInput);
+}
+
+TEST(Gltf, GlbAndGltfRoundTripKeepVerticesTrianglesAndSaliency) {
+  const TriMesh mesh = test::add_noise(test::subdivided_octahedron(3), 0.2, 2);
+  const MeshDocument doc = document_of(mesh);
+  const DocumentResult result = denoise(doc);
+  for (MeshFormat f : {MeshFormat::kGlb, MeshFormat::kGltf}) {
+    WriteOptions w;
+    w.format = f;
+    auto bytes = write_mesh(doc, result.outputs, w);
+    ASSERT_TRUE(bytes.ok()) << bytes.status().message();
+    auto back = read_mesh(bytes.value(), f);
+    ASSERT_TRUE(back.ok()) << back.status().message();
+    ASSERT_EQ(back.value().parts.size(), 1u);
+    EXPECT_EQ(back.value().parts[0].triangles, mesh.triangles);
+    ASSERT_EQ(back.value().parts[0].vertex_count(), mesh.vertex_count());
+    for (std::size_t i = 0; i < mesh.vertex_count(); ++i)  // float32 storage
+      ASSERT_NEAR((back.value().parts[0].positions[i] - result.outputs[0].positions[i]).norm(), 0.0, 1e-6);
+    const RawAttribute* cls = find_attribute(back.value(), 0, "_FEATURE_CLASS");
+    const RawAttribute* sal = find_attribute(back.value(), 0, "_SALIENCY");
+    ASSERT_TRUE(cls && sal && find_attribute(back.value(), 0, "_PRINCIPAL_DIR"));
+    ASSERT_EQ(cls->count, mesh.vertex_count());
+    for (std::size_t i = 0; i < cls->count; ++i)
+      ASSERT_EQ(cls->bytes[i], static_cast<uint8_t>(result.outputs[0].saliency.classes[i]));
+    const float* s = reinterpret_cast<const float*>(sal->bytes.data());
+    EXPECT_FLOAT_EQ(s[3 * 7 + 1], static_cast<float>(result.outputs[0].saliency.saliency[7][1]));
+  }
+}
+
+TEST(Draco, DrcAndDracoGlbRoundTripKeepCountsAndSaliency) {
+  const TriMesh mesh = test::add_noise(test::subdivided_octahedron(3), 0.2, 3);
+  const MeshDocument doc = document_of(mesh);
+  const DocumentResult result = denoise(doc);
+  std::vector<int> histogram(256, 0);
+  for (FeatureClass c : result.outputs[0].saliency.classes) ++histogram[static_cast<uint8_t>(c)];
+  for (MeshFormat f : {MeshFormat::kDrc, MeshFormat::kGlb}) {
+    WriteOptions w;
+    w.format = f;
+    w.draco = true;
+    w.draco_position_bits = 0;  // lossless, so values can be compared
+    auto bytes = write_mesh(doc, result.outputs, w);
+    ASSERT_TRUE(bytes.ok()) << bytes.status().message();
+    auto back = read_mesh(bytes.value(), f);
+    ASSERT_TRUE(back.ok()) << back.status().message();
+    EXPECT_EQ(back.value().parts[0].vertex_count(), mesh.vertex_count()) << format_name(f);
+    EXPECT_EQ(back.value().parts[0].face_count(), mesh.face_count()) << format_name(f);
+    const RawAttribute* cls = find_attribute(back.value(), 0, "_FEATURE_CLASS");
+    ASSERT_TRUE(cls && find_attribute(back.value(), 0, "_SALIENCY")) << format_name(f);
+    std::vector<int> back_histogram(256, 0);  // Draco reorders vertices: compare the class counts
+    for (uint8_t c : cls->bytes) ++back_histogram[c];
+    EXPECT_EQ(back_histogram, histogram) << format_name(f);
+  }
+}
+
+// A cube with its vertices split along the edges (one copy per face) and per-face UVs.
+MeshDocument split_cube_glb() {
+  const TriMesh welded = test::add_noise(test::grid_cube(4), 0.2, 11);
+  TriMesh split;
+  std::vector<float> uv;
+  for (std::size_t f = 0; f < welded.face_count(); ++f) {
+    Triangle t;
+    for (int k = 0; k < 3; ++k) {
+      split.positions.push_back(welded.positions[welded.triangles[f][k]]);
+      uv.push_back(static_cast<float>(f % 7) / 7.0f);
+      uv.push_back(static_cast<float>(k) / 3.0f);
+      t[k] = static_cast<uint32_t>(split.positions.size() - 1);
+    }
+    split.triangles.push_back(t);
+  }
+  RawAttribute tex{"TEXCOORD_0", -1, TINYGLTF_COMPONENT_TYPE_FLOAT, 2, split.vertex_count(), {}};
+  tex.bytes.resize(uv.size() * 4);
+  std::memcpy(tex.bytes.data(), uv.data(), tex.bytes.size());
+  const GltfState state = make_single_mesh_state({tex}, true);
+  MeshDocument doc = document_of(split);
+  PartOutput identity{split.positions, {}};
+  identity.saliency.saliency.assign(split.vertex_count(), Vec3::Zero());
+  identity.saliency.classes.assign(split.vertex_count(), FeatureClass::kNone);
+  identity.saliency.directions.assign(split.vertex_count(), Vec3::Zero());
+  WriteOptions w;
+  auto bytes = write_gltf(state, doc.parts, {identity}, w);
+  EXPECT_TRUE(bytes.ok());
+  auto back = read_mesh(bytes.value(), MeshFormat::kGlb);
+  EXPECT_TRUE(back.ok()) << back.status().message();
+  return std::move(back).value();
+}
+
+TEST(Gltf, SplitVertexCubeComesBackWithoutCracksAndWithItsUvs) {
+  const MeshDocument doc = split_cube_glb();
+  const TriMesh& input = doc.parts[0];
+  const RawAttribute* uv_in = find_attribute(doc, 0, "TEXCOORD_0");
+  ASSERT_NE(uv_in, nullptr);
+  const DocumentResult result = denoise(doc, 40);
+  EXPECT_LT(result.summary.welded_vertices, input.vertex_count());
+  auto bytes = write_mesh(doc, result.outputs, WriteOptions{});
+  ASSERT_TRUE(bytes.ok());
+  auto back = read_mesh(bytes.value(), MeshFormat::kGlb);
+  ASSERT_TRUE(back.ok());
+  const TriMesh& out = back.value().parts[0];
+  ASSERT_EQ(out.vertex_count(), input.vertex_count());
+  // Copies that shared a position before share it after (bit for bit: no cracks).
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < input.vertex_count(); ++i)
+    for (std::size_t j = i + 1; j < input.vertex_count(); ++j)
+      if (input.positions[i] == input.positions[j]) {
+        ++pairs;
+        ASSERT_EQ(out.positions[i], out.positions[j]) << i << " " << j;
+      }
+  EXPECT_GT(pairs, 100u);
+  const RawAttribute* uv_out = find_attribute(back.value(), 0, "TEXCOORD_0");
+  ASSERT_NE(uv_out, nullptr);
+  EXPECT_EQ(uv_out->bytes, uv_in->bytes);
+  double moved = 0;
+  for (std::size_t i = 0; i < out.vertex_count(); ++i) moved += (out.positions[i] - input.positions[i]).norm();
+  EXPECT_GT(moved, 0.0);
+}
+
+TEST(Readers, EveryTruncationOfSmallFilesIsRefusedOrReadWithoutCrash) {
+  const TriMesh mesh = test::add_noise(test::subdivided_octahedron(1), 0.2, 4);
+  const MeshDocument doc = document_of(mesh);
+  const DocumentResult result = denoise(doc, 2);
+  for (MeshFormat f : {MeshFormat::kGlb, MeshFormat::kGltf, MeshFormat::kDrc, MeshFormat::kOff, MeshFormat::kPly,
+                       MeshFormat::kObj}) {
+    WriteOptions w;
+    w.format = f;
+    auto bytes = write_mesh(doc, result.outputs, w);
+    ASSERT_TRUE(bytes.ok());
+    int refused = 0;
+    for (std::size_t len = 0; len < bytes.value().size(); ++len) {
+      const std::string prefix = bytes.value().substr(0, len);  // a copy: ASan sees over-reads
+      auto r = read_mesh(prefix, f);
+      if (!r.ok()) {
+        ++refused;
+        EXPECT_FALSE(r.status().message().empty());
+      }
+    }
+    EXPECT_GT(refused, 0) << format_name(f);
+  }
+}
+
+}  // namespace
+}  // namespace md

@@ -1,0 +1,89 @@
+// Mesh model: CSR adjacency, validation with clear errors, welding.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "helpers.h"
+#include "mesh/adjacency.h"
+#include "mesh/weld.h"
+
+namespace md {
+namespace {
+
+TEST(Adjacency, OctahedronDegreesAndSortedUniqueNeighbours) {
+  const TriMesh m = test::subdivided_octahedron(0);
+  const Adjacency adj = build_adjacency(m);
+  ASSERT_EQ(adj.vertex_count(), 6u);
+  EXPECT_EQ(adj.neighbors.size(), 24u);  // 12 edges, both directions
+  for (uint32_t v = 0; v < 6; ++v) {
+    EXPECT_EQ(adj.face_offsets[v + 1] - adj.face_offsets[v], 4u);
+    EXPECT_EQ(adj.neighbor_offsets[v + 1] - adj.neighbor_offsets[v], 4u);
+    for (uint32_t s = adj.neighbor_offsets[v] + 1; s < adj.neighbor_offsets[v + 1]; ++s)
+      EXPECT_LT(adj.neighbors[s - 1], adj.neighbors[s]);
+    EXPECT_EQ(adj.fixed[v], 0);
+  }
+  for (uint32_t c : adj.edge_face_count) EXPECT_EQ(c, 2u);
+}
+
+TEST(Adjacency, OpenAndNonManifoldEdgesFixTheirVertices) {
+  TriMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
+  m.triangles = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};  // edge 0-1 has three faces
+  MeshReport r;
+  ASSERT_TRUE(validate_mesh(m, &r).ok());
+  EXPECT_EQ(r.nonmanifold_edges, 1u);
+  EXPECT_EQ(r.boundary_edges, 6u);
+  const Adjacency adj = build_adjacency(m);
+  for (uint32_t v = 0; v < 5; ++v) EXPECT_EQ(adj.fixed[v], 1);
+}
+
+TEST(Validate, RefusesNanOutOfRangeAndEmptyWithMessages) {
+  TriMesh m = test::subdivided_octahedron(0);
+  m.positions[3].y() = NAN;
+  Status s = validate_mesh(m);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(s.message().find("vertex 3"), std::string::npos) << s.message();
+
+  m = test::subdivided_octahedron(0);
+  m.triangles[5][1] = 6;
+  s = validate_mesh(m);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidInput);
+  EXPECT_NE(s.message().find("triangle 5"), std::string::npos) << s.message();
+
+  m.triangles.clear();
+  EXPECT_EQ(validate_mesh(m).code(), StatusCode::kUnprocessable);
+}
+
+TEST(Validate, CountsDegenerateFacesAndIsolatedVertices) {
+  TriMesh m = test::subdivided_octahedron(0);
+  m.positions.push_back({5, 5, 5});                     // isolated
+  m.positions.push_back({1, 0, 0});                     // duplicate of vertex 0
+  m.triangles.push_back({0, 7, 2});                     // zero area: 0 and 7 coincide
+  MeshReport r;
+  ASSERT_TRUE(validate_mesh(m, &r).ok());
+  EXPECT_EQ(r.isolated_vertices, 1u);
+  EXPECT_EQ(r.degenerate_faces, 1u);
+}
+
+TEST(Weld, MergesExactDuplicatesInFirstAppearanceOrder) {
+  TriMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  m.triangles = {{0, 1, 2}, {3, 5, 4}};
+  const WeldedMesh w = weld_by_position(m);
+  ASSERT_EQ(w.mesh.vertex_count(), 4u);
+  EXPECT_EQ(w.to_welded, (std::vector<uint32_t>{0, 1, 2, 1, 2, 3}));
+  EXPECT_EQ(w.mesh.triangles[1], (Triangle{1, 3, 2}));
+  const WeldedMesh same = weld_by_position(test::grid_cube(3));
+  EXPECT_EQ(same.mesh.positions, test::grid_cube(3).positions);  // nothing to weld: unchanged
+}
+
+TEST(Geometry, CubeVolumeAndMeanEdge) {
+  const TriMesh cube = test::grid_cube(4);
+  EXPECT_NEAR(signed_volume(cube), 8.0, 1e-12);
+  EXPECT_NEAR(bounding_box_diagonal(cube.positions), 2.0 * std::sqrt(3.0), 1e-12);
+  EXPECT_GT(mean_edge_length(cube), 0.5);
+  EXPECT_LT(mean_edge_length(cube), 0.5 * std::sqrt(2.0));
+}
+
+}  // namespace
+}  // namespace md
