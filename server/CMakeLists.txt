@@ -1,0 +1,18 @@
+find_package(spdlog REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # Debian ships no CMake config
+
+add_library(meshdenoise_service STATIC
+  problem.cpp
+  job.cpp
+  job_store.cpp
+  job_queue.cpp
+  metrics.cpp
+  api.cpp
+  config.cpp
+)
+target_include_directories(meshdenoise_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(meshdenoise_service PUBLIC meshdenoise_io nlohmann_json::nlohmann_json spdlog::spdlog CLI11::CLI11)
+
+add_executable(meshdenoise-server main.cpp http_server.cpp)
+target_link_libraries(meshdenoise-server PRIVATE meshdenoise_service PkgConfig::HTTPLIB)

@@ -1,0 +1,278 @@
+#include "api.h"
+
+#include <fstream>
+#include <sstream>
+
+namespace mds {
+
+namespace {
+
+const char* kVersion = "0.1.0";
+
+ApiResponse json_response(int status, const nlohmann::json& j) {
+  ApiResponse r;
+  r.status = status;
+  r.body = j.dump();
+  return r;
+}
+
+// The upload's format: ?format= (or form field), else the content type, else the file name,
+// else the magic bytes of an application/octet-stream body.
+std::optional<md::MeshFormat> upload_format(const ApiRequest& r) {
+  if (auto it = r.fields.find("format"); it != r.fields.end()) return md::format_from_name(it->second);
+  const std::string type = r.body_type.substr(0, r.body_type.find(';'));
+  static const std::map<std::string, md::MeshFormat> kTypes = {
+      {"model/gltf-binary", md::MeshFormat::kGlb}, {"model/gltf+json", md::MeshFormat::kGltf},
+      {"application/x-draco", md::MeshFormat::kDrc}, {"model/x-off", md::MeshFormat::kOff},
+      {"model/x-ply", md::MeshFormat::kPly}, {"model/obj", md::MeshFormat::kObj}};
+  if (auto it = kTypes.find(type); it != kTypes.end()) return it->second;
+  if (!r.filename.empty()) {
+    if (auto f = md::format_from_extension(r.filename)) return f;
+  }
+  if (type.empty() || type == "application/octet-stream") {
+    if (r.body.rfind("glTF", 0) == 0) return md::MeshFormat::kGlb;
+    if (r.body.rfind("DRACO", 0) == 0) return md::MeshFormat::kDrc;
+  }
+  return std::nullopt;
+}
+
+bool constant_time_equal(const std::string& a, const std::string& b) {
+  unsigned char diff = a.size() == b.size() ? 0 : 1;
+  const std::string& other = a.size() == b.size() ? b : a;  // compare a with itself on length mismatch
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ other[i]);
+  return diff == 0;
+}
+
+std::string sse_event(const char* event, uint64_t id, const nlohmann::json& data) {
+  return std::string("event: ") + event + "\nid: " + std::to_string(id) + "\ndata: " + data.dump() + "\n\n";
+}
+
+}  // namespace
+
+std::string ApiRequest::header(const std::string& lower_name) const {
+  auto it = headers.find(lower_name);
+  return it == headers.end() ? std::string() : it->second;
+}
+
+ApiResponse problem_response(const Problem& p, const std::string& instance) {
+  ApiResponse r = json_response(p.status, p.to_json(instance));
+  r.content_type = "application/problem+json";
+  return r;
+}
+
+Api::Api(const ServerConfig& config, JobStore& store, JobQueue& queue, Metrics& metrics)
+    : config_(config), store_(store), queue_(queue), metrics_(metrics) {}
+
+bool Api::authorized(const ApiRequest& r) const {
+  if (config_.api_key.empty()) return true;
+  std::string presented = r.header("x-api-key");
+  const std::string auth = r.header("authorization");
+  if (presented.empty() && auth.rfind("Bearer ", 0) == 0) presented = auth.substr(7);
+  return !presented.empty() && constant_time_equal(presented, config_.api_key);
+}
+
+Api::Accepted Api::accept_upload(const ApiRequest& r, std::size_t max_vertices) {
+  if (queue_.draining()) {
+    ApiResponse refusal = problem_response(make_problem(503, "the server is shutting down; retry on another instance"));
+    refusal.headers.emplace_back("Retry-After", "5");
+    return {nullptr, refusal};
+  }
+  if (r.multipart && r.body.empty() && r.filename.empty())
+    return {nullptr, problem_response(make_problem(400, "the multipart body has no 'file' part; send curl -F file=@scan.glb"))};
+  const auto format = upload_format(r);
+  if (!format)
+    return {nullptr, problem_response(make_problem(415, "unsupported content type '" + r.body_type.substr(0, 80) +
+                                                             "': send model/gltf-binary, model/gltf+json or application/x-draco, "
+                                                             "or name the format with ?format=glb|gltf|drc|off|ply|obj"))};
+  JobParams params;
+  if (auto problem = parse_params(r.fields, *format, params)) return {nullptr, problem_response(*problem)};
+  if (queue_.full()) {
+    ApiResponse refusal = problem_response(make_problem(503, "the job queue is full; retry later"));
+    refusal.headers.emplace_back("Retry-After", "10");
+    return {nullptr, refusal};
+  }
+  md::ReadLimits limits;
+  limits.max_vertices = max_vertices;
+  limits.max_triangles = 4 * max_vertices;
+  auto doc = md::read_mesh(r.body, *format, limits);
+  if (!doc.ok()) return {nullptr, problem_response(problem_from_status(doc.status()))};
+  if (doc.value().parts.empty())
+    return {nullptr, problem_response(make_problem(422, "the file has no triangle mesh to denoise"))};
+  for (std::size_t p = 0; p < doc.value().parts.size(); ++p) {
+    md::Status valid = md::validate_mesh(doc.value().parts[p]);
+    if (!valid.ok()) return {nullptr, problem_response(problem_from_status(valid))};
+  }
+  StoreError error;
+  auto job = store_.create(params, *format, r.body, std::make_shared<md::MeshDocument>(std::move(doc).value()), error);
+  if (!job) return {nullptr, problem_response(make_problem(error.no_space ? 507 : 503, "cannot store the upload: " + error.message))};
+  if (!queue_.submit(job)) {
+    store_.remove(job->id);
+    ApiResponse refusal = problem_response(make_problem(503, "the job queue is full; retry later"));
+    refusal.headers.emplace_back("Retry-After", "10");
+    return {nullptr, refusal};
+  }
+  metrics_.upload_bytes.observe(static_cast<double>(r.body.size()));
+  return {job, std::nullopt};
+}
+
+ApiResponse Api::job_response(const Job& job, int status) {
+  return json_response(status, job_to_json(job, queue_.position(job)));
+}
+
+ApiResponse Api::submit_job(const ApiRequest& r) {
+  Accepted a = accept_upload(r, config_.max_vertices);
+  if (!a.job) return *a.refusal;
+  ApiResponse res = job_response(*a.job, 202);
+  res.headers.emplace_back("Location", "/v1/jobs/" + a.job->id);
+  return res;
+}
+
+ApiResponse Api::get_job(const ApiRequest& r) {
+  auto job = store_.find(r.id);
+  if (!job) return problem_response(make_problem(404, "no job " + r.id.substr(0, 64)), r.path);
+  return job_response(*job, 200);
+}
+
+ApiResponse Api::job_events(const ApiRequest& r) {
+  auto job = store_.find(r.id);
+  if (!job) return problem_response(make_problem(404, "no job " + r.id.substr(0, 64)), r.path);
+  if (sse_clients_.load() >= config_.max_sse_clients) {
+    ApiResponse refusal = problem_response(make_problem(503, "too many event streams; poll GET /v1/jobs/{id} instead"));
+    refusal.headers.emplace_back("Retry-After", "5");
+    return refusal;
+  }
+  ApiResponse res;
+  res.content_type = "text/event-stream";
+  res.headers.emplace_back("Cache-Control", "no-store");
+  res.stream = [this, job](const StreamWriter& write) {
+    ++sse_clients_;
+    uint64_t seen = ~uint64_t{0};
+    for (;;) {
+      const uint64_t version = queue_.wait_for_change(*job, seen, std::chrono::seconds(15));
+      if (version == seen) {  // nothing new for 15 s: a comment keeps proxies from closing the stream
+        if (!write(": keep-alive\n\n")) break;
+        continue;
+      }
+      seen = version;
+      const nlohmann::json body = job_to_json(*job, queue_.position(*job));
+      JobState state;
+      {
+        std::lock_guard<std::mutex> lock(job->mutex);
+        state = job->state;
+      }
+      if (!write(sse_event(is_terminal(state) ? state_name(state) : "progress", version, body)) || is_terminal(state)) break;
+    }
+    --sse_clients_;
+  };
+  return res;
+}
+
+ApiResponse Api::job_result(const ApiRequest& r) {
+  auto job = store_.find(r.id);
+  if (!job) return problem_response(make_problem(404, "no job " + r.id.substr(0, 64)), r.path);
+  JobState state;
+  {
+    std::lock_guard<std::mutex> lock(job->mutex);
+    state = job->state;
+  }
+  if (state != JobState::kSucceeded)
+    return problem_response(make_problem(409, std::string("the job is ") + state_name(state) +
+                                                  "; the result is available once it has succeeded"), r.path);
+  std::ifstream f(store_.result_path(*job), std::ios::binary);
+  if (!f) return problem_response(make_problem(404, "the result has expired or was deleted"), r.path);
+  std::ostringstream s;
+  s << f.rdbuf();
+  ApiResponse res;
+  res.body = s.str();
+  res.content_type = md::content_type(job->params.output);
+  res.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + job->id + "_denoised." +
+                                                      md::format_name(job->params.output) + "\"");
+  metrics_.bytes_out += res.body.size();
+  return res;
+}
+
+ApiResponse Api::delete_job(const ApiRequest& r) {
+  auto job = store_.find(r.id);
+  if (!job) return problem_response(make_problem(404, "no job " + r.id.substr(0, 64)), r.path);
+  JobState state;
+  {
+    std::lock_guard<std::mutex> lock(job->mutex);
+    state = job->state;
+  }
+  if (!is_terminal(state)) {
+    queue_.cancel(job);  // a running job stops within one iteration; the resource stays readable
+    return job_response(*job, 202);
+  }
+  store_.remove(job->id);
+  ApiResponse res;
+  res.status = 204;
+  res.content_type.clear();
+  return res;
+}
+
+ApiResponse Api::denoise_sync(const ApiRequest& r) {
+  Accepted a = accept_upload(r, config_.sync_max_vertices);
+  if (!a.job) {
+    if (a.refusal->status == 413)
+      a.refusal->body = make_problem(413, "POST /v1/denoise takes meshes up to " + std::to_string(config_.sync_max_vertices) +
+                                              " vertices; use POST /v1/jobs for larger ones").to_json().dump();
+    return *a.refusal;
+  }
+  uint64_t seen = ~uint64_t{0};
+  for (;;) {
+    seen = queue_.wait_for_change(*a.job, seen, std::chrono::seconds(1));
+    std::lock_guard<std::mutex> lock(a.job->mutex);
+    if (is_terminal(a.job->state)) break;
+  }
+  ApiRequest result_request = r;
+  result_request.id = a.job->id;
+  ApiResponse res = job_result(result_request);
+  {
+    std::lock_guard<std::mutex> lock(a.job->mutex);
+    if (res.status != 200 && a.job->error) res = problem_response(*a.job->error);
+    if (a.job->state == JobState::kCancelled) res = problem_response(make_problem(503, "the job was cancelled"));
+  }
+  store_.remove(a.job->id);
+  return res;
+}
+
+ApiResponse Api::info(const ApiRequest&) {
+  return json_response(
+      200, {{"name", "meshdenoise"},
+            {"version", kVersion},
+            {"methods", {{{"name", "ntf"}, {"default", true},
+                          {"description", "normal-tensor denoising, Tsuchie & Higashi, Graphical Models 74 (2012)"},
+                          {"parameters", params_schema_json()}}}},
+            {"input_formats", {"glb", "gltf", "drc", "off", "ply", "obj"}},
+            {"output_formats", {"glb", "gltf", "drc"}},
+            {"limits", {{"max_upload_bytes", config_.max_upload_bytes}, {"max_vertices", config_.max_vertices},
+                        {"sync_max_vertices", config_.sync_max_vertices}, {"queue_size", config_.queue_size},
+                        {"workers", config_.workers}, {"retention_seconds", config_.retention_seconds}}},
+            {"auth", config_.api_key.empty() ? "none" : "api-key"}});
+}
+
+ApiResponse Api::healthz(const ApiRequest&) { return json_response(200, {{"status", "ok"}}); }
+
+ApiResponse Api::readyz(const ApiRequest&) {
+  if (queue_.draining()) return json_response(503, {{"status", "draining"}});
+  if (queue_.full()) return json_response(503, {{"status", "queue full"}});
+  return json_response(200, {{"status", "ready"}});
+}
+
+ApiResponse Api::metrics(const ApiRequest&) {
+  std::map<std::string, double> gauges;
+  const auto counts = store_.count_by_state();
+  for (JobState s : {JobState::kQueued, JobState::kRunning, JobState::kSucceeded, JobState::kFailed, JobState::kCancelled}) {
+    auto it = counts.find(s);
+    gauges[std::string("meshdenoise_jobs{state=\"") + state_name(s) + "\"}"] = it == counts.end() ? 0.0 : double(it->second);
+  }
+  gauges["meshdenoise_queue_depth"] = static_cast<double>(queue_.depth());
+  gauges["meshdenoise_queue_capacity"] = static_cast<double>(config_.queue_size);
+  gauges["meshdenoise_sse_clients"] = static_cast<double>(sse_clients_.load());
+  ApiResponse res;
+  res.content_type = "text/plain; version=0.0.4";
+  res.body = metrics_.render(gauges);
+  return res;
+}
+
+}  // namespace mds

@@ -1,0 +1,76 @@
+// The endpoints as plain functions over plain request/response structs: each parses,
+// validates, enqueues or looks up, and answers. No HTTP library here (http_server.cpp adapts).
+#pragma once
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "config.h"
+#include "job_queue.h"
+#include "job_store.h"
+#include "metrics.h"
+
+namespace mds {
+
+struct ApiRequest {
+  std::string path;                                // without the query
+  std::string id;                                  // {id} of /v1/jobs/{id}/...
+  std::multimap<std::string, std::string> fields;  // query parameters and multipart form fields
+  std::map<std::string, std::string> headers;      // lower-case names
+  std::string body;                                // the mesh: raw body or the multipart "file" part
+  std::string body_type;                           // its content type
+  std::string filename;                            // multipart file name, if any
+  bool multipart = false;
+
+  std::string header(const std::string& lower_name) const;
+};
+
+// Writes one chunk of a streamed response; false when the client has gone.
+using StreamWriter = std::function<bool(const std::string&)>;
+
+struct ApiResponse {
+  int status = 200;
+  std::string content_type = "application/json";
+  std::string body;
+  std::vector<std::pair<std::string, std::string>> headers;
+  std::function<void(const StreamWriter&)> stream;  // set for Server-Sent Events
+};
+
+ApiResponse problem_response(const Problem& p, const std::string& instance = "");
+
+class Api {
+ public:
+  Api(const ServerConfig& config, JobStore& store, JobQueue& queue, Metrics& metrics);
+
+  ApiResponse submit_job(const ApiRequest& r);
+  ApiResponse get_job(const ApiRequest& r);
+  ApiResponse job_events(const ApiRequest& r);
+  ApiResponse job_result(const ApiRequest& r);
+  ApiResponse delete_job(const ApiRequest& r);
+  ApiResponse denoise_sync(const ApiRequest& r);
+  ApiResponse info(const ApiRequest& r);
+  ApiResponse healthz(const ApiRequest& r);
+  ApiResponse readyz(const ApiRequest& r);
+  ApiResponse metrics(const ApiRequest& r);
+
+  // With an API key configured: true when the request carries it (constant-time comparison).
+  bool authorized(const ApiRequest& r) const;
+
+ private:
+  struct Accepted {
+    std::shared_ptr<Job> job;
+    std::optional<ApiResponse> refusal;
+  };
+  Accepted accept_upload(const ApiRequest& r, std::size_t max_vertices);
+  ApiResponse job_response(const Job& job, int status);
+
+  const ServerConfig& config_;
+  JobStore& store_;
+  JobQueue& queue_;
+  Metrics& metrics_;
+  std::atomic<std::size_t> sse_clients_{0};
+};
+
+}  // namespace mds

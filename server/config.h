@@ -1,0 +1,34 @@
+// Server configuration: flags, each with a MESHDENOISE_* environment variable of the same name
+// (--max-upload-bytes <-> MESHDENOISE_MAX_UPLOAD_BYTES); a flag wins over the variable.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace mds {
+
+struct ServerConfig {
+  std::string host = "127.0.0.1";             // 0.0.0.0 in the container; see README before exposing
+  int port = 8080;                            // 0 = any free port (printed at start)
+  int workers = 2;                            // jobs that run at once
+  int threads_per_job = 1;                    // core threads per job (0 = all cores)
+  int http_threads = 32;                      // connection threads (polls and SSE streams stay answered)
+  std::size_t max_upload_bytes = 256u << 20;  // body limit, also for chunked and compressed bodies
+  std::size_t max_vertices = 20'000'000;      // per upload
+  std::size_t sync_max_vertices = 500'000;    // POST /v1/denoise is for small meshes
+  std::size_t queue_size = 64;                // queued jobs before 503 + Retry-After
+  std::size_t max_sse_clients = 256;          // concurrent event streams
+  std::string data_dir = "data";              // job store folder
+  int retention_seconds = 24 * 3600;          // finished jobs are deleted after this
+  int shutdown_grace_seconds = 30;            // SIGTERM: time running jobs get to finish
+  std::string api_key;                        // when set, required on all but /healthz /readyz /metrics
+  bool log_json = false;                      // one JSON object per log line
+  std::string log_level = "info";
+};
+
+// Parses flags and environment; on --help or an error prints to stdout/stderr and returns the
+// exit code in `exit_code`.
+std::optional<ServerConfig> parse_config(int argc, char** argv, int& exit_code);
+
+}  // namespace mds

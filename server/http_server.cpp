@@ -1,0 +1,243 @@
+#include "http_server.h"
+
+#include <httplib.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <random>
+
+namespace mds {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+bool public_route(const std::string& path) { return path == "/healthz" || path == "/readyz" || path == "/metrics"; }
+
+// The route pattern of a path, for metrics labels (ids replaced by {id}).
+std::string route_label(const std::string& method, const std::string& path) {
+  std::string label = path;
+  if (label.rfind("/v1/jobs/", 0) == 0) {
+    const std::size_t end = label.find('/', 9);
+    label = "/v1/jobs/{id}" + (end == std::string::npos ? std::string() : label.substr(end));
+  }
+  static const char* kKnown[] = {"/v1/jobs", "/v1/jobs/{id}", "/v1/jobs/{id}/events", "/v1/jobs/{id}/result",
+                                 "/v1/denoise", "/v1/info", "/healthz", "/readyz", "/metrics"};
+  for (const char* k : kKnown)
+    if (label == k) return method + " " + label;
+  return method + " other";
+}
+
+std::string request_id(const httplib::Request& req) {
+  const std::string given = req.get_header_value("X-Request-Id");
+  const bool usable = !given.empty() && given.size() <= 64 &&
+                      std::all_of(given.begin(), given.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'; });
+  if (usable) return given;
+  static thread_local std::mt19937_64 rng{std::random_device{}()};
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(rng()));
+  return buf;
+}
+
+void apply(const ApiResponse& from, httplib::Response& to) {
+  to.status = from.status;
+  for (const auto& [k, v] : from.headers) to.set_header(k, v);
+  if (from.stream) {
+    auto stream = from.stream;
+    to.set_chunked_content_provider(from.content_type, [stream](size_t, httplib::DataSink& sink) {
+      stream([&sink](const std::string& chunk) { return sink.is_writable() && sink.write(chunk.data(), chunk.size()); });
+      sink.done();
+      return true;
+    });
+  } else if (!from.content_type.empty()) {
+    to.set_content(from.body, from.content_type);
+  }
+}
+
+ApiRequest plain_request(const httplib::Request& req) {
+  ApiRequest r;
+  r.path = req.path;
+  if (req.matches.size() > 1) r.id = req.matches[1];
+  for (const auto& [k, v] : req.params) r.fields.emplace(k, v);
+  for (const auto& [k, v] : req.headers) {
+    std::string lower = k;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+    r.headers[lower] = v;
+  }
+  r.body_type = req.get_header_value("Content-Type");
+  return r;
+}
+
+}  // namespace
+
+struct HttpServer::Impl {
+  const ServerConfig& config;
+  Api& api;
+  Metrics& metrics;
+  httplib::Server server;
+  int bound_port = -1;
+
+  Impl(const ServerConfig& c, Api& a, Metrics& m) : config(c), api(a), metrics(m) {}
+
+  // Reads the body (raw, or the multipart "file" part and form fields) counting every byte
+  // after decoding, so chunked and gzip bodies meet the same limit. False when too large.
+  bool read_body(const httplib::Request& req, const httplib::ContentReader& reader, ApiRequest& r) {
+    std::size_t total = 0;
+    bool too_large = false;
+    auto count = [&](std::size_t n) {
+      total += n;
+      too_large = total > config.max_upload_bytes;
+      return !too_large;
+    };
+    if (req.is_multipart_form_data()) {
+      r.multipart = true;
+      std::string part;
+      reader(
+          [&](const httplib::MultipartFormData& item) {
+            part = item.name;
+            if (part == "file") {
+              r.filename = item.filename;
+              r.body_type = item.content_type;
+            }
+            return true;
+          },
+          [&](const char* data, size_t n) {
+            if (!count(n)) return false;
+            if (part == "file") {
+              r.body.append(data, n);
+            } else {
+              auto it = r.fields.find(part);
+              if (it == r.fields.end()) it = r.fields.emplace(part, std::string());
+              if (it->second.size() + n > 1024) return false;  // form fields are short parameters
+              it->second.append(data, n);
+            }
+            return true;
+          });
+    } else {
+      reader([&](const char* data, size_t n) {
+        if (!count(n)) return false;
+        r.body.append(data, n);
+        return true;
+      });
+    }
+    metrics.bytes_in += total;
+    return !too_large;
+  }
+
+  void upload_route(const char* pattern, ApiResponse (Api::*handler)(const ApiRequest&)) {
+    server.Post(pattern, [this, handler](const httplib::Request& req, httplib::Response& res,
+                                         const httplib::ContentReader& reader) {
+      ApiRequest r = plain_request(req);
+      if (!read_body(req, reader, r)) {
+        apply(problem_response(make_problem(413, "the body is larger than " + std::to_string(config.max_upload_bytes) +
+                                                     " bytes (after decompression); use a smaller mesh or ask the operator to raise --max-upload-bytes")),
+              res);
+        res.set_header("Connection", "close");
+        return;
+      }
+      apply((api.*handler)(r), res);
+    });
+  }
+
+  void get_route(const char* pattern, ApiResponse (Api::*handler)(const ApiRequest&)) {
+    server.Get(pattern, [this, handler](const httplib::Request& req, httplib::Response& res) {
+      apply((api.*handler)(plain_request(req)), res);
+    });
+  }
+
+  void register_routes() {
+    upload_route("/v1/jobs", &Api::submit_job);
+    upload_route("/v1/denoise", &Api::denoise_sync);
+    get_route(R"(/v1/jobs/([^/]+))", &Api::get_job);
+    get_route(R"(/v1/jobs/([^/]+)/events)", &Api::job_events);
+    get_route(R"(/v1/jobs/([^/]+)/result)", &Api::job_result);
+    server.Delete(R"(/v1/jobs/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
+      apply(api.delete_job(plain_request(req)), res);
+    });
+    get_route("/v1/info", &Api::info);
+    get_route("/healthz", &Api::healthz);
+    get_route("/readyz", &Api::readyz);
+    get_route("/metrics", &Api::metrics);
+  }
+
+  // Before the body is read: request id, API key, declared length and encodings.
+  httplib::Server::HandlerResponse pre_route(const httplib::Request& req, httplib::Response& res) {
+    res.set_header("X-Request-Id", request_id(req));
+    if (!public_route(req.path) && !api.authorized(plain_request(req))) {
+      apply(problem_response(make_problem(401, "this server requires an API key: send Authorization: Bearer KEY or X-API-Key: KEY")), res);
+      res.set_header("WWW-Authenticate", "Bearer");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    const std::string length = req.get_header_value("Content-Length");
+    if (!length.empty() && std::strtoull(length.c_str(), nullptr, 10) > config.max_upload_bytes) {
+      apply(problem_response(make_problem(413, "Content-Length " + length + " exceeds the limit of " +
+                                                   std::to_string(config.max_upload_bytes) + " bytes")), res);
+      res.set_header("Connection", "close");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  }
+
+  void log(const httplib::Request& req, const httplib::Response& res) {
+    const std::string id = res.get_header_value("X-Request-Id");
+    metrics.count_request(route_label(req.method, req.path), res.status);
+    if (config.log_json) {
+      spdlog::info(nlohmann::json({{"request_id", id}, {"method", req.method}, {"path", req.path}, {"status", res.status},
+                                   {"bytes", res.body.size()}, {"remote", req.remote_addr}}).dump());
+    } else {
+      spdlog::info("{} {} {} {} {}B {}", id, req.method, req.path, res.status, res.body.size(), req.remote_addr);
+    }
+  }
+
+  void configure() {
+    const int threads = config.http_threads;
+    server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+    server.set_tcp_nodelay(true);
+    server.set_read_timeout(60);
+    server.set_write_timeout(60);
+    server.set_keep_alive_timeout(10);
+    server.set_payload_max_length(config.max_upload_bytes);
+    server.set_pre_routing_handler([this](const auto& req, auto& res) { return pre_route(req, res); });
+    server.set_logger([this](const auto& req, const auto& res) { log(req, res); });
+    server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+      if (!res.body.empty()) return;
+      const std::string detail = res.status == 404 ? "no route " + req.method + " " + req.path.substr(0, 100) + "; see GET /v1/info"
+                                                   : "the request could not be processed";
+      apply(problem_response(make_problem(res.status, detail)), res);
+    });
+    server.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+      std::string what = "unknown error";
+      try {
+        if (ep) std::rethrow_exception(ep);
+      } catch (const std::exception& e) {
+        what = e.what();
+      } catch (...) {
+      }
+      spdlog::error("handler threw: {}", what);
+      apply(problem_response(make_problem(500, "internal error")), res);
+    });
+    register_routes();
+  }
+};
+
+HttpServer::HttpServer(const ServerConfig& config, Api& api, Metrics& metrics)
+    : impl_(std::make_unique<Impl>(config, api, metrics)) {
+  impl_->configure();
+}
+HttpServer::~HttpServer() = default;
+
+bool HttpServer::bind() {
+  if (impl_->config.port == 0) {
+    impl_->bound_port = impl_->server.bind_to_any_port(impl_->config.host);
+  } else if (impl_->server.bind_to_port(impl_->config.host, impl_->config.port)) {
+    impl_->bound_port = impl_->config.port;
+  }
+  if (impl_->bound_port <= 0) spdlog::error("cannot bind {}:{}", impl_->config.host, impl_->config.port);
+  return impl_->bound_port > 0;
+}
+
+int HttpServer::port() const { return impl_->bound_port; }
+void HttpServer::listen() { impl_->server.listen_after_bind(); }
+void HttpServer::stop() { impl_->server.stop(); }
+
+}  // namespace mds

@@ -1,0 +1,78 @@
+// A denoising job as the service knows it: its parameters, its state and progress, and what it
+// produced. Shared between the store (which owns it), the workers and the HTTP handlers.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "denoise/ntf_options.h"
+#include "io/mesh_io.h"
+#include "pipeline/denoise_document.h"
+#include "problem.h"
+
+namespace mds {
+
+enum class JobState { kQueued, kRunning, kSucceeded, kFailed, kCancelled };
+const char* state_name(JobState s);
+std::optional<JobState> state_from_name(const std::string& name);
+inline bool is_terminal(JobState s) { return s == JobState::kSucceeded || s == JobState::kFailed || s == JobState::kCancelled; }
+
+// What the caller asked for. Parsed and range-checked from query or form fields.
+struct JobParams {
+  std::string method = "ntf";
+  md::NtfOptions ntf;                              // crease_angle, iterations, tensor_iterations
+  md::MeshFormat output = md::MeshFormat::kGlb;    // default: the input's format
+  bool draco = false;                              // compress glTF output (KHR_draco_mesh_compression)
+
+  nlohmann::json to_json() const;
+  static std::optional<JobParams> from_json(const nlohmann::json& j);
+};
+
+// Parses `fields` (query and form parameters) for an input of `input_format`. Unknown fields
+// and values out of range give a 422 problem naming the field.
+std::optional<Problem> parse_params(const std::multimap<std::string, std::string>& fields, md::MeshFormat input_format,
+                                    JobParams& out);
+nlohmann::json params_schema_json();  // names, defaults and ranges for GET /v1/info
+
+using Clock = std::chrono::system_clock;
+std::string iso8601(Clock::time_point t);
+
+struct Job {
+  // Fixed at creation.
+  std::string id;                 // 32 lowercase hex digits (128 random bits)
+  JobParams params;
+  md::MeshFormat input_format = md::MeshFormat::kGlb;
+  std::size_t input_bytes = 0;
+  Clock::time_point created;
+  std::atomic<bool> cancel{false};
+
+  // Changed by the worker and the store; read under `mutex`.
+  mutable std::mutex mutex;
+  JobState state = JobState::kQueued;
+  double progress = 0.0;          // 0..1, never decreases
+  std::string stage = "queued";
+  int iteration = 0, total_iterations = 0;
+  std::optional<Clock::time_point> started, finished;
+  nlohmann::json statistics;      // null until the job has run (statistics_to_json)
+  std::optional<Problem> error;
+  std::size_t result_bytes = 0;
+  uint64_t version = 0;           // bumped on every change (SSE waits on it)
+
+  // The parsed input, kept between upload and run so the worker does not parse it again.
+  std::shared_ptr<const md::MeshDocument> document;
+};
+
+// The statistics block of a finished job: counts, classes, seconds per stage.
+nlohmann::json statistics_to_json(const md::DocumentSummary& s, double queued_seconds, double run_seconds);
+
+// The job resource of the API (GET /v1/jobs/{id}); queue_position is -1 when not queued.
+nlohmann::json job_to_json(const Job& job, int queue_position);
+
+}  // namespace mds

@@ -1,0 +1,220 @@
+#include "job_queue.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+namespace mds {
+
+namespace {
+
+double seconds_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+// Progress 0..1 over the stages: reading 0-2 %, iterations 2-95 %, saliency 95-97 %, writing 97-100 %.
+double overall_progress(const md::Progress& p) {
+  if (std::string(p.stage) == "saliency") return 0.97;
+  return 0.02 + 0.93 * (p.total > 0 ? double(p.iteration) / p.total : 1.0);
+}
+
+}  // namespace
+
+JobQueue::JobQueue(QueueOptions options, JobStore& store, Metrics& metrics)
+    : options_(std::move(options)), store_(store), metrics_(metrics) {}
+
+JobQueue::~JobQueue() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+    for (auto& job : active_) job->cancel = true;
+  }
+  work_ready_.notify_all();
+  for (std::thread& t : workers_) t.join();
+}
+
+void JobQueue::start() {
+  for (int i = 0; i < std::max(1, options_.workers); ++i) workers_.emplace_back([this] { worker_loop(); });
+}
+
+bool JobQueue::submit(const std::shared_ptr<Job>& job) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (draining_ || queue_.size() >= options_.capacity) return false;
+    queue_.push_back(job);
+  }
+  work_ready_.notify_one();
+  notify_change();
+  return true;
+}
+
+void JobQueue::cancel(const std::shared_ptr<Job>& job) {
+  job->cancel = true;
+  bool was_queued = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = std::find(queue_.begin(), queue_.end(), job);
+    if (it != queue_.end()) {
+      queue_.erase(it);
+      was_queued = true;
+    }
+  }
+  if (was_queued) finish(*job, JobState::kCancelled, std::nullopt);
+}
+
+int JobQueue::position(const Job& job) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (std::size_t i = 0; i < queue_.size(); ++i)
+    if (queue_[i].get() == &job) return static_cast<int>(i);
+  return -1;
+}
+
+std::size_t JobQueue::depth() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return queue_.size();
+}
+
+std::size_t JobQueue::running() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return active_.size();
+}
+
+bool JobQueue::full() const { return depth() >= options_.capacity; }
+
+uint64_t JobQueue::wait_for_change(const Job& job, uint64_t seen, std::chrono::milliseconds timeout) const {
+  auto version = [&] {
+    std::lock_guard<std::mutex> job_lock(job.mutex);
+    return job.version;
+  };
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait_for(lock, timeout, [&] { return version() != seen || stopping_; });
+  return version();
+}
+
+void JobQueue::notify_change() const {
+  { std::lock_guard<std::mutex> lock(mutex_); }  // orders the change before a waiter's check
+  changed_.notify_all();
+}
+
+void JobQueue::drain(std::chrono::seconds grace) {
+  draining_ = true;
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  while (running() > 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::lock_guard<std::mutex> lock(mutex_);
+  stopping_ = true;  // workers take no more queued jobs
+  for (auto& job : active_) job->cancel = true;
+  work_ready_.notify_all();
+}
+
+void JobQueue::worker_loop() {
+  for (;;) {
+    std::shared_ptr<Job> job;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      work_ready_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      job = queue_.front();
+      queue_.pop_front();
+      active_.push_back(job);
+    }
+    try {
+      run(job);
+    } catch (const std::bad_alloc&) {
+      finish(*job, JobState::kFailed, make_problem(507, "the job ran out of memory; try a smaller mesh"));
+    } catch (const std::exception& e) {
+      finish(*job, JobState::kFailed, make_problem(500, std::string("internal error: ") + e.what()));
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      std::erase(active_, job);
+    }
+    notify_change();
+  }
+}
+
+void JobQueue::finish(Job& job, JobState state, std::optional<Problem> error) {
+  const bool interrupted = state == JobState::kCancelled && draining_;
+  {
+    std::lock_guard<std::mutex> lock(job.mutex);
+    job.state = interrupted ? JobState::kFailed : state;
+    job.stage = state_name(job.state);
+    job.finished = Clock::now();
+    job.error = interrupted ? make_problem(500, "interrupted: the server shut down while this job was running; submit it again")
+                            : std::move(error);
+    if (job.state == JobState::kSucceeded) job.progress = 1.0;
+    job.document.reset();  // the parsed input is no longer needed
+    ++job.version;
+  }
+  store_.save(job);
+  if (job.state == JobState::kSucceeded) ++metrics_.jobs_finished_succeeded;
+  if (job.state == JobState::kFailed) ++metrics_.jobs_finished_failed;
+  if (job.state == JobState::kCancelled) ++metrics_.jobs_finished_cancelled;
+  notify_change();
+}
+
+void JobQueue::run(const std::shared_ptr<Job>& job) {
+  const Clock::time_point started = Clock::now();
+  if (job->cancel) return finish(*job, JobState::kCancelled, std::nullopt);  // cancelled as it was taken
+  {
+    std::lock_guard<std::mutex> lock(job->mutex);
+    job->state = JobState::kRunning;
+    job->stage = "reading";
+    job->started = started;
+    ++job->version;
+  }
+  store_.save(*job);
+  notify_change();
+  std::shared_ptr<const md::MeshDocument> doc = job->document;
+  if (!doc) {  // re-queued after a restart: parse the stored upload again
+    auto bytes = store_.read_input(*job);
+    if (!bytes.ok()) return finish(*job, JobState::kFailed, problem_from_status(bytes.status()));
+    auto parsed = md::read_mesh(bytes.value(), job->input_format, options_.limits);
+    if (!parsed.ok()) return finish(*job, JobState::kFailed, problem_from_status(parsed.status()));
+    doc = std::make_shared<md::MeshDocument>(std::move(parsed).value());
+  }
+  md::RunControl control;
+  control.threads = options_.threads_per_job;
+  control.cancel = &job->cancel;
+  control.on_progress = [&](const md::Progress& p) {
+    {
+      std::lock_guard<std::mutex> lock(job->mutex);
+      job->progress = std::max(job->progress, overall_progress(p));
+      job->stage = p.stage;
+      if (std::string(p.stage) == "denoise") {
+        job->iteration = p.iteration;
+        job->total_iterations = p.total;
+      }
+      ++job->version;
+    }
+    notify_change();
+  };
+  auto result = md::denoise_document(*doc, job->params.ntf, control);
+  if (!result.ok()) {
+    const bool cancelled = result.status().code() == md::StatusCode::kCancelled;
+    return finish(*job, cancelled ? JobState::kCancelled : JobState::kFailed,
+                  cancelled ? std::nullopt : std::optional<Problem>(problem_from_status(result.status())));
+  }
+  control.on_progress(md::Progress{"writing", 1, 1});
+  md::WriteOptions write;
+  write.format = job->params.output;
+  write.draco = job->params.draco;
+  write.legend_method = job->params.method;
+  write.legend_crease_angle_deg = job->params.ntf.crease_angle_deg;
+  auto bytes = md::write_mesh(*doc, result.value().outputs, write);
+  if (!bytes.ok()) return finish(*job, JobState::kFailed, problem_from_status(bytes.status()));
+  StoreError error;
+  if (!store_.save_result(*job, bytes.value(), error))
+    return finish(*job, JobState::kFailed, make_problem(error.no_space ? 507 : 503, "cannot store the result: " + error.message));
+  const Clock::time_point done = Clock::now();
+  {
+    std::lock_guard<std::mutex> lock(job->mutex);
+    job->statistics = statistics_to_json(result.value().summary, seconds_between(job->created, started),
+                                         seconds_between(started, done));
+  }
+  metrics_.vertices_processed += result.value().summary.vertices;
+  metrics_.job_seconds.observe(seconds_between(started, done));
+  spdlog::info("job {} succeeded: {} vertices, {} faces, {:.3f} s", job->id, result.value().summary.vertices,
+               result.value().summary.faces, seconds_between(started, done));
+  finish(*job, JobState::kSucceeded, std::nullopt);
+}
+
+}  // namespace mds

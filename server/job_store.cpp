@@ -1,0 +1,258 @@
+#include "job_store.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace mds {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int64_t to_ms(Clock::time_point t) {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(t.time_since_epoch()).count();
+}
+Clock::time_point from_ms(int64_t ms) { return Clock::time_point(std::chrono::milliseconds(ms)); }
+
+// Writes `bytes` to `path` atomically: temporary file in the same folder, fsync, rename, fsync folder.
+bool write_atomic(const fs::path& path, std::string_view bytes, StoreError* error) {
+  const fs::path tmp = path.string() + ".tmp";
+  auto fail = [&](const char* what) {
+    if (error) {
+      error->no_space = errno == ENOSPC || errno == EDQUOT;
+      error->message = std::string(what) + " " + path.filename().string() + ": " + std::strerror(errno);
+    }
+    ::unlink(tmp.c_str());
+    return false;
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0640);
+  if (fd < 0) return fail("cannot create");
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ::close(fd);
+      return fail("cannot write");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    ::close(fd);
+    return fail("cannot sync");
+  }
+  ::close(fd);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) return fail("cannot rename");
+  const int dir = ::open(path.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) {
+    ::fsync(dir);
+    ::close(dir);
+  }
+  return true;
+}
+
+bool read_whole(const fs::path& path, std::string& out) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return false;
+  std::ostringstream s;
+  s << f.rdbuf();
+  out = s.str();
+  return true;
+}
+
+nlohmann::json record_of(const Job& job) {
+  std::lock_guard<std::mutex> lock(job.mutex);
+  nlohmann::json j = {{"id", job.id},
+                      {"state", state_name(job.state)},
+                      {"params", job.params.to_json()},
+                      {"input_format", md::format_name(job.input_format)},
+                      {"input_bytes", job.input_bytes},
+                      {"created_ms", to_ms(job.created)},
+                      {"progress", job.progress},
+                      {"stage", job.stage},
+                      {"result_bytes", job.result_bytes},
+                      {"statistics", job.statistics}};
+  if (job.started) j["started_ms"] = to_ms(*job.started);
+  if (job.finished) j["finished_ms"] = to_ms(*job.finished);
+  if (job.error) j["error"] = job.error->to_json();
+  return j;
+}
+
+}  // namespace
+
+std::string random_job_id() {
+  std::random_device device;  // the OS source (/dev/urandom), not a seeded PRNG
+  std::string id;
+  static const char* kHex = "0123456789abcdef";
+  for (int word = 0; word < 4; ++word) {
+    uint32_t bits = device();
+    for (int k = 0; k < 8; ++k, bits >>= 4) id += kHex[bits & 0xF];
+  }
+  return id;
+}
+
+bool is_valid_job_id(const std::string& id) {
+  return id.size() == 32 && std::all_of(id.begin(), id.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
+}
+
+JobStore::JobStore(StoreOptions options) : options_(std::move(options)) {}
+
+fs::path JobStore::job_dir(const std::string& id) const { return options_.data_dir / "jobs" / id; }
+
+std::shared_ptr<Job> JobStore::load(const fs::path& dir) {
+  std::string text;
+  if (!is_valid_job_id(dir.filename().string()) || !read_whole(dir / "job.json", text)) return nullptr;
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || j.value("id", std::string()) != dir.filename().string()) return nullptr;
+  const auto params = JobParams::from_json(j.value("params", nlohmann::json()));
+  const auto state = state_from_name(j.value("state", std::string()));
+  const auto input_format = md::format_from_name(j.value("input_format", std::string()));
+  if (!params || !state || !input_format) return nullptr;
+  auto job = std::make_shared<Job>();
+  job->id = j["id"];
+  job->params = *params;
+  job->state = *state;
+  job->input_format = *input_format;
+  job->input_bytes = j.value("input_bytes", std::size_t{0});
+  job->created = from_ms(j.value("created_ms", int64_t{0}));
+  job->progress = j.value("progress", 0.0);
+  job->stage = j.value("stage", std::string("queued"));
+  job->result_bytes = j.value("result_bytes", std::size_t{0});
+  job->statistics = j.value("statistics", nlohmann::json());
+  if (j.contains("started_ms")) job->started = from_ms(j["started_ms"]);
+  if (j.contains("finished_ms")) job->finished = from_ms(j["finished_ms"]);
+  if (j.contains("error")) job->error = problem_from_json(j["error"]);
+  return job;
+}
+
+md::StatusOr<std::vector<std::shared_ptr<Job>>> JobStore::open() {
+  std::error_code ec;
+  fs::create_directories(options_.data_dir / "jobs", ec);
+  if (ec) return md::Status(md::StatusCode::kInternal, "cannot create " + (options_.data_dir / "jobs").string() + ": " + ec.message());
+  std::vector<std::shared_ptr<Job>> requeue;
+  for (const auto& entry : fs::directory_iterator(options_.data_dir / "jobs", ec)) {
+    if (!entry.is_directory()) continue;
+    std::shared_ptr<Job> job = load(entry.path());
+    if (!job) {
+      fs::remove_all(entry.path(), ec);  // an upload that never got its record: nothing to serve
+      continue;
+    }
+    for (const auto& f : fs::directory_iterator(entry.path(), ec))
+      if (f.path().extension() == ".tmp") fs::remove(f.path(), ec);  // half-written, never renamed
+    if (job->state == JobState::kRunning) {
+      job->state = JobState::kFailed;
+      job->stage = "failed";
+      job->finished = Clock::now();
+      job->error = make_problem(500, "interrupted: the server stopped while this job was running; submit it again");
+      save(*job);
+    }
+    if (job->state != JobState::kSucceeded) fs::remove(result_path(*job), ec);
+    if (job->state == JobState::kQueued) requeue.push_back(job);
+    std::lock_guard<std::mutex> lock(mutex_);
+    jobs_[job->id] = job;
+  }
+  std::sort(requeue.begin(), requeue.end(), [](const auto& a, const auto& b) { return a->created < b->created; });
+  return requeue;
+}
+
+std::shared_ptr<Job> JobStore::create(const JobParams& params, md::MeshFormat input_format, std::string_view input,
+                                      std::shared_ptr<const md::MeshDocument> document, StoreError& error) {
+  auto job = std::make_shared<Job>();
+  job->id = random_job_id();
+  job->params = params;
+  job->input_format = input_format;
+  job->input_bytes = input.size();
+  job->created = Clock::now();
+  job->total_iterations = params.ntf.iterations;
+  job->document = std::move(document);
+  const fs::path dir = job_dir(job->id);
+  std::error_code ec;
+  if (!fs::create_directories(dir, ec) || ec) {
+    error.no_space = ec == std::errc::no_space_on_device;
+    error.message = "cannot create the job folder: " + ec.message();
+    return nullptr;
+  }
+  if (!write_atomic(dir / (std::string("input.") + md::format_name(input_format)), input, &error) || !save(*job, &error)) {
+    fs::remove_all(dir, ec);
+    return nullptr;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  jobs_[job->id] = job;
+  return job;
+}
+
+std::shared_ptr<Job> JobStore::find(const std::string& id) const {
+  if (!is_valid_job_id(id)) return nullptr;
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = jobs_.find(id);
+  return it == jobs_.end() ? nullptr : it->second;
+}
+
+bool JobStore::save(const Job& job, StoreError* error) {
+  return write_atomic(job_dir(job.id) / "job.json", record_of(job).dump(), error);
+}
+
+bool JobStore::save_result(Job& job, const std::string& bytes, StoreError& error) {
+  if (!write_atomic(result_path(job), bytes, &error)) return false;
+  std::lock_guard<std::mutex> lock(job.mutex);
+  job.result_bytes = bytes.size();
+  return true;
+}
+
+fs::path JobStore::result_path(const Job& job) const {
+  return job_dir(job.id) / (std::string("result.") + md::format_name(job.params.output));
+}
+
+md::StatusOr<std::string> JobStore::read_input(const Job& job) const {
+  std::string bytes;
+  if (!read_whole(job_dir(job.id) / (std::string("input.") + md::format_name(job.input_format)), bytes))
+    return md::Status(md::StatusCode::kInternal, "the job's input file is missing");
+  return bytes;
+}
+
+void JobStore::remove(const std::string& id) {
+  if (!is_valid_job_id(id)) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    jobs_.erase(id);
+  }
+  std::error_code ec;
+  fs::remove_all(job_dir(id), ec);
+}
+
+std::size_t JobStore::expire(Clock::time_point now) {
+  std::vector<std::string> old;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, job] : jobs_) {
+      std::lock_guard<std::mutex> job_lock(job->mutex);
+      if (is_terminal(job->state) && job->finished && now - *job->finished > options_.retention) old.push_back(id);
+    }
+  }
+  for (const std::string& id : old) remove(id);
+  return old.size();
+}
+
+std::map<JobState, std::size_t> JobStore::count_by_state() const {
+  std::map<JobState, std::size_t> counts;
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& [id, job] : jobs_) {
+    std::lock_guard<std::mutex> job_lock(job->mutex);
+    ++counts[job->state];
+  }
+  return counts;
+}
+
+std::size_t JobStore::size() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return jobs_.size();
+}
+
+}  // namespace mds

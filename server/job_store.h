@@ -1,0 +1,71 @@
+// The embedded job store: one folder per job under <data_dir>/jobs/<id>/ holding the upload
+// (input.<fmt>), the job record (job.json) and the result (result.<fmt>). Every file is written
+// atomically (temporary file, fsync, rename, fsync of the folder), so after a crash a file is
+// either whole or absent. Paths are built only from ids this store generated.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "job.h"
+#include "util/status.h"
+
+namespace mds {
+
+struct StoreOptions {
+  std::filesystem::path data_dir = "data";             // created if missing
+  std::chrono::seconds retention{24 * 3600};           // finished jobs are deleted this long after finishing
+};
+
+// Why a write failed, for the HTTP status: no space (507) or any other I/O failure (503).
+struct StoreError {
+  bool no_space = false;
+  std::string message;
+};
+
+class JobStore {
+ public:
+  explicit JobStore(StoreOptions options);
+
+  // Creates the folders and loads the jobs already there. Jobs that were queued come back
+  // queued (returned, oldest first, for the queue); jobs that were running fail with the
+  // reason "interrupted"; a result without a finished record is discarded.
+  md::StatusOr<std::vector<std::shared_ptr<Job>>> open();
+
+  // A new queued job with a fresh 128-bit random id; its input and record are on disk when
+  // this returns.
+  std::shared_ptr<Job> create(const JobParams& params, md::MeshFormat input_format, std::string_view input,
+                              std::shared_ptr<const md::MeshDocument> document, StoreError& error);
+
+  std::shared_ptr<Job> find(const std::string& id) const;  // null for unknown or malformed ids
+
+  // Persists the job's record (after a state change). Returns false on an I/O failure.
+  bool save(const Job& job, StoreError* error = nullptr);
+  bool save_result(Job& job, const std::string& bytes, StoreError& error);
+  std::filesystem::path result_path(const Job& job) const;
+  md::StatusOr<std::string> read_input(const Job& job) const;
+
+  void remove(const std::string& id);             // the job and its files
+  std::size_t expire(Clock::time_point now);      // removes finished jobs past the retention
+  std::map<JobState, std::size_t> count_by_state() const;
+  std::size_t size() const;
+
+ private:
+  std::filesystem::path job_dir(const std::string& id) const;
+  std::shared_ptr<Job> load(const std::filesystem::path& dir);
+
+  StoreOptions options_;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<Job>> jobs_;
+};
+
+// 32 lowercase hex digits from 128 bits of the OS random source.
+std::string random_job_id();
+bool is_valid_job_id(const std::string& id);
+
+}  // namespace mds

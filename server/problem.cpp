@@ -1,0 +1,60 @@
+#include "problem.h"
+
+namespace mds {
+
+namespace {
+
+const char* title_for(int status) {
+  switch (status) {
+    case 400: return "Malformed mesh or request";
+    case 401: return "Missing or wrong API key";
+    case 404: return "Not found";
+    case 405: return "Method not allowed";
+    case 409: return "Not finished";
+    case 411: return "Length required";
+    case 413: return "Content too large";
+    case 415: return "Unsupported media type";
+    case 422: return "Unprocessable content";
+    case 429: return "Too many requests";
+    case 499: return "Cancelled";
+    case 503: return "Service unavailable";
+    case 507: return "Insufficient storage";
+    default: return "Internal error";
+  }
+}
+
+}  // namespace
+
+nlohmann::json Problem::to_json(const std::string& instance) const {
+  nlohmann::json j = {{"type", type}, {"title", title}, {"status", status}, {"detail", detail}};
+  if (!instance.empty()) j["instance"] = instance;
+  return j;
+}
+
+Problem make_problem(int status, std::string detail) {
+  Problem p;
+  p.status = status;
+  p.title = title_for(status);
+  p.detail = std::move(detail);
+  return p;
+}
+
+Problem problem_from_status(const md::Status& s) {
+  switch (s.code()) {
+    case md::StatusCode::kInvalidInput: return make_problem(400, s.message());
+    case md::StatusCode::kUnsupported: return make_problem(415, s.message());
+    case md::StatusCode::kUnprocessable: return make_problem(422, s.message());
+    case md::StatusCode::kLimitExceeded: return make_problem(413, s.message());
+    case md::StatusCode::kCancelled: return make_problem(499, "the job was cancelled");
+    default: return make_problem(500, s.message());
+  }
+}
+
+Problem problem_from_json(const nlohmann::json& j) {
+  Problem p = make_problem(j.value("status", 500), j.value("detail", std::string()));
+  p.title = j.value("title", p.title);
+  p.type = j.value("type", p.type);
+  return p;
+}
+
+}  // namespace mds

@@ -1,0 +1,25 @@
+// RFC 9457 problem details: every error the API returns, with a message that says what to fix.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "util/status.h"
+
+namespace mds {
+
+struct Problem {
+  int status = 500;
+  std::string title;   // short, fixed per kind of problem
+  std::string detail;  // what is wrong with this request and how to fix it
+  std::string type = "about:blank";
+
+  nlohmann::json to_json(const std::string& instance = "") const;
+};
+
+Problem make_problem(int status, std::string detail);
+// HTTP status of a core Status: invalid input 400, unsupported 415, unprocessable 422, limit 413.
+Problem problem_from_status(const md::Status& status);
+Problem problem_from_json(const nlohmann::json& j);
+
+}  // namespace mds
