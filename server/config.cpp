@@ -26,6 +26,7 @@ std::optional<ServerConfig> parse_config(int argc, char** argv, int& exit_code) 
   opt("--shutdown-grace", c.shutdown_grace_seconds, "MESHDENOISE_SHUTDOWN_GRACE", "seconds running jobs get on SIGTERM");
   opt("--api-key", c.api_key, "MESHDENOISE_API_KEY", "require this key (Authorization: Bearer KEY or X-API-Key)");
   app.add_flag("--log-json", c.log_json, "log JSON lines")->envname("MESHDENOISE_LOG_JSON");
+  app.add_flag("--print-routes", c.print_routes, "print every route as 'METHOD /path' and exit");
   opt("--log-level", c.log_level, "MESHDENOISE_LOG_LEVEL", "trace, debug, info, warn, error");
   try {
     app.parse(argc, argv);

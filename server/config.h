@@ -25,6 +25,7 @@ struct ServerConfig {
   std::string api_key;                        // when set, required on all but /healthz /readyz /metrics
   bool log_json = false;                      // one JSON object per log line
   std::string log_level = "info";
+  bool print_routes = false;                  // print every route and exit (for the API tests)
 };
 
 // Parses flags and environment; on --help or an error prints to stdout/stderr and returns the

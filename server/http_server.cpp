@@ -68,7 +68,35 @@ ApiRequest plain_request(const httplib::Request& req) {
   return r;
 }
 
+// Every route the server registers: the OpenAPI path (checked against proto/openapi.yaml by
+// the tests through --print-routes), the pattern httplib matches and the handler.
+struct RouteSpec {
+  const char* method;
+  const char* openapi_path;
+  const char* regex;
+  ApiResponse (Api::*handler)(const ApiRequest&);
+  bool upload;
+};
+const RouteSpec kRoutes[] = {
+    {"POST", "/v1/jobs", "/v1/jobs", &Api::submit_job, true},
+    {"POST", "/v1/denoise", "/v1/denoise", &Api::denoise_sync, true},
+    {"GET", "/v1/jobs/{id}", R"(/v1/jobs/([^/]+))", &Api::get_job, false},
+    {"DELETE", "/v1/jobs/{id}", R"(/v1/jobs/([^/]+))", &Api::delete_job, false},
+    {"GET", "/v1/jobs/{id}/events", R"(/v1/jobs/([^/]+)/events)", &Api::job_events, false},
+    {"GET", "/v1/jobs/{id}/result", R"(/v1/jobs/([^/]+)/result)", &Api::job_result, false},
+    {"GET", "/v1/info", "/v1/info", &Api::info, false},
+    {"GET", "/healthz", "/healthz", &Api::healthz, false},
+    {"GET", "/readyz", "/readyz", &Api::readyz, false},
+    {"GET", "/metrics", "/metrics", &Api::metrics, false},
+};
+
 }  // namespace
+
+std::string HttpServer::route_list() {
+  std::string out;
+  for (const RouteSpec& r : kRoutes) out += std::string(r.method) + " " + r.openapi_path + "\n";
+  return out;
+}
 
 struct HttpServer::Impl {
   const ServerConfig& config;
@@ -146,18 +174,17 @@ struct HttpServer::Impl {
   }
 
   void register_routes() {
-    upload_route("/v1/jobs", &Api::submit_job);
-    upload_route("/v1/denoise", &Api::denoise_sync);
-    get_route(R"(/v1/jobs/([^/]+))", &Api::get_job);
-    get_route(R"(/v1/jobs/([^/]+)/events)", &Api::job_events);
-    get_route(R"(/v1/jobs/([^/]+)/result)", &Api::job_result);
-    server.Delete(R"(/v1/jobs/([^/]+))", [this](const httplib::Request& req, httplib::Response& res) {
-      apply(api.delete_job(plain_request(req)), res);
-    });
-    get_route("/v1/info", &Api::info);
-    get_route("/healthz", &Api::healthz);
-    get_route("/readyz", &Api::readyz);
-    get_route("/metrics", &Api::metrics);
+    for (const RouteSpec& r : kRoutes) {
+      if (r.upload) {
+        upload_route(r.regex, r.handler);
+      } else if (std::string(r.method) == "DELETE") {
+        server.Delete(r.regex, [this, h = r.handler](const httplib::Request& req, httplib::Response& res) {
+          apply((api.*h)(plain_request(req)), res);
+        });
+      } else {
+        get_route(r.regex, r.handler);
+      }
+    }
   }
 
   // Before the body is read: request id, API key, declared length and encodings.

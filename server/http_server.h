@@ -19,6 +19,7 @@ class HttpServer {
   int port() const; // the bound port (useful with --port 0)
   void listen();    // serves until stop()
   void stop();
+  static std::string route_list();  // "METHOD /openapi/path" per line, every registered route
 
  private:
   struct Impl;

@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   const auto config = mds::parse_config(argc, argv, exit_code);
   if (!config) return exit_code;
+  if (config->print_routes) {
+    std::fputs(mds::HttpServer::route_list().c_str(), stdout);
+    return 0;
+  }
   setup_logging(*config);
 
   // Signals go to one thread only (sigwait below), so no handler runs inside library code.

@@ -1,0 +1,399 @@
+openapi: 3.1.0
+info:
+  title: meshdenoise
+  version: 0.1.0
+  summary: Feature-preserving mesh denoising as a job service.
+  description: |
+    Upload a triangle mesh (glTF 2.0 .glb/.gltf, Draco .drc, or OFF/PLY/OBJ), get it back denoised
+    with the normal-tensor method of Tsuchie & Higashi (2012), with per-vertex saliency
+    attributes `_SALIENCY`, `_FEATURE_CLASS` and `_PRINCIPAL_DIR`.
+
+    Errors are RFC 9457 problem documents (`application/problem+json`). When the server runs with
+    an API key, every route but `/healthz`, `/readyz` and `/metrics` requires it, as
+    `Authorization: Bearer KEY` or `X-API-Key: KEY`.
+  license:
+    name: Proprietary
+servers:
+  - url: http://127.0.0.1:8080
+security:
+  - {}
+  - bearer: []
+  - apiKey: []
+paths:
+  /v1/jobs:
+    post:
+      operationId: submitJob
+      summary: Upload a mesh and queue a denoising job.
+      description: |
+        The body is the mesh itself (its Content-Type names the format, or `?format=`), or
+        `multipart/form-data` with a `file` part and optional parameter fields. The body limit
+        applies after decompression and to chunked bodies too.
+      parameters:
+        - $ref: '#/components/parameters/format'
+        - $ref: '#/components/parameters/crease_angle'
+        - $ref: '#/components/parameters/iterations'
+        - $ref: '#/components/parameters/tensor_iterations'
+        - $ref: '#/components/parameters/output'
+        - $ref: '#/components/parameters/draco'
+        - $ref: '#/components/parameters/method'
+      requestBody:
+        $ref: '#/components/requestBodies/Mesh'
+      responses:
+        '202':
+          description: Accepted and queued.
+          headers:
+            Location:
+              description: The job resource.
+              schema: {type: string, examples: ['/v1/jobs/3f2a0c9e8b7d41c6a5e4f3b2a1c0d9e8']}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Job'}
+        '400': {$ref: '#/components/responses/Problem'}
+        '401': {$ref: '#/components/responses/Problem'}
+        '413': {$ref: '#/components/responses/Problem'}
+        '415': {$ref: '#/components/responses/Problem'}
+        '422': {$ref: '#/components/responses/Problem'}
+        '503': {$ref: '#/components/responses/Busy'}
+        '507': {$ref: '#/components/responses/Problem'}
+  /v1/jobs/{id}:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    get:
+      operationId: getJob
+      summary: State, progress, parameters and, when done, statistics and the result link.
+      responses:
+        '200':
+          description: The job.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Job'}
+        '401': {$ref: '#/components/responses/Problem'}
+        '404': {$ref: '#/components/responses/Problem'}
+    delete:
+      operationId: deleteJob
+      summary: Cancel a queued or running job, or delete a finished one and its files.
+      responses:
+        '202':
+          description: Cancellation requested; a running job stops within one iteration.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Job'}
+        '204': {description: Deleted.}
+        '401': {$ref: '#/components/responses/Problem'}
+        '404': {$ref: '#/components/responses/Problem'}
+  /v1/jobs/{id}/events:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    get:
+      operationId: jobEvents
+      summary: Server-Sent Events with the job resource on every change, until a terminal state.
+      description: |
+        Each event is `event: progress` (or the terminal state's name: `succeeded`, `failed`,
+        `cancelled`), `id:` a change counter, and `data:` the Job JSON. The stream ends after the
+        terminal event. A comment line is sent every 15 s of silence.
+      responses:
+        '200':
+          description: The event stream.
+          content:
+            text/event-stream:
+              schema: {type: string}
+        '401': {$ref: '#/components/responses/Problem'}
+        '404': {$ref: '#/components/responses/Problem'}
+        '503': {$ref: '#/components/responses/Busy'}
+  /v1/jobs/{id}/result:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    get:
+      operationId: jobResult
+      summary: The denoised mesh.
+      responses:
+        '200':
+          description: The mesh, with a Content-Disposition file name.
+          headers:
+            Content-Disposition:
+              schema: {type: string}
+          content:
+            model/gltf-binary: {schema: {type: string, contentMediaType: model/gltf-binary}}
+            model/gltf+json: {schema: {type: string}}
+            application/x-draco: {schema: {type: string, contentMediaType: application/x-draco}}
+        '401': {$ref: '#/components/responses/Problem'}
+        '404': {$ref: '#/components/responses/Problem'}
+        '409': {$ref: '#/components/responses/Problem'}
+  /v1/denoise:
+    post:
+      operationId: denoiseSync
+      summary: Synchronous form for small meshes; answers the denoised mesh.
+      parameters:
+        - $ref: '#/components/parameters/format'
+        - $ref: '#/components/parameters/crease_angle'
+        - $ref: '#/components/parameters/iterations'
+        - $ref: '#/components/parameters/tensor_iterations'
+        - $ref: '#/components/parameters/output'
+        - $ref: '#/components/parameters/draco'
+        - $ref: '#/components/parameters/method'
+      requestBody:
+        $ref: '#/components/requestBodies/Mesh'
+      responses:
+        '200':
+          description: The denoised mesh.
+          content:
+            model/gltf-binary: {schema: {type: string, contentMediaType: model/gltf-binary}}
+            model/gltf+json: {schema: {type: string}}
+            application/x-draco: {schema: {type: string, contentMediaType: application/x-draco}}
+        '400': {$ref: '#/components/responses/Problem'}
+        '401': {$ref: '#/components/responses/Problem'}
+        '413': {$ref: '#/components/responses/Problem'}
+        '415': {$ref: '#/components/responses/Problem'}
+        '422': {$ref: '#/components/responses/Problem'}
+        '503': {$ref: '#/components/responses/Busy'}
+  /v1/info:
+    get:
+      operationId: info
+      summary: Version, limits, methods and parameters with their defaults and ranges.
+      responses:
+        '200':
+          description: Service description.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Info'}
+        '401': {$ref: '#/components/responses/Problem'}
+  /healthz:
+    get:
+      operationId: healthz
+      summary: Liveness.
+      security: [{}]
+      responses:
+        '200':
+          description: Alive.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Health'}
+  /readyz:
+    get:
+      operationId: readyz
+      summary: Readiness; 503 while draining or with a full queue.
+      security: [{}]
+      responses:
+        '200':
+          description: Ready.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Health'}
+        '503':
+          description: Not ready.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Health'}
+  /metrics:
+    get:
+      operationId: metrics
+      summary: Prometheus text format 0.0.4.
+      security: [{}]
+      responses:
+        '200':
+          description: Metrics.
+          content:
+            text/plain:
+              schema: {type: string}
+components:
+  securitySchemes:
+    bearer: {type: http, scheme: bearer}
+    apiKey: {type: apiKey, in: header, name: X-API-Key}
+  parameters:
+    id:
+      name: id
+      in: path
+      required: true
+      schema: {type: string, pattern: '^[0-9a-f]{32}$'}
+    format:
+      name: format
+      in: query
+      description: Format of the upload when its Content-Type does not say.
+      schema: {type: string, enum: [glb, gltf, drc, off, ply, obj]}
+    crease_angle:
+      name: crease_angle
+      in: query
+      description: Crease angle phi in degrees (Eq. 11 of the paper).
+      schema: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 180, default: 10}
+    iterations:
+      name: iterations
+      in: query
+      schema: {type: integer, minimum: 0, maximum: 1000, default: 40}
+    tensor_iterations:
+      name: tensor_iterations
+      in: query
+      schema: {type: integer, minimum: 0, maximum: 100, default: 3}
+    output:
+      name: output
+      in: query
+      description: Output format; default the input's (glb for OFF/PLY/OBJ).
+      schema: {type: string, enum: [glb, gltf, drc]}
+    draco:
+      name: draco
+      in: query
+      description: Compress glTF output with KHR_draco_mesh_compression.
+      schema: {type: boolean, default: false}
+    method:
+      name: method
+      in: query
+      schema: {type: string, enum: [ntf], default: ntf}
+  requestBodies:
+    Mesh:
+      required: true
+      content:
+        model/gltf-binary: {schema: {type: string, contentMediaType: model/gltf-binary}}
+        model/gltf+json: {schema: {type: string}}
+        application/x-draco: {schema: {type: string, contentMediaType: application/x-draco}}
+        application/octet-stream: {schema: {type: string}}
+        model/x-off: {schema: {type: string}}
+        model/x-ply: {schema: {type: string}}
+        model/obj: {schema: {type: string}}
+        multipart/form-data:
+          schema:
+            type: object
+            required: [file]
+            properties:
+              file: {type: string, contentMediaType: application/octet-stream}
+              crease_angle: {type: number}
+              iterations: {type: integer}
+              tensor_iterations: {type: integer}
+              output: {type: string}
+              draco: {type: boolean}
+              method: {type: string}
+              format: {type: string}
+  responses:
+    Problem:
+      description: A problem document.
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+    Busy:
+      description: The queue is full or the server is draining; retry after the given seconds.
+      headers:
+        Retry-After:
+          schema: {type: integer}
+      content:
+        application/problem+json:
+          schema: {$ref: '#/components/schemas/Problem'}
+  schemas:
+    Problem:
+      type: object
+      description: RFC 9457 problem details.
+      required: [type, title, status, detail]
+      properties:
+        type: {type: string}
+        title: {type: string}
+        status: {type: integer, minimum: 100, maximum: 599}
+        detail: {type: string, minLength: 1}
+        instance: {type: string}
+      examples:
+        - {type: about:blank, title: Unprocessable content, status: 422, detail: 'parameter iterations must be an integer in [0, 1000], got 5000'}
+    JobParameters:
+      type: object
+      additionalProperties: false
+      required: [method, crease_angle, iterations, tensor_iterations, output, draco]
+      properties:
+        method: {type: string, enum: [ntf]}
+        crease_angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 180}
+        iterations: {type: integer, minimum: 0, maximum: 1000}
+        tensor_iterations: {type: integer, minimum: 0, maximum: 100}
+        output: {type: string, enum: [glb, gltf, drc]}
+        draco: {type: boolean}
+    Statistics:
+      type: object
+      required: [vertices, welded_vertices, faces, parts, surface, crease, corner, iterations, mean_displacement, seconds]
+      properties:
+        vertices: {type: integer, minimum: 0}
+        welded_vertices: {type: integer, minimum: 0}
+        faces: {type: integer, minimum: 0}
+        parts: {type: integer, minimum: 0}
+        surface: {type: integer, minimum: 0}
+        crease: {type: integer, minimum: 0}
+        corner: {type: integer, minimum: 0}
+        iterations: {type: integer, minimum: 0}
+        mean_displacement: {type: number, minimum: 0}
+        degenerate_faces: {type: integer, minimum: 0}
+        boundary_edges: {type: integer, minimum: 0}
+        nonmanifold_edges: {type: integer, minimum: 0}
+        isolated_vertices: {type: integer, minimum: 0}
+        seconds:
+          type: object
+          required: [tensors, edges, smoothing, update, saliency, denoise, queued, run]
+          additionalProperties: {type: number, minimum: 0}
+    Job:
+      type: object
+      required: [id, state, progress, stage, iteration, iterations_total, queue_position, created_at, parameters, input, links]
+      properties:
+        id: {type: string, pattern: '^[0-9a-f]{32}$'}
+        state: {type: string, enum: [queued, running, succeeded, failed, cancelled]}
+        progress: {type: number, minimum: 0, maximum: 1, description: Never decreases.}
+        stage: {type: string, description: 'queued, reading, denoise, saliency, writing, or the terminal state'}
+        iteration: {type: integer, minimum: 0}
+        iterations_total: {type: integer, minimum: 0}
+        queue_position: {type: integer, minimum: -1, description: 0-based place in the queue; -1 when not queued.}
+        created_at: {type: string, format: date-time}
+        started_at: {type: string, format: date-time}
+        finished_at: {type: string, format: date-time}
+        parameters: {$ref: '#/components/schemas/JobParameters'}
+        input:
+          type: object
+          required: [format, bytes]
+          properties:
+            format: {type: string, enum: [glb, gltf, drc, off, ply, obj]}
+            bytes: {type: integer, minimum: 0}
+        result:
+          type: object
+          required: [format, bytes]
+          properties:
+            format: {type: string, enum: [glb, gltf, drc]}
+            bytes: {type: integer, minimum: 0}
+        statistics: {$ref: '#/components/schemas/Statistics'}
+        error: {$ref: '#/components/schemas/Problem'}
+        links:
+          type: object
+          required: [self, events]
+          properties:
+            self: {type: string}
+            events: {type: string}
+            result: {type: string}
+      examples:
+        - id: 3f2a0c9e8b7d41c6a5e4f3b2a1c0d9e8
+          state: running
+          progress: 0.51
+          stage: denoise
+          iteration: 21
+          iterations_total: 40
+          queue_position: -1
+          created_at: '2026-12-14T02:41:44Z'
+          started_at: '2026-12-14T02:41:44Z'
+          parameters: {method: ntf, crease_angle: 10, iterations: 40, tensor_iterations: 3, output: glb, draco: false}
+          input: {format: glb, bytes: 233800}
+          links: {self: /v1/jobs/3f2a0c9e8b7d41c6a5e4f3b2a1c0d9e8, events: /v1/jobs/3f2a0c9e8b7d41c6a5e4f3b2a1c0d9e8/events}
+    Info:
+      type: object
+      required: [name, version, methods, input_formats, output_formats, limits, auth]
+      properties:
+        name: {type: string}
+        version: {type: string}
+        methods:
+          type: array
+          items:
+            type: object
+            required: [name, default, description, parameters]
+            properties:
+              name: {type: string}
+              default: {type: boolean}
+              description: {type: string}
+              parameters: {type: object}
+        input_formats: {type: array, items: {type: string}}
+        output_formats: {type: array, items: {type: string}}
+        limits:
+          type: object
+          required: [max_upload_bytes, max_vertices, sync_max_vertices, queue_size, workers, retention_seconds]
+          additionalProperties: {type: integer, minimum: 0}
+        auth: {type: string, enum: [none, api-key]}
+    Health:
+      type: object
+      required: [status]
+      properties:
+        status: {type: string}

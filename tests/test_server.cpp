@@ -1,0 +1,334 @@
+// The real server binary on a loopback port, driven by cpp-httplib's client as a pipeline
+// would: uploads in every format, polling, SSE, results, cancellation, errors, a full queue,
+// concurrency, restart after kill -9, SIGTERM, and the OpenAPI description.
+// (md headers first: httplib.h's <resolv.h> breaks Eigen when included before it.)
+#include "helpers.h"
+#include "io/gltf_model.h"
+#include "io/mesh_io.h"
+#include "server_process.h"
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include <thread>
+
+namespace md {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// A noisy mesh as a file of `format` (written by our own writer, so no ../shared needed).
+std::string mesh_file(MeshFormat format, int levels = 3, uint32_t seed = 1) {
+  MeshDocument doc;
+  doc.parts.push_back(test::add_noise(test::subdivided_octahedron(levels), 0.2, seed));
+  PartOutput out{doc.parts[0].positions, {}};
+  out.saliency.saliency.assign(out.positions.size(), Vec3::Zero());
+  out.saliency.classes.assign(out.positions.size(), FeatureClass::kNone);
+  out.saliency.directions.assign(out.positions.size(), Vec3::Zero());
+  WriteOptions w;
+  w.format = format;
+  return write_mesh(doc, {out}, w).value();
+}
+
+const char* type_of(MeshFormat f) { return content_type(f); }
+
+// Body and status of a response; a missing response (no connection) fails the test instead of crashing it.
+std::string body_of(const httplib::Result& r) {
+  if (!r) ADD_FAILURE() << "no response: " << httplib::to_string(r.error());
+  return r ? r->body : std::string("{}");
+}
+int status_of(const httplib::Result& r) {
+  if (!r) ADD_FAILURE() << "no response: " << httplib::to_string(r.error());
+  return r ? r->status : -1;
+}
+
+class ServerTest : public ::testing::Test {
+ protected:
+  void start(std::vector<std::string> args = {}) {
+    data_ = test::make_temp_dir("server");
+    server_ = std::make_unique<test::ServerProcess>(data_, args);
+    ASSERT_TRUE(server_->running()) << server_->log();
+    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+    client_->set_read_timeout(60);
+  }
+  void TearDown() override {
+    client_.reset();
+    server_.reset();
+    std::error_code ec;
+    fs::remove_all(data_, ec);
+  }
+  json submit(const std::string& body, MeshFormat f, const std::string& query = "") {
+    auto res = client_->Post(("/v1/jobs" + query).c_str(), body, type_of(f));
+    EXPECT_TRUE(res) << "no answer";
+    if (!res) return {};
+    EXPECT_EQ(res->status, 202) << res->body;
+    EXPECT_EQ(res->get_header_value("Location"), "/v1/jobs/" + json::parse(res->body).value("id", ""));
+    save_sample("Job", res->body);
+    return json::parse(res->body);
+  }
+  // Polls until a terminal state; checks that progress never decreases.
+  json wait_done(const std::string& id, double max_seconds = 60) {
+    double last = -1;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(max_seconds);
+    while (std::chrono::steady_clock::now() < deadline) {
+      auto res = client_->Get(("/v1/jobs/" + id).c_str());
+      if (!res || res->status != 200) return {};
+      const json j = json::parse(res->body);
+      EXPECT_GE(j["progress"].get<double>(), last) << "progress went down";
+      last = j["progress"];
+      const std::string state = j["state"];
+      if (state != "queued" && state != "running") {
+        save_sample("Job", res->body);
+        return j;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ADD_FAILURE() << "job " << id << " did not finish in " << max_seconds << " s";
+    return {};
+  }
+  void save_sample(const std::string& schema, const std::string& body) {
+    static int n = 0;
+    const fs::path dir = samples_dir();
+    fs::create_directories(dir);
+    test::write_file(dir / (schema + "." + std::to_string(++n) + ".json"), body);
+  }
+  static fs::path samples_dir() { return fs::temp_directory_path() / "meshdenoise_api_samples"; }
+  void expect_problem(const httplib::Result& res, int status, const std::string& words) {
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->status, status) << res->body;
+    EXPECT_EQ(res->get_header_value("Content-Type"), "application/problem+json");
+    const json p = json::parse(res->body);
+    EXPECT_EQ(p["status"], status);
+    EXPECT_NE(p["detail"].get<std::string>().find(words), std::string::npos) << p["detail"];
+    save_sample("Problem", res->body);
+  }
+
+  fs::path data_;
+  std::unique_ptr<test::ServerProcess> server_;
+  std::unique_ptr<httplib::Client> client_;
+};
+
+TEST_F(ServerTest, UploadsInEveryFormatFinishWithSaliencyAndTheSameVertexCount) {
+  start();
+  for (MeshFormat f : {MeshFormat::kGlb, MeshFormat::kGltf, MeshFormat::kDrc}) {
+    const json job = submit(mesh_file(f), f);
+    const std::string id = job["id"];
+    EXPECT_EQ(id.size(), 32u);
+    // The event stream, read to its end, finishes with the terminal event.
+    std::string events;
+    auto sse = client_->Get(("/v1/jobs/" + id + "/events").c_str(), [&](const char* d, size_t n) {
+      events.append(d, n);
+      return true;
+    });
+    ASSERT_TRUE(sse);
+    EXPECT_NE(events.find("event: succeeded\n"), std::string::npos) << events.substr(0, 500);
+    const json done = wait_done(id);
+    ASSERT_EQ(done["state"], "succeeded") << done.dump();
+    EXPECT_EQ(done["progress"], 1.0);
+    EXPECT_EQ(done["statistics"]["vertices"], 258);
+    auto res = client_->Get(("/v1/jobs/" + id + "/result").c_str());
+    ASSERT_TRUE(res);
+    ASSERT_EQ(res->status, 200);
+    EXPECT_EQ(res->get_header_value("Content-Type"), type_of(f));
+    EXPECT_NE(res->get_header_value("Content-Disposition").find(id), std::string::npos);
+    auto doc = read_mesh(res->body, f);
+    ASSERT_TRUE(doc.ok()) << doc.status().message();
+    EXPECT_EQ(doc.value().parts[0].vertex_count(), 258u);
+    std::vector<std::string> names;
+    if (auto* g = dynamic_cast<const GltfState*>(doc.value().state.get()))
+      for (const RawAttribute& a : g->refs[0].attributes) names.push_back(a.semantic);
+    if (auto* d = dynamic_cast<const DracoState*>(doc.value().state.get()))
+      for (const RawAttribute& a : d->attributes) names.push_back(a.semantic);
+    for (const char* want : {"_SALIENCY", "_FEATURE_CLASS", "_PRINCIPAL_DIR"})
+      EXPECT_NE(std::find(names.begin(), names.end(), want), names.end()) << want << " in " << format_name(f);
+    test::write_file(samples_dir() / (std::string("result.") + format_name(f)), res->body);
+  }
+}
+
+TEST_F(ServerTest, MultipartUploadWithFormParametersAndDracoOutput) {
+  start();
+  httplib::MultipartFormDataItems items = {{"file", mesh_file(MeshFormat::kGlb), "scan.glb", "application/octet-stream"},
+                                           {"iterations", "7", "", ""}, {"draco", "true", "", ""}};
+  auto res = client_->Post("/v1/jobs", items);
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 202) << res->body;
+  const json job = json::parse(res->body);
+  EXPECT_EQ(job["parameters"]["iterations"], 7);
+  EXPECT_EQ(job["parameters"]["draco"], true);
+  const json done = wait_done(job["id"]);
+  EXPECT_EQ(done["state"], "succeeded");
+  EXPECT_EQ(done["statistics"]["iterations"], 7);
+  auto result = client_->Get(("/v1/jobs/" + done["id"].get<std::string>() + "/result").c_str());
+  ASSERT_TRUE(result);
+  test::write_file(samples_dir() / "result_draco.glb", result->body);
+}
+
+TEST_F(ServerTest, ErrorsAreProblemDocumentsThatSayWhatToFix) {
+  start({"--max-upload-bytes", "200000"});
+  const std::string glb = mesh_file(MeshFormat::kGlb);
+  expect_problem(client_->Post("/v1/jobs", glb, "text/plain"), 415, "unsupported content type");
+  expect_problem(client_->Post("/v1/jobs?iterations=5000", glb, "model/gltf-binary"), 422, "iterations");
+  expect_problem(client_->Post("/v1/jobs?crease_angle=abc", glb, "model/gltf-binary"), 422, "crease_angle");
+  expect_problem(client_->Post("/v1/jobs?colour=red", glb, "model/gltf-binary"), 422, "unknown parameter");
+  expect_problem(client_->Post("/v1/jobs", "glTF but not really", "model/gltf-binary"), 400, "GLB");
+  expect_problem(client_->Post("/v1/jobs", std::string(300000, 'x'), "model/gltf-binary"), 413, "exceeds the limit");
+  expect_problem(client_->Get("/v1/jobs/0123456789abcdef0123456789abcdef"), 404, "no job");
+  expect_problem(client_->Get("/v1/jobs/..%2F..%2Fetc"), 404, "no ");  // never a path from client text
+  expect_problem(client_->Get("/v1/nothing"), 404, "no route");
+  const std::string lines = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const std::string pointless = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n";
+  expect_problem(client_->Post("/v1/jobs?format=ply", pointless, "application/octet-stream"), 422, "no triangles");
+  const json job = submit(lines, MeshFormat::kOff);
+  EXPECT_EQ(job["parameters"]["output"], "glb");
+  expect_problem(client_->Get(("/v1/jobs/" + job["id"].get<std::string>() + "/result").c_str()), 409, "");
+  wait_done(job["id"]);
+  // Chunked and gzip bodies meet the same limit, counted after decoding.
+  httplib::Client raw("127.0.0.1", server_->port());
+  auto chunked = raw.Post("/v1/jobs", [](size_t offset, httplib::DataSink& sink) {
+    static const std::string block(50000, 'y');
+    if (offset < 400000) {
+      sink.write(block.data(), block.size());
+    } else {
+      sink.done();
+    }
+    return true;
+  }, "model/gltf-binary");
+  expect_problem(chunked, 413, "larger than");
+}
+
+TEST_F(ServerTest, ApiKeyIsRequiredExceptOnProbes) {
+  start({"--api-key", "s3cret"});
+  expect_problem(client_->Get("/v1/info"), 401, "API key");
+  EXPECT_EQ(status_of(client_->Get("/healthz")), 200);
+  EXPECT_EQ(status_of(client_->Get("/readyz")), 200);
+  EXPECT_EQ(status_of(client_->Get("/metrics")), 200);
+  httplib::Headers wrong = {{"Authorization", "Bearer nope"}};
+  expect_problem(client_->Get("/v1/info", wrong), 401, "API key");
+  httplib::Headers bearer = {{"Authorization", "Bearer s3cret"}}, header = {{"X-API-Key", "s3cret"}};
+  auto info = client_->Get("/v1/info", bearer);
+  ASSERT_EQ(info->status, 200);
+  save_sample("Info", info->body);
+  EXPECT_EQ(json::parse(info->body)["auth"], "api-key");
+  EXPECT_EQ(status_of(client_->Get("/v1/info", header)), 200);
+}
+
+TEST_F(ServerTest, CancelStopsARunningJobAndDeleteRemovesAFinishedOne) {
+  start({"--workers", "1"});
+  const std::string big = mesh_file(MeshFormat::kGlb, 6, 3);  // 16,386 vertices, 1000 iterations
+  const json job = submit(big, MeshFormat::kGlb, "?iterations=1000");
+  const std::string id = job["id"];
+  for (int i = 0; i < 500; ++i) {
+    if (json::parse(body_of(client_->Get(("/v1/jobs/" + id).c_str())))["state"] == "running") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto del = client_->Delete(("/v1/jobs/" + id).c_str());
+  ASSERT_EQ(del->status, 202);
+  const json done = wait_done(id, 10);
+  EXPECT_EQ(done["state"], "cancelled");
+  EXPECT_LT(done["iteration"].get<int>(), 1000);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  EXPECT_EQ(status_of(client_->Delete(("/v1/jobs/" + id).c_str())), 204);
+  EXPECT_EQ(status_of(client_->Get(("/v1/jobs/" + id).c_str())), 404);
+  EXPECT_FALSE(fs::exists(data_ / "jobs" / id));
+}
+
+TEST_F(ServerTest, AFullQueueAnswers503WithRetryAfter) {
+  start({"--workers", "1", "--queue-size", "1"});
+  const std::string big = mesh_file(MeshFormat::kGlb, 6, 4);
+  const json running = submit(big, MeshFormat::kGlb, "?iterations=1000");
+  for (int i = 0; i < 500 && json::parse(body_of(client_->Get(("/v1/jobs/" + running["id"].get<std::string>()).c_str())))["state"] != "running"; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const json queued = submit(big, MeshFormat::kGlb);
+  EXPECT_EQ(queued["queue_position"], 0);
+  auto refused = client_->Post("/v1/jobs", big, "model/gltf-binary");
+  expect_problem(refused, 503, "queue is full");
+  EXPECT_FALSE(refused->get_header_value("Retry-After").empty());
+  EXPECT_EQ(status_of(client_->Get("/readyz")), 503);
+  client_->Delete(("/v1/jobs/" + running["id"].get<std::string>()).c_str());
+  client_->Delete(("/v1/jobs/" + queued["id"].get<std::string>()).c_str());
+}
+
+TEST_F(ServerTest, SixteenConcurrentClientsAllGetCorrectResults) {
+  start({"--queue-size", "32"});
+  std::vector<std::thread> clients;
+  std::atomic<int> ok{0};
+  for (int c = 0; c < 16; ++c) {
+    clients.emplace_back([&, c] {
+      httplib::Client client("127.0.0.1", server_->port());
+      const std::string body = mesh_file(MeshFormat::kGlb, 3, 100 + c);
+      auto res = client.Post("/v1/jobs", body, "model/gltf-binary");
+      if (!res || res->status != 202) return;
+      const std::string id = json::parse(res->body)["id"];
+      for (int i = 0; i < 3000; ++i) {
+        auto s = client.Get(("/v1/jobs/" + id).c_str());
+        if (s && json::parse(s->body)["state"] == "succeeded") break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      auto r = client.Get(("/v1/jobs/" + id + "/result").c_str());
+      if (!r || r->status != 200) return;
+      auto doc = read_mesh(r->body, MeshFormat::kGlb);
+      if (doc.ok() && doc.value().parts[0].vertex_count() == 258) ++ok;
+    });
+  }
+  for (std::thread& t : clients) t.join();
+  EXPECT_EQ(ok.load(), 16);
+}
+
+TEST_F(ServerTest, RestartAfterKill9ServesFinishedResultsAndRecordsInterruptedJobs) {
+  start({"--workers", "1"});
+  const json finished = submit(mesh_file(MeshFormat::kGlb), MeshFormat::kGlb);
+  ASSERT_EQ(wait_done(finished["id"])["state"], "succeeded");
+  const std::string result_before = body_of(client_->Get(("/v1/jobs/" + finished["id"].get<std::string>() + "/result").c_str()));
+  const json running = submit(mesh_file(MeshFormat::kGlb, 6, 5), MeshFormat::kGlb, "?iterations=1000");
+  const json queued = submit(mesh_file(MeshFormat::kGlb), MeshFormat::kGlb);
+  for (int i = 0; i < 500 && json::parse(body_of(client_->Get(("/v1/jobs/" + running["id"].get<std::string>()).c_str())))["state"] != "running"; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  server_->stop(SIGKILL);
+
+  server_ = std::make_unique<test::ServerProcess>(data_, std::vector<std::string>{"--workers", "1"});
+  ASSERT_TRUE(server_->running()) << server_->log();
+  client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+  auto again = client_->Get(("/v1/jobs/" + finished["id"].get<std::string>() + "/result").c_str());
+  ASSERT_EQ(again->status, 200);
+  EXPECT_EQ(again->body, result_before);  // byte-identical
+  const json interrupted = json::parse(body_of(client_->Get(("/v1/jobs/" + running["id"].get<std::string>()).c_str())));
+  EXPECT_EQ(interrupted["state"], "failed");
+  EXPECT_NE(interrupted["error"]["detail"].get<std::string>().find("interrupted"), std::string::npos);
+  EXPECT_EQ(status_of(client_->Get(("/v1/jobs/" + running["id"].get<std::string>() + "/result").c_str())), 409);
+  EXPECT_EQ(wait_done(queued["id"])["state"], "succeeded");  // re-queued and run
+}
+
+TEST_F(ServerTest, SigtermDrainsAndExitsZero) {
+  start();
+  EXPECT_EQ(status_of(client_->Get("/readyz")), 200);
+  const json job = submit(mesh_file(MeshFormat::kGlb), MeshFormat::kGlb);
+  EXPECT_EQ(server_->stop(SIGTERM, 40), 0);
+  // Every job that was accepted is finished or recorded, never lost.
+  const json record = json::parse(test::read_file(data_ / "jobs" / job["id"].get<std::string>() / "job.json"));
+  EXPECT_TRUE(record["state"] == "succeeded" || record["state"] == "queued" || record["state"] == "failed") << record;
+}
+
+TEST_F(ServerTest, EveryRouteIsInTheOpenApiDescriptionAndResponsesMatchItsSchemas) {
+  start();
+  auto info = client_->Get("/v1/info");
+  save_sample("Info", info->body);
+  save_sample("Health", body_of(client_->Get("/healthz")));
+  save_sample("Health", body_of(client_->Get("/readyz")));
+  const fs::path node_modules = test::source_dir() / "node_modules";
+  if (test::run_command("command -v node > /dev/null") != 0 || !fs::exists(node_modules / "ajv"))
+    GTEST_SKIP() << "node or node_modules (npm ci) missing: cannot check responses against proto/openapi.yaml";
+  const fs::path routes = samples_dir() / "routes.txt";
+  ASSERT_EQ(test::run_command((test::bin_dir() / "meshdenoise-server").string() + " --print-routes > " + routes.string()), 0);
+  std::string out;
+  const int rc = test::run_command("node " + (test::source_dir() / "tests/tools/check_openapi.mjs").string() + " " +
+                                       (test::source_dir() / "proto/openapi.yaml").string() + " " + routes.string() + " " +
+                                       samples_dir().string() + " 2>&1", &out);
+  EXPECT_EQ(rc, 0) << out;
+  std::printf("%s", out.c_str());
+}
+
+}  // namespace
+}  // namespace md
