@@ -10,6 +10,7 @@ add_library(meshdenoise_service STATIC
   metrics.cpp
   api.cpp
   config.cpp
+  log.cpp
 )
 target_include_directories(meshdenoise_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshdenoise_service PUBLIC meshdenoise_io nlohmann_json::nlohmann_json spdlog::spdlog CLI11::CLI11)

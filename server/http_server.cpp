@@ -1,7 +1,8 @@
 #include "http_server.h"
 
+#include "log.h"
+
 #include <httplib.h>
-#include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <random>
@@ -208,12 +209,8 @@ struct HttpServer::Impl {
   void log(const httplib::Request& req, const httplib::Response& res) {
     const std::string id = res.get_header_value("X-Request-Id");
     metrics.count_request(route_label(req.method, req.path), res.status);
-    if (config.log_json) {
-      spdlog::info(nlohmann::json({{"request_id", id}, {"method", req.method}, {"path", req.path}, {"status", res.status},
-                                   {"bytes", res.body.size()}, {"remote", req.remote_addr}}).dump());
-    } else {
-      spdlog::info("{} {} {} {} {}B {}", id, req.method, req.path, res.status, res.body.size(), req.remote_addr);
-    }
+    log_request({{"request_id", id}, {"method", req.method}, {"path", req.path}, {"status", res.status},
+                 {"bytes", res.body.size()}, {"remote", req.remote_addr}});
   }
 
   void configure() {
@@ -240,7 +237,7 @@ struct HttpServer::Impl {
         what = e.what();
       } catch (...) {
       }
-      spdlog::error("handler threw: {}", what);
+      log_error("handler threw: " + what);
       apply(problem_response(make_problem(500, "internal error")), res);
     });
     register_routes();
@@ -259,7 +256,7 @@ bool HttpServer::bind() {
   } else if (impl_->server.bind_to_port(impl_->config.host, impl_->config.port)) {
     impl_->bound_port = impl_->config.port;
   }
-  if (impl_->bound_port <= 0) spdlog::error("cannot bind {}:{}", impl_->config.host, impl_->config.port);
+  if (impl_->bound_port <= 0) log_error("cannot bind " + impl_->config.host + ":" + std::to_string(impl_->config.port));
   return impl_->bound_port > 0;
 }
 

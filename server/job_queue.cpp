@@ -1,6 +1,6 @@
 #include "job_queue.h"
 
-#include <spdlog/spdlog.h>
+#include "log.h"
 
 #include <algorithm>
 
@@ -212,8 +212,8 @@ void JobQueue::run(const std::shared_ptr<Job>& job) {
   }
   metrics_.vertices_processed += result.value().summary.vertices;
   metrics_.job_seconds.observe(seconds_between(started, done));
-  spdlog::info("job {} succeeded: {} vertices, {} faces, {:.3f} s", job->id, result.value().summary.vertices,
-               result.value().summary.faces, seconds_between(started, done));
+  log_info("job " + job->id + " succeeded: " + std::to_string(result.value().summary.vertices) + " vertices, " +
+           std::to_string(result.value().summary.faces) + " faces, " + std::to_string(seconds_between(started, done)) + " s");
   finish(*job, JobState::kSucceeded, std::nullopt);
 }
 

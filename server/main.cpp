@@ -1,9 +1,8 @@
 // meshdenoise-server: wiring only. Configuration -> store -> queue -> API -> HTTP, plus the
 // signal thread (SIGTERM/SIGINT: drain, then stop) and the retention janitor.
 #include <signal.h>
-#include <spdlog/sinks/stdout_sinks.h>
-#include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <condition_variable>
 #include <cstdio>
 #include <thread>
@@ -13,21 +12,8 @@
 #include "http_server.h"
 #include "job_queue.h"
 #include "job_store.h"
+#include "log.h"
 
-namespace {
-
-void setup_logging(const mds::ServerConfig& c) {
-  auto logger = spdlog::stderr_logger_mt("meshdenoise");
-  spdlog::set_default_logger(logger);
-  spdlog::set_level(spdlog::level::from_str(c.log_level));
-  if (c.log_json) {
-    spdlog::set_pattern(R"({"time":"%Y-%m-%dT%H:%M:%S.%eZ","level":"%l","event":%v})", spdlog::pattern_time_type::utc);
-  } else {
-    spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %l %v", spdlog::pattern_time_type::utc);
-  }
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   int exit_code = 0;
@@ -37,7 +23,7 @@ int main(int argc, char** argv) {
     std::fputs(mds::HttpServer::route_list().c_str(), stdout);
     return 0;
   }
-  setup_logging(*config);
+  mds::setup_logging(config->log_json, config->log_level);
 
   // Signals go to one thread only (sigwait below), so no handler runs inside library code.
   sigset_t signals;
@@ -50,7 +36,7 @@ int main(int argc, char** argv) {
   mds::JobStore store({config->data_dir, std::chrono::seconds(config->retention_seconds)});
   auto recovered = store.open();
   if (!recovered.ok()) {
-    spdlog::error("{}", recovered.status().message());
+    mds::log_error(recovered.status().message());
     return 1;
   }
   mds::Metrics metrics;
@@ -67,25 +53,28 @@ int main(int argc, char** argv) {
   mds::Api api(*config, store, queue, metrics);
   mds::HttpServer http(*config, api, metrics);
   if (!http.bind()) return 1;
-  spdlog::info("meshdenoise-server listening on http://{}:{} (data {}, {} workers, {} jobs re-queued)", config->host,
-               http.port(), config->data_dir, config->workers, recovered.value().size());
+  mds::log_info("meshdenoise-server listening on http://" + config->host + ":" + std::to_string(http.port()) + " (data " +
+                 config->data_dir + ", " + std::to_string(config->workers) + " workers, " +
+                 std::to_string(recovered.value().size()) + " jobs re-queued)");
   std::printf("listening on http://%s:%d\n", config->host.c_str(), http.port());
   std::fflush(stdout);
 
   std::mutex stop_mutex;
   std::condition_variable stop_cv;
   bool stopping = false;
+  // Checks a few times per retention period, at most once a minute, at least once a second.
+  const auto janitor_period = std::chrono::seconds(std::clamp(config->retention_seconds / 4, 1, 60));
   std::thread janitor([&] {
     std::unique_lock<std::mutex> lock(stop_mutex);
-    while (!stop_cv.wait_for(lock, std::chrono::seconds(60), [&] { return stopping; })) {
+    while (!stop_cv.wait_for(lock, janitor_period, [&] { return stopping; })) {
       const std::size_t removed = store.expire(mds::Clock::now());
-      if (removed) spdlog::info("retention: removed {} finished jobs", removed);
+      if (removed) mds::log_info("retention: removed " + std::to_string(removed) + " finished jobs");
     }
   });
   std::thread signal_thread([&] {
     int sig = 0;
     sigwait(&signals, &sig);
-    spdlog::info("signal {}: draining (grace {} s)", sig, config->shutdown_grace_seconds);
+    mds::log_info("signal " + std::to_string(sig) + ": draining (grace " + std::to_string(config->shutdown_grace_seconds) + " s)");
     queue.drain(std::chrono::seconds(config->shutdown_grace_seconds));
     http.stop();
   });
@@ -97,6 +86,6 @@ int main(int argc, char** argv) {
   stop_cv.notify_all();
   janitor.join();
   signal_thread.join();
-  spdlog::info("stopped");
+  mds::log_info("stopped");
   return 0;
 }

@@ -46,5 +46,13 @@ kill -TERM "$pid"
 wait "$pid"; rc=$?
 pid=""
 check "SIGTERM exits 0" '[ $rc -eq 0 ]'
+# --log-json: every line is one JSON object.
+"$bin/meshdenoise-server" --port 0 --data-dir "$tmp/data2" --log-json > "$tmp/out2" 2> "$tmp/log2" &
+pid=$!
+for _ in $(seq 100); do grep -q "listening on" "$tmp/out2" 2>/dev/null && break; sleep 0.05; done
+S2=$(grep -o 'http://[0-9.:]*' "$tmp/out2")
+curl -s "$S2/healthz" > /dev/null
+kill -TERM "$pid"; wait "$pid" || true; pid=""
+check "JSON log lines" '[ "$(grep -cv "^{\"time\":\".*}$" "$tmp/log2")" -eq 0 ] && grep -q "\"http\":{" "$tmp/log2"'
 echo "curl: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -2,6 +2,9 @@
 // a status, never a crash (every truncation of small files is tried).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstring>
+
 #include "helpers.h"
 #include "io/gltf_model.h"
 #include "io/mesh_io.h"
@@ -186,6 +189,45 @@ TEST(Gltf, SplitVertexCubeComesBackWithoutCracksAndWithItsUvs) {
   double moved = 0;
   for (std::size_t i = 0; i < out.vertex_count(); ++i) moved += (out.positions[i] - input.positions[i]).norm();
   EXPECT_GT(moved, 0.0);
+}
+
+TEST(Draco, DrcAndDracoGlbKeepUvsOfASplitCube) {
+  const MeshDocument doc = split_cube_glb();
+  const RawAttribute* uv_in = find_attribute(doc, 0, "TEXCOORD_0");
+  ASSERT_NE(uv_in, nullptr);
+  const DocumentResult result = denoise(doc, 10);
+  auto sorted_pairs = [](const RawAttribute& a) {
+    std::vector<std::pair<float, float>> uv(a.count);
+    std::memcpy(uv.data(), a.bytes.data(), a.count * 8);
+    std::sort(uv.begin(), uv.end());
+    return uv;
+  };
+  for (MeshFormat f : {MeshFormat::kDrc, MeshFormat::kGlb}) {
+    WriteOptions w;
+    w.format = f;
+    w.draco = true;
+    auto bytes = write_mesh(doc, result.outputs, w);
+    ASSERT_TRUE(bytes.ok()) << bytes.status().message();
+    auto back = read_mesh(bytes.value(), f);
+    ASSERT_TRUE(back.ok()) << back.status().message();
+    const RawAttribute* uv_out = find_attribute(back.value(), 0, "TEXCOORD_0");
+    ASSERT_NE(uv_out, nullptr) << format_name(f);
+    EXPECT_EQ(uv_out->count, uv_in->count) << format_name(f);
+    EXPECT_EQ(sorted_pairs(*uv_out), sorted_pairs(*uv_in)) << format_name(f);  // Draco reorders, values kept
+  }
+}
+
+TEST(Gltf, RequiredExtensionsWeCannotHonourAreRefusedByName) {
+  const std::string gltf = R"({"asset":{"version":"2.0"},"extensionsUsed":["EXT_meshopt_compression"],
+    "extensionsRequired":["EXT_meshopt_compression"],"meshes":[]})";
+  auto r = read_mesh(gltf, MeshFormat::kGltf);
+  EXPECT_EQ(r.status().code(), StatusCode::kUnsupported);
+  EXPECT_NE(r.status().message().find("EXT_meshopt_compression"), std::string::npos) << r.status().message();
+  std::string deep = R"({"asset":{"version":"2.0"},"extras":)";
+  for (int i = 0; i < 1000; ++i) deep += "[";
+  for (int i = 0; i < 1000; ++i) deep += "]";
+  deep += "}";
+  EXPECT_EQ(read_mesh(deep, MeshFormat::kGltf).status().code(), StatusCode::kLimitExceeded);
 }
 
 TEST(Readers, EveryTruncationOfSmallFilesIsRefusedOrReadWithoutCrash) {

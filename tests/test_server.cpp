@@ -34,6 +34,18 @@ std::string mesh_file(MeshFormat format, int levels = 3, uint32_t seed = 1) {
 
 const char* type_of(MeshFormat f) { return content_type(f); }
 
+// Responses and results the tests save for the schema and validator checks: one folder per run,
+// emptied before the first test and removed after the last.
+fs::path samples_dir() {
+  static const fs::path dir = fs::temp_directory_path() / ("meshdenoise_api_samples_" + std::to_string(getpid()));
+  return dir;
+}
+struct SamplesFolder : ::testing::Environment {
+  void SetUp() override { fs::remove_all(samples_dir()); fs::create_directories(samples_dir()); }
+  void TearDown() override { fs::remove_all(samples_dir()); }
+};
+const auto* const kSamplesFolder = ::testing::AddGlobalTestEnvironment(new SamplesFolder);
+
 // Body and status of a response; a missing response (no connection) fails the test instead of crashing it.
 std::string body_of(const httplib::Result& r) {
   if (!r) ADD_FAILURE() << "no response: " << httplib::to_string(r.error());
@@ -58,6 +70,8 @@ class ServerTest : public ::testing::Test {
     server_.reset();
     std::error_code ec;
     fs::remove_all(data_, ec);
+    fs::remove(data_.string() + ".log", ec);
+    fs::remove(data_.string() + ".out", ec);
   }
   json submit(const std::string& body, MeshFormat f, const std::string& query = "") {
     auto res = client_->Post(("/v1/jobs" + query).c_str(), body, type_of(f));
@@ -91,10 +105,8 @@ class ServerTest : public ::testing::Test {
   void save_sample(const std::string& schema, const std::string& body) {
     static int n = 0;
     const fs::path dir = samples_dir();
-    fs::create_directories(dir);
     test::write_file(dir / (schema + "." + std::to_string(++n) + ".json"), body);
   }
-  static fs::path samples_dir() { return fs::temp_directory_path() / "meshdenoise_api_samples"; }
   void expect_problem(const httplib::Result& res, int status, const std::string& words) {
     ASSERT_TRUE(res);
     EXPECT_EQ(res->status, status) << res->body;
@@ -196,6 +208,23 @@ TEST_F(ServerTest, ErrorsAreProblemDocumentsThatSayWhatToFix) {
     return true;
   }, "model/gltf-binary");
   expect_problem(chunked, 413, "larger than");
+  httplib::Client gzip("127.0.0.1", server_->port());
+  gzip.set_compress(true);  // 400 kB of zeros travel as ~400 bytes
+  expect_problem(gzip.Post("/v1/jobs", std::string(400000, '\0'), "model/gltf-binary"), 413, "after decompression");
+}
+
+TEST_F(ServerTest, FinishedJobsExpireAfterTheRetention) {
+  start({"--retention", "1"});
+  const json job = submit(mesh_file(MeshFormat::kGlb), MeshFormat::kGlb);
+  ASSERT_EQ(wait_done(job["id"])["state"], "succeeded");
+  const std::string path = "/v1/jobs/" + job["id"].get<std::string>();
+  int status = 200;
+  for (int i = 0; i < 100 && status == 200; ++i) {  // the janitor runs every second at this retention
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    status = status_of(client_->Get(path.c_str()));
+  }
+  EXPECT_EQ(status, 404);
+  EXPECT_FALSE(fs::exists(data_ / "jobs" / job["id"].get<std::string>()));
 }
 
 TEST_F(ServerTest, ApiKeyIsRequiredExceptOnProbes) {
@@ -328,6 +357,24 @@ TEST_F(ServerTest, EveryRouteIsInTheOpenApiDescriptionAndResponsesMatchItsSchema
                                        samples_dir().string() + " 2>&1", &out);
   EXPECT_EQ(rc, 0) << out;
   std::printf("%s", out.c_str());
+}
+
+TEST(ServerResults, PassTheKhronosValidatorAndDraco3d) {
+  const fs::path dir = samples_dir();
+  const fs::path tools = test::source_dir() / "tests" / "tools";
+  if (test::run_command("command -v node > /dev/null") != 0 || !fs::exists(test::source_dir() / "node_modules" / "gltf-validator"))
+    GTEST_SKIP() << "node or node_modules (npm ci) missing: cannot validate the server's results";
+  for (const char* name : {"result.glb", "result.gltf", "result_draco.glb"}) {
+    ASSERT_TRUE(fs::exists(dir / name)) << name << " was not saved by the upload tests";
+    std::string out;
+    EXPECT_EQ(test::run_command("node " + (tools / "validate_gltf.mjs").string() + " " + (dir / name).string(), &out), 0) << out;
+    EXPECT_NE(out.find("\"errors\":0"), std::string::npos) << out;
+  }
+  for (const char* name : {"result.drc", "result_draco.glb"}) {
+    std::string out;
+    EXPECT_EQ(test::run_command("node " + (tools / "check_draco.mjs").string() + " " + (dir / name).string(), &out), 0) << out;
+    EXPECT_NE(out.find("\"name\":\"_FEATURE_CLASS\""), std::string::npos) << out;
+  }
 }
 
 }  // namespace

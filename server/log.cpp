@@ -1,0 +1,40 @@
+#include "log.h"
+
+#include <spdlog/sinks/stdout_sinks.h>
+
+#include <atomic>
+
+namespace mds {
+
+namespace {
+std::atomic<bool> g_json{false};
+
+std::string message(const std::string& text) {
+  return g_json ? "\"msg\":" + nlohmann::json(text).dump() : text;
+}
+}  // namespace
+
+void setup_logging(bool json, const std::string& level) {
+  g_json = json;
+  spdlog::set_default_logger(spdlog::stderr_logger_mt("meshdenoise"));
+  spdlog::set_level(spdlog::level::from_str(level));
+  // In JSON mode every message is already a JSON member list ("msg":... or "http":{...}).
+  spdlog::set_pattern(json ? R"({"time":"%Y-%m-%dT%H:%M:%S.%eZ","level":"%l",%v})" : "%Y-%m-%dT%H:%M:%S.%e %l %v",
+                      spdlog::pattern_time_type::utc);
+}
+
+bool json_logs() { return g_json; }
+
+void log_info(const std::string& text) { spdlog::info("{}", message(text)); }
+void log_error(const std::string& text) { spdlog::error("{}", message(text)); }
+
+void log_request(const nlohmann::json& f) {
+  if (g_json) {
+    spdlog::info("\"http\":{}", f.dump());
+    return;
+  }
+  spdlog::info("{} {} {} {} {}B {}", f.value("request_id", ""), f.value("method", ""), f.value("path", ""),
+               f.value("status", 0), f.value("bytes", 0), f.value("remote", ""));
+}
+
+}  // namespace mds
