@@ -5,6 +5,14 @@
 
 namespace mds {
 
+ApiResponse problem_response(const Problem& p, const std::string& instance) {
+  ApiResponse r;
+  r.status = p.status;
+  r.body = p.to_json(instance).dump();
+  r.content_type = "application/problem+json";
+  return r;
+}
+
 namespace {
 
 const char* kVersion = "0.1.0";
@@ -47,6 +55,15 @@ std::string sse_event(const char* event, uint64_t id, const nlohmann::json& data
   return std::string("event: ") + event + "\nid: " + std::to_string(id) + "\ndata: " + data.dump() + "\n\n";
 }
 
+JobState state_of(const Job& job) {
+  std::lock_guard<std::mutex> lock(job.mutex);
+  return job.state;
+}
+
+ApiResponse no_such_job(const ApiRequest& r) {
+  return problem_response(make_problem(404, "no job " + r.id.substr(0, 64)), r.path);
+}
+
 }  // namespace
 
 std::string ApiRequest::header(const std::string& lower_name) const {
@@ -54,11 +71,6 @@ std::string ApiRequest::header(const std::string& lower_name) const {
   return it == headers.end() ? std::string() : it->second;
 }
 
-ApiResponse problem_response(const Problem& p, const std::string& instance) {
-  ApiResponse r = json_response(p.status, p.to_json(instance));
-  r.content_type = "application/problem+json";
-  return r;
-}
 
 Api::Api(const ServerConfig& config, JobStore& store, JobQueue& queue, Metrics& metrics)
     : config_(config), store_(store), queue_(queue), metrics_(metrics) {}
@@ -129,13 +141,13 @@ ApiResponse Api::submit_job(const ApiRequest& r) {
 
 ApiResponse Api::get_job(const ApiRequest& r) {
   auto job = store_.find(r.id);
-  if (!job) return problem_response(make_problem(404, "no job " + r.id.substr(0, 64)), r.path);
+  if (!job) return no_such_job(r);
   return job_response(*job, 200);
 }
 
 ApiResponse Api::job_events(const ApiRequest& r) {
   auto job = store_.find(r.id);
-  if (!job) return problem_response(make_problem(404, "no job " + r.id.substr(0, 64)), r.path);
+  if (!job) return no_such_job(r);
   if (sse_clients_.load() >= config_.max_sse_clients) {
     ApiResponse refusal = problem_response(make_problem(503, "too many event streams; poll GET /v1/jobs/{id} instead"));
     refusal.headers.emplace_back("Retry-After", "5");
@@ -155,11 +167,7 @@ ApiResponse Api::job_events(const ApiRequest& r) {
       }
       seen = version;
       const nlohmann::json body = job_to_json(*job, queue_.position(*job));
-      JobState state;
-      {
-        std::lock_guard<std::mutex> lock(job->mutex);
-        state = job->state;
-      }
+      const JobState state = state_of(*job);
       if (!write(sse_event(is_terminal(state) ? state_name(state) : "progress", version, body)) || is_terminal(state)) break;
     }
     --sse_clients_;
@@ -169,12 +177,8 @@ ApiResponse Api::job_events(const ApiRequest& r) {
 
 ApiResponse Api::job_result(const ApiRequest& r) {
   auto job = store_.find(r.id);
-  if (!job) return problem_response(make_problem(404, "no job " + r.id.substr(0, 64)), r.path);
-  JobState state;
-  {
-    std::lock_guard<std::mutex> lock(job->mutex);
-    state = job->state;
-  }
+  if (!job) return no_such_job(r);
+  const JobState state = state_of(*job);
   if (state != JobState::kSucceeded)
     return problem_response(make_problem(409, std::string("the job is ") + state_name(state) +
                                                   "; the result is available once it has succeeded"), r.path);
@@ -193,13 +197,8 @@ ApiResponse Api::job_result(const ApiRequest& r) {
 
 ApiResponse Api::delete_job(const ApiRequest& r) {
   auto job = store_.find(r.id);
-  if (!job) return problem_response(make_problem(404, "no job " + r.id.substr(0, 64)), r.path);
-  JobState state;
-  {
-    std::lock_guard<std::mutex> lock(job->mutex);
-    state = job->state;
-  }
-  if (!is_terminal(state)) {
+  if (!job) return no_such_job(r);
+  if (!is_terminal(state_of(*job))) {
     queue_.cancel(job);  // a running job stops within one iteration; the resource stays readable
     return job_response(*job, 202);
   }

@@ -4,6 +4,10 @@
 
 #include <httplib.h>
 
+#include <dirent.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+
 #include <chrono>
 #include <random>
 
@@ -90,6 +94,28 @@ const RouteSpec kRoutes[] = {
     {"GET", "/readyz", "/readyz", &Api::readyz, false},
     {"GET", "/metrics", "/metrics", &Api::metrics, false},
 };
+
+// cpp-httplib 0.11.4 listens with a backlog of 5: a burst of connections (16 pipelines at once)
+// overflows it (TcpExtListenOverflows) and some clients see their connection dropped. Calling
+// listen() again on the bound socket raises the backlog; the socket is found by its port.
+void raise_listen_backlog(int port) {
+  DIR* fds = opendir("/proc/self/fd");
+  if (fds == nullptr) return;
+  while (const dirent* entry = readdir(fds)) {
+    const int fd = std::atoi(entry->d_name);
+    if (fd <= 2) continue;
+    int listening = 0;
+    socklen_t len = sizeof listening;
+    sockaddr_storage addr{};
+    socklen_t addr_len = sizeof addr;
+    if (getsockopt(fd, SOL_SOCKET, SO_ACCEPTCONN, &listening, &len) != 0 || !listening) continue;
+    if (getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &addr_len) != 0) continue;
+    const int bound = addr.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&addr)->sin6_port)
+                                                 : ntohs(reinterpret_cast<sockaddr_in*>(&addr)->sin_port);
+    if (bound == port) ::listen(fd, SOMAXCONN);
+  }
+  closedir(fds);
+}
 
 }  // namespace
 
@@ -256,6 +282,7 @@ bool HttpServer::bind() {
   } else if (impl_->server.bind_to_port(impl_->config.host, impl_->config.port)) {
     impl_->bound_port = impl_->config.port;
   }
+  if (impl_->bound_port > 0) raise_listen_backlog(impl_->bound_port);
   if (impl_->bound_port <= 0) log_error("cannot bind " + impl_->config.host + ":" + std::to_string(impl_->config.port));
   return impl_->bound_port > 0;
 }

@@ -66,6 +66,7 @@ class ServerTest : public ::testing::Test {
     client_->set_read_timeout(60);
   }
   void TearDown() override {
+    if (HasFailure() && server_) std::printf("--- server log ---\n%s", server_->log().c_str());
     client_.reset();
     server_.reset();
     std::error_code ec;
@@ -283,27 +284,36 @@ TEST_F(ServerTest, AFullQueueAnswers503WithRetryAfter) {
 TEST_F(ServerTest, SixteenConcurrentClientsAllGetCorrectResults) {
   start({"--queue-size", "32"});
   std::vector<std::thread> clients;
-  std::atomic<int> ok{0};
+  std::vector<std::string> failures(16);
   for (int c = 0; c < 16; ++c) {
     clients.emplace_back([&, c] {
       httplib::Client client("127.0.0.1", server_->port());
+      client.set_connection_timeout(5);
+      client.set_read_timeout(30);
       const std::string body = mesh_file(MeshFormat::kGlb, 3, 100 + c);
       auto res = client.Post("/v1/jobs", body, "model/gltf-binary");
-      if (!res || res->status != 202) return;
+      if (!res || res->status != 202) {
+        failures[c] = "submit: " + (res ? res->body : httplib::to_string(res.error()));
+        return;
+      }
       const std::string id = json::parse(res->body)["id"];
-      for (int i = 0; i < 3000; ++i) {
+      std::string state;
+      for (int i = 0; i < 3000 && state != "succeeded"; ++i) {
         auto s = client.Get(("/v1/jobs/" + id).c_str());
-        if (s && json::parse(s->body)["state"] == "succeeded") break;
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        if (s) state = json::parse(s->body)["state"];
+        if (state != "succeeded") std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
       auto r = client.Get(("/v1/jobs/" + id + "/result").c_str());
-      if (!r || r->status != 200) return;
+      if (!r || r->status != 200) {
+        failures[c] = "result (" + state + "): " + (r ? r->body : httplib::to_string(r.error()));
+        return;
+      }
       auto doc = read_mesh(r->body, MeshFormat::kGlb);
-      if (doc.ok() && doc.value().parts[0].vertex_count() == 258) ++ok;
+      if (!doc.ok() || doc.value().parts[0].vertex_count() != 258) failures[c] = "wrong result";
     });
   }
   for (std::thread& t : clients) t.join();
-  EXPECT_EQ(ok.load(), 16);
+  for (int c = 0; c < 16; ++c) EXPECT_EQ(failures[c], "") << "client " << c;
 }
 
 TEST_F(ServerTest, RestartAfterKill9ServesFinishedResultsAndRecordsInterruptedJobs) {
