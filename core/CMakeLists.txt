@@ -6,7 +6,12 @@ add_library(meshdenoise_core STATIC
   denoise/ntf_options.cpp
   denoise/tensor_field.cpp
   denoise/ntf.cpp
+  denoise/face_ops.cpp
+  denoise/smoothing_methods.cpp
+  denoise/normal_methods.cpp
+  denoise/methods.cpp
   eval/metrics.cpp
+  eval/surface_distance.cpp
 )
 target_include_directories(meshdenoise_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshdenoise_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -31,7 +31,7 @@ CaseFigures run_case(const fs::path& noisy_file, MeshFormat format, const TriMes
   auto doc = read_mesh(test::read_file(noisy_file), format);
   EXPECT_TRUE(doc.ok()) << noisy_file << ": " << doc.status().message();
   if (!doc.ok()) return {};
-  auto result = denoise_document(doc.value(), {}, {});
+  auto result = denoise_document(doc.value(), NtfOptions{}, {});
   EXPECT_TRUE(result.ok()) << result.status().message();
   TriMesh out{result.value().outputs[0].positions, doc.value().parts[0].triangles};
   return {mean_normal_error_deg(doc.value().parts[0], truth), mean_normal_error_deg(out, truth),

@@ -13,7 +13,10 @@ namespace {
 
 struct CliArgs {
   std::string input, output, saliency_csv;
-  md::NtfOptions ntf;
+  std::string method = "ntf";
+  md::MethodOptions options;
+  double crease_angle = 10.0;
+  int iterations = -1;  // -1: the method's own default
   int threads = 0;
   bool draco = false;
   int draco_bits = 14;
@@ -62,7 +65,11 @@ int run(const CliArgs& args) {
   control.threads = args.threads;
   const bool show_progress = !args.quiet && isatty(STDERR_FILENO);
   if (show_progress) control.on_progress = draw_progress;
-  auto result = md::denoise_document(doc.value(), args.ntf, control);
+  md::MethodOptions options = args.options;
+  options.method = *md::method_from_name(args.method);
+  md::set_crease_angle(options, args.crease_angle);
+  if (args.iterations >= 0) md::set_main_iterations(options, args.iterations);
+  auto result = md::denoise_document(doc.value(), options, control);
   if (show_progress) std::fprintf(stderr, "\n");
   if (!result.ok()) return fail(args.input + ": " + result.status().message());
 
@@ -70,7 +77,8 @@ int run(const CliArgs& args) {
   write.format = *out_format;
   write.draco = args.draco;
   write.draco_position_bits = args.draco_bits;
-  write.legend_crease_angle_deg = args.ntf.crease_angle_deg;
+  write.legend_method = args.method;
+  write.legend_crease_angle_deg = args.crease_angle;
   auto out = md::write_mesh(doc.value(), result.value().outputs, write);
   if (!out.ok()) return fail(args.output + ": " + out.status().message());
   if (!write_file(args.output, out.value())) return fail("cannot write '" + args.output + "'");
@@ -93,11 +101,28 @@ int main(int argc, char** argv) {
   CLI::App app{"meshdenoise: feature-preserving mesh denoising (normal tensor framework, Tsuchie & Higashi 2012)"};
   app.add_option("input", args.input, "input mesh (.glb .gltf .drc .off .ply .obj)")->required();
   app.add_option("output", args.output, "output mesh; the format follows the extension")->required();
-  app.add_option("--crease-angle", args.ntf.crease_angle_deg, "crease angle phi in degrees (Eq. 11)")
+  md::MethodOptions& m = args.options;
+  std::vector<std::string> names;
+  for (md::Method method : md::all_methods()) names.push_back(md::method_name(method));
+  app.add_option("--method", args.method, "denoising method")->check(CLI::IsMember(names))->capture_default_str();
+  app.add_option("--crease-angle", args.crease_angle, "crease angle phi in degrees (Eq. 11; also amcf and saliency)")
       ->check(CLI::Range(0.001, 179.999))->capture_default_str();
-  app.add_option("--iterations", args.ntf.iterations, "vertex iterations N")->check(CLI::Range(0, 10000))->capture_default_str();
-  app.add_option("--tensor-iterations", args.ntf.tensor_iterations, "tensor smoothing passes T")
+  app.add_option("--iterations", args.iterations,
+                 "main iterations: ntf N (40), laplacian/amcf steps (40), taubin pairs (20), fnf vertex steps (20), "
+                 "bilateral/guided normal iterations (20)")->check(CLI::Range(0, 10000));
+  app.add_option("--tensor-iterations", m.ntf.tensor_iterations, "ntf: tensor smoothing passes T")
       ->check(CLI::Range(0, 100))->capture_default_str();
+  app.add_option("--lambda", m.laplacian.lambda, "laplacian: step")->capture_default_str();
+  app.add_option("--taubin-lambda", m.taubin.lambda, "taubin: shrinking step")->capture_default_str();
+  app.add_option("--taubin-mu", m.taubin.mu, "taubin: inflating step")->capture_default_str();
+  app.add_option("--amcf-step", m.amcf.step, "amcf: step k in units of mean edge length squared")->capture_default_str();
+  app.add_option("--fnf-step", m.fnf.step, "fnf: step k of Eq. 6")->capture_default_str();
+  app.add_option("--sigma-s", m.bilateral.sigma_s, "bilateral-normal/guided-normal/fnf: range sigma")
+      ->each([&m](const std::string& v) { m.guided.sigma_s = m.fnf.sigma_s = std::stod(v); })->capture_default_str();
+  app.add_option("--vertex-iterations", m.bilateral.vertex_iterations, "bilateral-normal/guided-normal: vertex updates")
+      ->each([&m](const std::string& v) { m.guided.vertex_iterations = std::stoi(v); })->capture_default_str();
+  app.add_option("--radius", m.guided.radius_multiple, "guided-normal: neighbourhood radius in mean face distances")
+      ->capture_default_str();
   app.add_option("--threads", args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024))->capture_default_str();
   app.add_option("--saliency-csv", args.saliency_csv, "write per-vertex saliency, class and direction as CSV");
   app.add_flag("--draco", args.draco, "compress glTF output with KHR_draco_mesh_compression");

@@ -2,7 +2,6 @@
 
 #include <charconv>
 
-#include "denoise/ntf.h"
 #include "io/simple_formats.h"
 #include "mesh/weld.h"
 
@@ -40,7 +39,13 @@ void count_classes(const std::vector<FeatureClass>& classes, DocumentSummary& s)
 }  // namespace
 
 StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const NtfOptions& options, const RunControl& control) {
-  MD_RETURN_IF_ERROR(validate_options(options));
+  MethodOptions method;
+  method.ntf = options;
+  return denoise_document(doc, method, control);
+}
+
+StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const MethodOptions& options, const RunControl& control) {
+  if (options.method == Method::kNtf) MD_RETURN_IF_ERROR(validate_options(options.ntf));
   if (doc.parts.empty()) return Unprocessable("the file has no triangle mesh to denoise");
   DocumentResult result;
   DocumentSummary& summary = result.summary;
@@ -61,7 +66,7 @@ StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const NtfOpti
       if (!control.on_progress) return;
       control.on_progress(Progress{pr.stage, p * pr.total + pr.iteration, parts * pr.total});
     };
-    MD_ASSIGN_OR_RETURN(DenoiseResult denoised, denoise_ntf(welded.mesh, options, part_control));
+    MD_ASSIGN_OR_RETURN(DenoiseResult denoised, denoise(welded.mesh, options, part_control));
     PartOutput out;
     out.positions = scatter_to_original(denoised.mesh.positions, welded.to_welded);
     out.saliency.saliency = scatter_to_original(denoised.saliency.saliency, welded.to_welded);

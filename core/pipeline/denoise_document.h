@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "denoise/ntf_options.h"
+#include "denoise/methods.h"
 #include "denoise/run_control.h"
 #include "io/mesh_io.h"
 
@@ -31,6 +31,8 @@ struct DocumentResult {
 };
 
 // Fails with kUnprocessable when the file has no triangle to denoise.
+StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const MethodOptions& options, const RunControl& control);
+// The same with the normal-tensor method.
 StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const NtfOptions& options, const RunControl& control);
 
 // ALGORITHM.md §5 CSV: vertex,s_surface,s_crease,s_corner,class,class_name,dir_x,dir_y,dir_z

@@ -1,0 +1,6 @@
+# Benchmarks print figures; they are not tests (no timing is asserted anywhere).
+add_executable(quality quality.cpp)
+target_link_libraries(quality PRIVATE meshdenoise_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(quality PRIVATE MESHDENOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  MESHDENOISE_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+set_target_properties(quality PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

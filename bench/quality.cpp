@@ -1,0 +1,127 @@
+// bench/quality: every method on every case of a corpus (a folder with manifest.json, default
+// ../shared/data/corpus), the METRICS.md figures per case as Markdown, then a summary per
+// method: means over the cases and the mean rank.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "bench_common.h"
+#include "eval/metrics.h"
+#include "io/mesh_io.h"
+#include "pipeline/denoise_document.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+struct Row {
+  md::QualityFigures q;
+  double seconds = 0;
+};
+
+void print_case(const std::string& name, const std::vector<std::pair<std::string, Row>>& rows, const md::QualityFigures& noisy) {
+  std::printf("\n### %s\n\n| method | Ea (deg) | Ev (1e-3) | Hd_sym (1e-3) | within 0.1%% | volume %% | crease (deg) | "
+              "non-crease (deg) | flipped | s |\n|---|---|---|---|---|---|---|---|---|---|\n", name.c_str());
+  auto line = [](const char* method, const md::QualityFigures& q, double s) {
+    std::printf("| %s | %.2f | %.3f | %.2f | %.3f | %+.3f | %.2f | %.2f | %zu | %.3f |\n", method, q.ea_deg, q.ev * 1e3,
+                q.hd_sym * 1e3, q.frac_gt_within, q.volume_change_pct, q.crease_mae_deg, q.noncrease_mae_deg,
+                q.flipped_faces, s);
+  };
+  line("(noisy input)", noisy, 0.0);
+  for (const auto& [method, row] : rows) line(method.c_str(), row.q, row.seconds);
+}
+
+// Per method: means of Ea, Ev, crease error, |volume change| and the mean over cases of the
+// method's rank (1 = best) on each of those four figures.
+void print_summary(const std::map<std::string, std::vector<std::pair<std::string, Row>>>& cases) {
+  std::map<std::string, std::array<double, 6>> sums;  // ea, ev, crease, |vol|, rank, seconds
+  for (const auto& [name, rows] : cases) {
+    const std::array<std::function<double(const Row&)>, 4> figure = {
+        [](const Row& r) { return r.q.ea_deg; }, [](const Row& r) { return r.q.ev; },
+        [](const Row& r) { return r.q.crease_mae_deg; }, [](const Row& r) { return std::abs(r.q.volume_change_pct); }};
+    for (const auto& [method, row] : rows) {
+      auto& s = sums[method];
+      for (int k = 0; k < 4; ++k) {
+        s[k] += std::isfinite(figure[k](row)) ? figure[k](row) : 0.0;
+        int rank = 1;
+        for (const auto& other : rows) rank += figure[k](other.second) < figure[k](row);
+        s[4] += rank / 4.0;
+      }
+      s[5] += row.seconds;
+    }
+  }
+  const double n = static_cast<double>(cases.size());
+  std::printf("\n### Summary over %zu cases (means; rank averaged over Ea, Ev, crease and |volume|)\n\n"
+              "| method | mean Ea (deg) | mean Ev (1e-3) | mean crease (deg) | mean abs volume %% | mean rank | total s |\n"
+              "|---|---|---|---|---|---|---|\n", cases.size());
+  for (const auto& [method, s] : sums)
+    std::printf("| %s | %.2f | %.3f | %.2f | %.3f | %.2f | %.2f |\n", method.c_str(), s[0] / n, s[1] / n * 1e3, s[2] / n,
+                s[3] / n, s[4] / n, s[5]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string corpus = fs::path(MESHDENOISE_SOURCE_DIR).parent_path() / "shared" / "data" / "corpus";
+  std::string methods_arg, filter;
+  int threads = 0;
+  CLI::App app{"bench/quality: quality figures of every method on a corpus"};
+  app.add_option("--corpus", corpus, "folder with manifest.json")->capture_default_str();
+  app.add_option("--methods", methods_arg, "comma-separated methods (default: all)");
+  app.add_option("--cases", filter, "only cases whose name contains this");
+  app.add_option("--threads", threads, "threads (0 = all)");
+  CLI11_PARSE(app, argc, argv);
+  std::vector<md::Method> methods;
+  std::stringstream list(methods_arg);
+  for (std::string name; std::getline(list, name, ',');) {
+    auto m = md::method_from_name(name);
+    if (!m) return std::fprintf(stderr, "unknown method %s\n", name.c_str()), 2;
+    methods.push_back(*m);
+  }
+  if (methods.empty()) methods = md::all_methods();
+  const fs::path dir(corpus);
+  if (!fs::exists(dir / "manifest.json")) return std::fprintf(stderr, "no manifest.json in %s\n", corpus.c_str()), 2;
+  const nlohmann::json manifest = nlohmann::json::parse(slurp(dir / "manifest.json"));
+  std::printf("bench/quality: %s\ncorpus: %s\n", md::bench::machine_line(threads).c_str(), corpus.c_str());
+  std::map<std::string, std::vector<std::pair<std::string, Row>>> cases;
+  md::RunControl control;
+  control.threads = threads;
+  for (const auto& c : manifest["cases"]) {
+    const std::string name = c["name"];
+    if (!filter.empty() && name.find(filter) == std::string::npos) continue;
+    const fs::path case_dir = dir / c["dir"].get<std::string>();
+    auto noisy = md::read_mesh(slurp(case_dir / c["files"]["noisy_off"].get<std::string>()), md::MeshFormat::kOff);
+    auto truth = md::read_mesh(slurp(case_dir / c["files"]["ground_truth"].get<std::string>()), md::MeshFormat::kOff);
+    if (!noisy.ok() || !truth.ok()) return std::fprintf(stderr, "%s: cannot read the case\n", name.c_str()), 1;
+    const md::TriMesh& gt = truth.value().parts[0];
+    std::vector<std::pair<std::string, Row>> rows;
+    for (md::Method method : methods) {
+      md::MethodOptions options;
+      options.method = method;
+      auto result = md::denoise_document(noisy.value(), options, control);
+      if (!result.ok()) return std::fprintf(stderr, "%s %s: %s\n", name.c_str(), md::method_name(method),
+                                            result.status().message().c_str()), 1;
+      const md::TriMesh out{result.value().outputs[0].positions, gt.triangles};
+      rows.push_back({md::method_name(method), {md::evaluate_quality(out, gt), result.value().summary.seconds.total}});
+    }
+    print_case(name, rows, md::evaluate_quality(noisy.value().parts[0], gt));
+    std::fflush(stdout);
+    cases[name] = std::move(rows);
+  }
+  print_summary(cases);
+  return 0;
+}

@@ -1,0 +1,120 @@
+#include "denoise/face_ops.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "util/parallel.h"
+
+namespace md {
+
+void compute_face_geometry(const TriMesh& mesh, int threads, FaceGeometry& g) {
+  const std::size_t m = mesh.face_count();
+  g.centroids.resize(m);
+  g.normals.resize(m);
+  g.areas.resize(m);
+  parallel_for(m, threads, [&](std::size_t f) {
+    const Triangle& t = mesh.triangles[f];
+    const Vec3 &a = mesh.positions[t[0]], &b = mesh.positions[t[1]], &c = mesh.positions[t[2]];
+    const Vec3 cross = (b - a).cross(c - a);
+    const double len = cross.norm();
+    g.centroids[f] = (a + b + c) / 3.0;
+    g.areas[f] = 0.5 * len;
+    g.normals[f] = len > 0.0 ? Vec3(cross / len) : Vec3::Zero();
+  });
+}
+
+FaceRing build_face_ring(const TriMesh& mesh, const Adjacency& adj) {
+  FaceRing ring;
+  const std::size_t m = mesh.face_count();
+  ring.offsets.assign(m + 1, 0);
+  std::vector<uint32_t> scratch;
+  // Two passes (count, then fill) over the same per-face sorted unique union of vertex rings.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t f = 0; f < m; ++f) {
+      scratch.clear();
+      for (uint32_t v : mesh.triangles[f])
+        for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s)
+          if (adj.face_ids[s] != f) scratch.push_back(adj.face_ids[s]);
+      std::sort(scratch.begin(), scratch.end());
+      scratch.erase(std::unique(scratch.begin(), scratch.end()), scratch.end());
+      if (pass == 0) {
+        ring.offsets[f + 1] = ring.offsets[f] + static_cast<uint32_t>(scratch.size());
+      } else {
+        std::copy(scratch.begin(), scratch.end(), ring.faces.begin() + ring.offsets[f]);
+      }
+    }
+    if (pass == 0) ring.faces.resize(ring.offsets[m]);
+  }
+  return ring;
+}
+
+double mean_adjacent_centroid_distance(const TriMesh& mesh, const FaceRing& ring, const FaceGeometry& g) {
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    const Triangle& a = mesh.triangles[f];
+    for (uint32_t s = ring.offsets[f]; s < ring.offsets[f + 1]; ++s) {
+      const Triangle& b = mesh.triangles[ring.faces[s]];
+      int shared = 0;
+      for (uint32_t u : a) shared += (u == b[0] || u == b[1] || u == b[2]);
+      if (shared == 2) {
+        sum += (g.centroids[f] - g.centroids[ring.faces[s]]).norm();
+        ++count;
+      }
+    }
+  }
+  return count ? sum / static_cast<double>(count) : 1.0;
+}
+
+void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const std::vector<Vec3>& guide, double sigma_c,
+                           double sigma_s, int threads, const std::vector<Vec3>& in, std::vector<Vec3>& out) {
+  const double inv_c = 1.0 / (2.0 * sigma_c * sigma_c), inv_s = 1.0 / (2.0 * sigma_s * sigma_s);
+  parallel_for(in.size(), threads, [&](std::size_t f) {
+    Vec3 sum = g.areas[f] * in[f];  // the face itself: distance 0, normal difference 0
+    for (uint32_t s = ring.offsets[f]; s < ring.offsets[f + 1]; ++s) {
+      const uint32_t h = ring.faces[s];
+      const double w = g.areas[h] * std::exp(-(g.centroids[f] - g.centroids[h]).squaredNorm() * inv_c) *
+                       std::exp(-(guide[f] - guide[h]).squaredNorm() * inv_s);
+      sum += w * in[h];
+    }
+    const double len = sum.norm();
+    out[f] = len > 0.0 ? Vec3(sum / len) : in[f];
+  });
+}
+
+void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& face_normals, int threads) {
+  std::vector<Vec3> next = mesh.positions;
+  parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
+    const uint32_t b = adj.face_offsets[v], e = adj.face_offsets[v + 1];
+    if (adj.fixed[v] || b == e) return;
+    Vec3 delta = Vec3::Zero();
+    for (uint32_t s = b; s < e; ++s) {
+      const Triangle& t = mesh.triangles[adj.face_ids[s]];
+      const Vec3 c = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
+      const Vec3& n = face_normals[adj.face_ids[s]];
+      delta += n * n.dot(c - mesh.positions[v]);
+    }
+    next[v] += delta / static_cast<double>(e - b);
+  });
+  mesh.positions.swap(next);
+}
+
+DenoiseResult finish_result(TriMesh mesh, std::vector<double> convergence, double seconds) {
+  DenoiseResult r;
+  r.seconds.total = seconds;
+  r.mesh = std::move(mesh);
+  r.iterations_run = static_cast<int>(convergence.size());
+  r.convergence = std::move(convergence);
+  return r;
+}
+
+}  // namespace md
+
+namespace md {
+double mean_displacement(const std::vector<Vec3>& before, const std::vector<Vec3>& after) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < before.size(); ++i) sum += (after[i] - before[i]).norm();
+  return before.empty() ? 0.0 : sum / static_cast<double>(before.size());
+}
+}  // namespace md
