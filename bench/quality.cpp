@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   CLI::App app{"bench/quality: quality figures of every method on a corpus"};
   app.add_option("--corpus", corpus, "folder with manifest.json")->capture_default_str();
   app.add_option("--methods", methods_arg, "comma-separated methods (default: all)");
-  app.add_option("--cases", filter, "only cases whose name contains this");
+  app.add_option("--cases", filter, "only cases whose name contains one of these comma-separated strings");
   app.add_option("--threads", threads, "threads (0 = all)");
   CLI11_PARSE(app, argc, argv);
   std::vector<md::Method> methods;
@@ -102,7 +102,10 @@ int main(int argc, char** argv) {
   control.threads = threads;
   for (const auto& c : manifest["cases"]) {
     const std::string name = c["name"];
-    if (!filter.empty() && name.find(filter) == std::string::npos) continue;
+    bool wanted = filter.empty();
+    std::stringstream wanted_list(filter);
+    for (std::string part; std::getline(wanted_list, part, ',');) wanted = wanted || name.find(part) != std::string::npos;
+    if (!wanted) continue;
     const fs::path case_dir = dir / c["dir"].get<std::string>();
     auto noisy = md::read_mesh(slurp(case_dir / c["files"]["noisy_off"].get<std::string>()), md::MeshFormat::kOff);
     auto truth = md::read_mesh(slurp(case_dir / c["files"]["ground_truth"].get<std::string>()), md::MeshFormat::kOff);

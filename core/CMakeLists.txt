@@ -3,6 +3,7 @@ add_library(meshdenoise_core STATIC
   mesh/tri_mesh.cpp
   mesh/adjacency.cpp
   mesh/weld.cpp
+  mesh/shapes.cpp
   denoise/ntf_options.cpp
   denoise/tensor_field.cpp
   denoise/ntf.cpp

@@ -236,7 +236,7 @@ components:
     method:
       name: method
       in: query
-      schema: {type: string, enum: [ntf], default: ntf}
+      schema: {type: string, enum: [ntf, laplacian, taubin, amcf, fnf, bilateral-normal, guided-normal], default: ntf}
   requestBodies:
     Mesh:
       required: true
@@ -293,7 +293,7 @@ components:
       additionalProperties: false
       required: [method, crease_angle, iterations, tensor_iterations, output, draco]
       properties:
-        method: {type: string, enum: [ntf]}
+        method: {type: string, enum: [ntf, laplacian, taubin, amcf, fnf, bilateral-normal, guided-normal]}
         crease_angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 180}
         iterations: {type: integer, minimum: 0, maximum: 1000}
         tensor_iterations: {type: integer, minimum: 0, maximum: 100}

@@ -64,6 +64,28 @@ ApiResponse no_such_job(const ApiRequest& r) {
   return problem_response(make_problem(404, "no job " + r.id.substr(0, 64)), r.path);
 }
 
+nlohmann::json methods_json() {
+  static const std::map<std::string, const char*> kDescriptions = {
+      {"ntf", "normal-tensor denoising, Tsuchie & Higashi, Graphical Models 74 (2012); the default"},
+      {"laplacian", "uniform Laplacian smoothing (Eq. 2 of the paper); shrinks"},
+      {"taubin", "Taubin lambda|mu smoothing (SIGGRAPH 1995)"},
+      {"amcf", "anisotropic mean curvature flow (Hildebrandt & Polthier 2004)"},
+      {"fnf", "face-normal-field vertex update from bilateral-filtered normals (Eq. 6)"},
+      {"bilateral-normal", "bilateral normal filtering (Zheng et al., IEEE TVCG 2011)"},
+      {"guided-normal", "guided mesh normal filtering (Zhang et al., Pacific Graphics 2015)"}};
+  nlohmann::json list = nlohmann::json::array();
+  for (md::Method m : md::all_methods()) {
+    md::MethodOptions o;
+    o.method = m;
+    nlohmann::json params = params_schema_json();
+    params["iterations"]["default"] = md::main_iterations(o);
+    if (m != md::Method::kNtf) params.erase("tensor_iterations");
+    list.push_back({{"name", md::method_name(m)}, {"default", m == md::Method::kNtf},
+                    {"description", kDescriptions.at(md::method_name(m))}, {"parameters", params}});
+  }
+  return list;
+}
+
 }  // namespace
 
 std::string ApiRequest::header(const std::string& lower_name) const {
@@ -239,9 +261,7 @@ ApiResponse Api::info(const ApiRequest&) {
   return json_response(
       200, {{"name", "meshdenoise"},
             {"version", kVersion},
-            {"methods", {{{"name", "ntf"}, {"default", true},
-                          {"description", "normal-tensor denoising, Tsuchie & Higashi, Graphical Models 74 (2012)"},
-                          {"parameters", params_schema_json()}}}},
+            {"methods", methods_json()},
             {"input_formats", {"glb", "gltf", "drc", "off", "ply", "obj"}},
             {"output_formats", {"glb", "gltf", "drc"}},
             {"limits", {{"max_upload_bytes", config_.max_upload_bytes}, {"max_vertices", config_.max_vertices},

@@ -82,7 +82,10 @@ std::optional<Problem> parse_params(const std::multimap<std::string, std::string
       double v = 0;
       if (auto p = parse_number(key, value, v)) return p;
       if (key == "crease_angle") out.ntf.crease_angle_deg = v;
-      if (key == "iterations") out.ntf.iterations = static_cast<int>(v);
+      if (key == "iterations") {
+        out.ntf.iterations = static_cast<int>(v);
+        out.iterations_given = true;
+      }
       if (key == "tensor_iterations") out.ntf.tensor_iterations = static_cast<int>(v);
     } else if (key == "output") {
       const auto f = md::format_from_name(value);
@@ -94,7 +97,12 @@ std::optional<Problem> parse_params(const std::multimap<std::string, std::string
         return make_problem(422, "parameter draco must be true or false, got '" + value.substr(0, 40) + "'");
       out.draco = value == "true" || value == "1";
     } else if (key == "method") {
-      if (value != "ntf") return make_problem(422, "parameter method must be one of: ntf; got '" + value.substr(0, 40) + "'");
+      if (!md::method_from_name(value)) {
+        std::string names;
+        for (md::Method m : md::all_methods()) names += std::string(names.empty() ? "" : ", ") + md::method_name(m);
+        return make_problem(422, "parameter method must be one of: " + names + "; got '" + value.substr(0, 40) + "'");
+      }
+      out.method = value;
     } else {
       return make_problem(422, "unknown parameter '" + key.substr(0, 40) +
                                    "'; known: crease_angle, iterations, tensor_iterations, output, draco, method, format");
@@ -105,10 +113,19 @@ std::optional<Problem> parse_params(const std::multimap<std::string, std::string
   return std::nullopt;
 }
 
+md::MethodOptions JobParams::method_options() const {
+  md::MethodOptions o;
+  o.method = md::method_from_name(method).value_or(md::Method::kNtf);
+  o.ntf = ntf;
+  md::set_crease_angle(o, ntf.crease_angle_deg);
+  if (iterations_given) md::set_main_iterations(o, ntf.iterations);
+  return o;
+}
+
 nlohmann::json JobParams::to_json() const {
   return {{"method", method},
           {"crease_angle", ntf.crease_angle_deg},
-          {"iterations", ntf.iterations},
+          {"iterations", md::main_iterations(method_options())},
           {"tensor_iterations", ntf.tensor_iterations},
           {"output", md::format_name(output)},
           {"draco", draco}};
@@ -127,7 +144,9 @@ nlohmann::json params_schema_json() {
   params["crease_angle"]["exclusiveMaximum"] = true;
   params["output"] = {{"type", "string"}, {"enum", {"glb", "gltf", "drc"}}, {"default", "the input's format"}};
   params["draco"] = {{"type", "boolean"}, {"default", false}, {"description", "compress glTF output with KHR_draco_mesh_compression"}};
-  params["method"] = {{"type", "string"}, {"enum", {"ntf"}}, {"default", "ntf"}};
+  std::vector<std::string> names;
+  for (md::Method m : md::all_methods()) names.push_back(md::method_name(m));
+  params["method"] = {{"type", "string"}, {"enum", names}, {"default", "ntf"}};
   return params;
 }
 
@@ -137,6 +156,7 @@ std::optional<JobParams> JobParams::from_json(const nlohmann::json& j) {
   p.method = j.value("method", p.method);
   p.ntf.crease_angle_deg = j.value("crease_angle", p.ntf.crease_angle_deg);
   p.ntf.iterations = j.value("iterations", p.ntf.iterations);
+  p.iterations_given = j.value("iterations_given", true);
   p.ntf.tensor_iterations = j.value("tensor_iterations", p.ntf.tensor_iterations);
   const auto f = md::format_from_name(j.value("output", std::string("glb")));
   if (!f) return std::nullopt;

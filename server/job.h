@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "denoise/ntf_options.h"
+#include "denoise/methods.h"
 #include "io/mesh_io.h"
 #include "pipeline/denoise_document.h"
 #include "problem.h"
@@ -26,13 +26,15 @@ inline bool is_terminal(JobState s) { return s == JobState::kSucceeded || s == J
 
 // What the caller asked for. Parsed and range-checked from query or form fields.
 struct JobParams {
-  std::string method = "ntf";
+  std::string method = "ntf";                      // any name of md::all_methods()
   md::NtfOptions ntf;                              // crease_angle, iterations, tensor_iterations
+  bool iterations_given = false;                   // else a method other than ntf uses its own default
   md::MeshFormat output = md::MeshFormat::kGlb;    // default: the input's format
   bool draco = false;                              // compress glTF output (KHR_draco_mesh_compression)
 
   nlohmann::json to_json() const;
   static std::optional<JobParams> from_json(const nlohmann::json& j);
+  md::MethodOptions method_options() const;  // what the core runs
 };
 
 // Parses `fields` (query and form parameters) for an input of `input_format`. Unknown fields

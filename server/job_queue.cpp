@@ -187,7 +187,7 @@ void JobQueue::run(const std::shared_ptr<Job>& job) {
     }
     notify_change();
   };
-  auto result = md::denoise_document(*doc, job->params.ntf, control);
+  auto result = md::denoise_document(*doc, job->params.method_options(), control);
   if (!result.ok()) {
     const bool cancelled = result.status().code() == md::StatusCode::kCancelled;
     return finish(*job, cancelled ? JobState::kCancelled : JobState::kFailed,

@@ -71,7 +71,11 @@ nlohmann::json record_of(const Job& job) {
   std::lock_guard<std::mutex> lock(job.mutex);
   nlohmann::json j = {{"id", job.id},
                       {"state", state_name(job.state)},
-                      {"params", job.params.to_json()},
+                      {"params", [&] {
+                         nlohmann::json p = job.params.to_json();
+                         p["iterations_given"] = job.params.iterations_given;
+                         return p;
+                       }()},
                       {"input_format", md::format_name(job.input_format)},
                       {"input_bytes", job.input_bytes},
                       {"created_ms", to_ms(job.created)},

@@ -6,6 +6,8 @@ add_executable(meshdenoise_tests
   test_mesh.cpp
   test_ntf.cpp
   test_io.cpp
+  test_metrics.cpp
+  test_methods.cpp
   test_shared.cpp
 )
 target_link_libraries(meshdenoise_tests PRIVATE meshdenoise_io GTest::gtest_main)

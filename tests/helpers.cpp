@@ -1,109 +1,11 @@
 #include "helpers.h"
 
-#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <map>
-#include <random>
 #include <sstream>
 
 namespace md::test {
-
-TriMesh subdivided_octahedron(int levels) {
-  TriMesh m;
-  m.positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  m.triangles = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<uint32_t, uint32_t>, uint32_t> midpoint;
-    auto mid = [&](uint32_t a, uint32_t b) {
-      const auto key = std::minmax(a, b);
-      auto it = midpoint.find(key);
-      if (it != midpoint.end()) return it->second;
-      m.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
-      const uint32_t id = static_cast<uint32_t>(m.positions.size() - 1);
-      midpoint[key] = id;
-      return id;
-    };
-    std::vector<Triangle> next;
-    for (const Triangle& t : m.triangles) {
-      const uint32_t ab = mid(t[0], t[1]), bc = mid(t[1], t[2]), ca = mid(t[2], t[0]);
-      next.push_back({t[0], ab, ca});
-      next.push_back({ab, t[1], bc});
-      next.push_back({ca, bc, t[2]});
-      next.push_back({ab, bc, ca});
-    }
-    m.triangles = std::move(next);
-  }
-  return m;
-}
-
-TriMesh grid_cube(int n) {
-  TriMesh m;
-  std::map<std::array<int, 3>, uint32_t> ids;  // integer lattice coordinates -> vertex
-  auto vertex = [&](std::array<int, 3> c) {
-    auto it = ids.find(c);
-    if (it != ids.end()) return it->second;
-    m.positions.emplace_back(2.0 * c[0] / n - 1.0, 2.0 * c[1] / n - 1.0, 2.0 * c[2] / n - 1.0);
-    return ids[c] = static_cast<uint32_t>(m.positions.size() - 1);
-  };
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int side = 0; side < 2; ++side) {
-      const int u_axis = (axis + 1) % 3, v_axis = (axis + 2) % 3;
-      for (int i = 0; i < n; ++i) {
-        for (int j = 0; j < n; ++j) {
-          auto at = [&](int a, int b) {
-            std::array<int, 3> c{};
-            c[axis] = side * n;
-            c[u_axis] = a;
-            c[v_axis] = b;
-            return vertex(c);
-          };
-          const uint32_t p00 = at(i, j), p10 = at(i + 1, j), p11 = at(i + 1, j + 1), p01 = at(i, j + 1);
-          if (side == 1) {  // outward normals: u x v points along +axis
-            m.triangles.push_back({p00, p10, p11});
-            m.triangles.push_back({p00, p11, p01});
-          } else {
-            m.triangles.push_back({p00, p11, p10});
-            m.triangles.push_back({p00, p01, p11});
-          }
-        }
-      }
-    }
-  }
-  return m;
-}
-
-TriMesh torus(double R, double r, int u, int v) {
-  TriMesh m;
-  for (int i = 0; i < u; ++i) {
-    for (int j = 0; j < v; ++j) {
-      const double a = 2 * M_PI * i / u, b = 2 * M_PI * j / v;
-      m.positions.emplace_back((R + r * std::cos(b)) * std::cos(a), (R + r * std::cos(b)) * std::sin(a), r * std::sin(b));
-    }
-  }
-  auto id = [&](int i, int j) { return static_cast<uint32_t>(((i + u) % u) * v + (j + v) % v); };
-  for (int i = 0; i < u; ++i) {
-    for (int j = 0; j < v; ++j) {
-      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  }
-  return m;
-}
-
-TriMesh add_noise(const TriMesh& mesh, double sigma_rel, uint32_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> gauss(0.0, 1.0);
-  const double sigma = sigma_rel * mean_edge_length(mesh);
-  TriMesh out = mesh;
-  for (Vec3& p : out.positions) {
-    Vec3 dir(gauss(rng), gauss(rng), gauss(rng));
-    dir.normalize();
-    p += sigma * gauss(rng) * dir;
-  }
-  return out;
-}
 
 std::filesystem::path source_dir() { return MESHDENOISE_SOURCE_DIR; }
 

@@ -5,23 +5,14 @@
 #include <filesystem>
 #include <string>
 
-#include "mesh/tri_mesh.h"
+#include "mesh/shapes.h"
 
 namespace md::test {
 
-// Octahedron with each face split `levels` times into 4 (no projection: flat faces, sharp
-// edges). levels = 4 gives the paper's Fig. 1 mesh: |V| = 1026, |F| = 2048.
-TriMesh subdivided_octahedron(int levels);
-
-// Axis-aligned cube [-1,1]^3, every face an n x n grid of quads split into triangles.
-TriMesh grid_cube(int n);
-
-// Torus with major radius R, minor radius r, `u` x `v` vertices.
-TriMesh torus(double R, double r, int u, int v);
-
-// Every vertex moved by sigma * mean_edge * N(0,1) along a uniformly random direction (the
-// corpus noise model of METRICS.md), from a fixed seed.
-TriMesh add_noise(const TriMesh& mesh, double sigma_rel, uint32_t seed);
+using shapes::add_noise;
+using shapes::grid_cube;
+using shapes::subdivided_octahedron;
+using shapes::torus;
 
 // The shared data folder (MESHDENOISE_SHARED_DIR, else ../shared beside the repository), or
 // empty when it is absent: tests that need it skip with a message.

@@ -185,6 +185,7 @@ TEST_F(ServerTest, ErrorsAreProblemDocumentsThatSayWhatToFix) {
   expect_problem(client_->Post("/v1/jobs?iterations=5000", glb, "model/gltf-binary"), 422, "iterations");
   expect_problem(client_->Post("/v1/jobs?crease_angle=abc", glb, "model/gltf-binary"), 422, "crease_angle");
   expect_problem(client_->Post("/v1/jobs?colour=red", glb, "model/gltf-binary"), 422, "unknown parameter");
+  expect_problem(client_->Post("/v1/jobs?method=median", glb, "model/gltf-binary"), 422, "bilateral-normal");
   expect_problem(client_->Post("/v1/jobs", "glTF but not really", "model/gltf-binary"), 400, "GLB");
   expect_problem(client_->Post("/v1/jobs", std::string(300000, 'x'), "model/gltf-binary"), 413, "exceeds the limit");
   expect_problem(client_->Get("/v1/jobs/0123456789abcdef0123456789abcdef"), 404, "no job");
@@ -212,6 +213,17 @@ TEST_F(ServerTest, ErrorsAreProblemDocumentsThatSayWhatToFix) {
   httplib::Client gzip("127.0.0.1", server_->port());
   gzip.set_compress(true);  // 400 kB of zeros travel as ~400 bytes
   expect_problem(gzip.Post("/v1/jobs", std::string(400000, '\0'), "model/gltf-binary"), 413, "after decompression");
+}
+
+TEST_F(ServerTest, EveryMethodRunsAsAJob) {
+  start();
+  for (const char* method : {"laplacian", "taubin", "amcf", "fnf", "bilateral-normal", "guided-normal"}) {
+    const json job = submit(mesh_file(MeshFormat::kGlb), MeshFormat::kGlb, std::string("?method=") + method);
+    EXPECT_EQ(job["parameters"]["method"], method);
+    const json done = wait_done(job["id"]);
+    EXPECT_EQ(done["state"], "succeeded") << method << done.dump();
+    EXPECT_EQ(done["statistics"]["vertices"], 258) << method;
+  }
 }
 
 TEST_F(ServerTest, FinishedJobsExpireAfterTheRetention) {

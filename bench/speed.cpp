@@ -1,0 +1,123 @@
+// bench/speed: every method on generated noisy cubes of about 13k, 200k, 1M and 3.7M
+// triangles, at 1 thread and at all threads (Google Benchmark). Counters: seconds per
+// iteration of the method, triangle-iterations per second, peak resident memory of the run.
+// Filter with --benchmark_filter (e.g. 'ntf/' or '/1000' for the 1M mesh).
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "bench_common.h"
+#include "denoise/methods.h"
+#include "mesh/shapes.h"
+
+namespace {
+
+// Peak resident set since the last reset (Linux: writing 5 to clear_refs resets VmHWM).
+void reset_peak_memory() { std::ofstream("/proc/self/clear_refs") << "5"; }
+double peak_memory_mb() {
+  std::ifstream f("/proc/self/status");
+  for (std::string line; std::getline(f, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return 0.0;
+}
+
+// Grid resolution per size label (thousands of triangles): 12 n^2 triangles.
+const std::map<int, int> kGrid = {{13, 33}, {200, 129}, {1000, 289}, {3700, 555}};
+
+const md::TriMesh& mesh_of(int kilo_triangles) {
+  static std::map<int, std::unique_ptr<md::TriMesh>> cache;
+  auto& slot = cache[kilo_triangles];
+  if (!slot) {
+    cache.clear();  // keep one mesh in memory at a time
+    auto& fresh = cache[kilo_triangles];
+    fresh = std::make_unique<md::TriMesh>(md::shapes::add_noise(md::shapes::grid_cube(kGrid.at(kilo_triangles)), 0.2, 7));
+    return *fresh;
+  }
+  return *slot;
+}
+
+void run_method(benchmark::State& state, md::Method method) {
+  const int kilo = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  const md::TriMesh& mesh = mesh_of(kilo);
+  md::MethodOptions options;
+  options.method = method;
+  md::RunControl control;
+  control.threads = threads;
+  const int iterations = md::main_iterations(options);
+  double peak = 0;
+  for (auto _ : state) {
+    reset_peak_memory();
+    auto result = md::denoise(mesh, options, control);
+    if (!result.ok()) state.SkipWithError(result.status().message().c_str());
+    benchmark::DoNotOptimize(result);
+    peak = std::max(peak, peak_memory_mb());
+  }
+  const double per_run = state.iterations();
+  state.counters["triangles"] = static_cast<double>(mesh.face_count());
+  state.counters["threads"] = md::resolved_thread_count(threads);
+  state.counters["s_per_iter"] =
+      benchmark::Counter(per_run * iterations, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["tri_iter_per_s"] =
+      benchmark::Counter(per_run * iterations * static_cast<double>(mesh.face_count()), benchmark::Counter::kIsRate);
+  state.counters["peak_MB"] = peak;
+}
+
+void register_all() {
+  const int all = md::resolved_thread_count(0);
+  for (md::Method method : md::all_methods()) {
+    for (const auto& [kilo, n] : kGrid) {
+      for (int threads : {1, all}) {
+        if (threads == all && all == 1) continue;
+        auto* b = benchmark::RegisterBenchmark((std::string(md::method_name(method)) + "/" + std::to_string(kilo) + "k").c_str(),
+                                               [method](benchmark::State& s) { run_method(s, method); });
+        b->Args({kilo, threads})->ArgNames({"ktri", "threads"})->Unit(benchmark::kSecond)->UseRealTime();
+        b->Iterations(kilo >= 1000 ? 1 : (kilo >= 200 ? 2 : 10));
+      }
+    }
+  }
+}
+
+// Console output as usual, then the same runs as one Markdown table (the README's speed table).
+class MarkdownReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& r : runs) rows_.push_back(r);
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    std::printf("\n| method | triangles | threads | seconds | s per iteration | triangle-iterations/s | peak MB |\n"
+                "|---|---|---|---|---|---|---|\n");
+    for (const Run& r : rows_) {
+      auto counter = [&](const char* name) {
+        auto it = r.counters.find(name);
+        if (it == r.counters.end()) return 0.0;
+        return it->second.value;  // rates are already final when reported
+      };
+      const std::string name = r.benchmark_name();
+      std::printf("| %s | %.0f | %.0f | %.3f | %.4f | %.3g | %.0f |\n", name.substr(0, name.find('/')).c_str(),
+                  counter("triangles"), counter("threads"), r.GetAdjustedRealTime(), counter("s_per_iter"),
+                  counter("tri_iter_per_s"), counter("peak_MB"));
+    }
+  }
+
+ private:
+  std::vector<Run> rows_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::printf("bench/speed: %s\n", md::bench::machine_line(0).c_str());
+  register_all();
+  benchmark::Initialize(&argc, argv);
+  MarkdownReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}

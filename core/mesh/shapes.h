@@ -1,0 +1,26 @@
+// Procedural meshes for tests, benchmarks and demos: shapes with known geometry (sharp edges,
+// flat faces, smooth curvature) and the corpus noise model.
+#pragma once
+
+#include <cstdint>
+
+#include "mesh/tri_mesh.h"
+
+namespace md::shapes {
+
+// Octahedron with each face split `levels` times into 4 (no projection: flat faces, sharp
+// edges). levels = 4 gives the paper's Fig. 1 mesh: |V| = 1026, |F| = 2048.
+TriMesh subdivided_octahedron(int levels);
+
+// Axis-aligned cube [-1,1]^3, every face an n x n grid of quads split into triangles
+// (12 n^2 triangles).
+TriMesh grid_cube(int n);
+
+// Torus with major radius R, minor radius r, `u` x `v` vertices.
+TriMesh torus(double R, double r, int u, int v);
+
+// Every vertex moved by sigma_rel * mean edge * N(0,1) along a uniformly random direction (the
+// corpus noise model of METRICS.md), from a fixed seed.
+TriMesh add_noise(const TriMesh& mesh, double sigma_rel, uint32_t seed);
+
+}  // namespace md::shapes
