@@ -1,8 +1,18 @@
 #!/usr/bin/env bash
-# Installs what the build and the tests need, builds, and runs every test (ctest).
-# This is the README's test command and the whole of .ci/run.
+# Installs what the build and the tests need, builds, and runs every test (ctest); then builds
+# the same tree with AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/ and runs the
+# suite again there (any sanitizer report fails the run). This is the README's test command and
+# the whole of .ci/run. MESHDENOISE_SKIP_SANITIZERS=1 skips the second pass.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --test
 bash scripts/build.sh -DMESHDENOISE_BUILD_TESTS=ON
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure --timeout 900
+
+if [ "${MESHDENOISE_SKIP_SANITIZERS:-0}" != 1 ]; then
+  export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
+  export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  BUILD_DIR=build-asan bash scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMESHDENOISE_SANITIZE=ON \
+    -DMESHDENOISE_BUILD_TESTS=ON -DMESHDENOISE_BUILD_BENCH=OFF
+  ctest --test-dir build-asan --output-on-failure --timeout 900
+fi

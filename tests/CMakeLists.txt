@@ -35,6 +35,6 @@ if(TARGET meshdenoise-server)
   add_test(NAME server_curl COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server_curl_test.sh ${CMAKE_BINARY_DIR}/bin)
   set_tests_properties(server server_curl PROPERTIES TIMEOUT 600)
 endif()
-if(TARGET meshdenoise-server)
+if(TARGET meshdenoise-server AND NOT MESHDENOISE_SANITIZE)  # sanitizer runtimes are not image packages
   add_test(NAME docker_image COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_test.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
 endif()

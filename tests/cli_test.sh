@@ -38,6 +38,19 @@ check "csv rows" '[ "$(wc -l < "$tmp/s.csv")" -eq 7 ]'
 "$bin" -q "$tmp/out.drc" "$tmp/from_drc.glb" --draco
 check "drc -> draco glb" '[ -s "$tmp/from_drc.glb" ]'
 
+# meshdenoise-render: PNGs of one and of two meshes, coloured by class and by error.
+render="$1/meshdenoise-render"
+"$render" "$tmp/one.png" "$tmp/out.glb" --size 128
+"$render" "$tmp/two.png" "$tmp/in.off" "$tmp/out.off" --size 128 --color error --truth "$tmp/in.off"
+"$render" "$tmp/cls.png" "$tmp/out.off" --size 128 --color class
+png_size() { od -An -tu1 -j16 -N8 "$1" | awk '{print $3*256+$4 "x" $7*256+$8}'; }  # IHDR width x height
+check "render writes a PNG" '[ "$(head -c 8 "$tmp/one.png" | od -An -c | tr -d " ")" = "211PNG\r\n032\n" ]'
+check "tiles side by side" '[ "$(png_size "$tmp/two.png")" = "256x128" ] && [ "$(png_size "$tmp/cls.png")" = "128x128" ]'
+set +e
+"$render" "$tmp/x.png" "$tmp/in.off" --color error > /dev/null 2>&1; rc_render=$?
+set -e
+check "error colouring needs --truth" '[ $rc_render -ne 0 ]'
+
 printf 'glTF garbage' > "$tmp/bad.glb"
 set +e
 err=$("$bin" "$tmp/bad.glb" "$tmp/x.glb" 2>&1); rc=$?

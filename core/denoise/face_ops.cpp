@@ -100,6 +100,15 @@ void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::
   mesh.positions.swap(next);
 }
 
+FilterSetup prepare_filter(const TriMesh& mesh, int threads) {
+  FilterSetup s;
+  s.adj = build_adjacency(mesh);
+  s.ring = build_face_ring(mesh, s.adj);
+  compute_face_geometry(mesh, threads, s.geometry);
+  s.unit = mean_adjacent_centroid_distance(mesh, s.ring, s.geometry);
+  return s;
+}
+
 DenoiseResult finish_result(TriMesh mesh, std::vector<double> convergence, double seconds) {
   DenoiseResult r;
   r.seconds.total = seconds;

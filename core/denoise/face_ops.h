@@ -8,6 +8,7 @@
 #include "denoise/run_control.h"
 #include "mesh/adjacency.h"
 #include "mesh/tri_mesh.h"
+#include "util/parallel.h"
 
 namespace md {
 
@@ -35,6 +36,22 @@ void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const st
 // V_i += (1/|F_i|) sum_{f in F_i} n_f (n_f . (c_f - V_i)); fixed vertices do not move.
 void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& face_normals, int threads);
 
+// What the normal filters set up once: adjacency, face ring, face geometry of the input, and
+// the mean distance between centroids of edge-adjacent faces (the unit of their sigmas).
+struct FilterSetup {
+  Adjacency adj;
+  FaceRing ring;
+  FaceGeometry geometry;
+  double unit = 1.0;
+};
+FilterSetup prepare_filter(const TriMesh& mesh, int threads);
+
+// `iterations` explicit Jacobi steps: each recomputes the face geometry, sets
+// next[i] = moved(i, geometry) for every free vertex, records c_n and reports progress.
+template <typename Moved>
+Status explicit_steps(TriMesh& mesh, const Adjacency& adj, int iterations, const RunControl& control, int& step,
+                      int total, std::vector<double>& convergence, Moved moved);
+
 // A DenoiseResult of a method other than ntf; denoise() adds the §5 saliency.
 DenoiseResult finish_result(TriMesh mesh, std::vector<double> convergence, double seconds);
 
@@ -43,4 +60,22 @@ DenoiseResult finish_result(TriMesh mesh, std::vector<double> convergence, doubl
 namespace md {
 // Mean |after_i - before_i| (the c_n series of every method).
 double mean_displacement(const std::vector<Vec3>& before, const std::vector<Vec3>& after);
+
+template <typename Moved>
+Status explicit_steps(TriMesh& mesh, const Adjacency& adj, int iterations, const RunControl& control, int& step,
+                      int total, std::vector<double>& convergence, Moved moved) {
+  FaceGeometry g;
+  std::vector<Vec3> next(mesh.vertex_count());
+  for (int it = 0; it < iterations; ++it) {
+    if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+    compute_face_geometry(mesh, control.threads, g);
+    parallel_for(mesh.vertex_count(), control.threads, [&](std::size_t i) {
+      next[i] = adj.fixed[i] ? mesh.positions[i] : moved(i, g);
+    });
+    convergence.push_back(mean_displacement(mesh.positions, next));
+    mesh.positions.swap(next);
+    control.report("denoise", ++step, total);
+  }
+  return Status::Ok();
+}
 }  // namespace md

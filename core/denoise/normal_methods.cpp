@@ -47,40 +47,28 @@ StatusOr<DenoiseResult> denoise_fnf(const TriMesh& input, const FnfOptions& o, c
   if (o.normal_passes < 0 || !(o.sigma_s > 0) || !(o.step > 0 && o.step <= 1) || o.iterations < 0)
     return Unprocessable("fnf: normal_passes >= 0, sigma_s > 0, step in (0, 1], iterations >= 0");
   const auto start = Clock::now();
-  const Adjacency adj = build_adjacency(input);
-  const FaceRing ring = build_face_ring(input, adj);
-  FaceGeometry g;
-  compute_face_geometry(input, control.threads, g);
-  const double sigma_c = mean_adjacent_centroid_distance(input, ring, g);
+  const FilterSetup setup = prepare_filter(input, control.threads);
   int step = 0;
   const int total = o.normal_passes + o.iterations;
-  const std::vector<Vec3> filtered = bilateral_filter(ring, g, sigma_c, o.sigma_s, o.normal_passes, control.threads, control, step, total);
+  const std::vector<Vec3> filtered =
+      bilateral_filter(setup.ring, setup.geometry, setup.unit, o.sigma_s, o.normal_passes, control.threads, control, step, total);
   TriMesh mesh = input;
-  std::vector<Vec3> next(mesh.vertex_count());
   std::vector<double> convergence;
-  for (int it = 0; it < o.iterations; ++it) {
-    if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
-    compute_face_geometry(mesh, control.threads, g);
-    // Eq. 6: each face pulls its two edges at i onto its filtered plane, weighted by area.
-    parallel_for(mesh.vertex_count(), control.threads, [&](std::size_t i) {
-      next[i] = mesh.positions[i];
-      if (adj.fixed[i]) return;
-      Vec3 sum = Vec3::Zero();
-      double weight = 0.0;
-      for (uint32_t s = adj.face_offsets[i]; s < adj.face_offsets[i + 1]; ++s) {
-        const uint32_t f = adj.face_ids[s];
-        const Triangle& t = mesh.triangles[f];
-        const Vec3& n = filtered[f];
-        for (uint32_t j : t)
-          if (j != i) sum += g.areas[f] * n * n.dot(mesh.positions[j] - mesh.positions[i]);
-        weight += g.areas[f];
-      }
-      if (weight > 0.0) next[i] += (o.step / weight) * sum;
-    });
-    convergence.push_back(mean_displacement(mesh.positions, next));
-    mesh.positions.swap(next);
-    control.report("denoise", ++step, total);
-  }
+  const Adjacency& adj = setup.adj;
+  // Eq. 6: each face pulls its two edges at i onto its filtered plane, weighted by area.
+  MD_RETURN_IF_ERROR(explicit_steps(mesh, adj, o.iterations, control, step, total, convergence,
+                                    [&](std::size_t i, const FaceGeometry& g) {
+    Vec3 sum = Vec3::Zero();
+    double weight = 0.0;
+    for (uint32_t s = adj.face_offsets[i]; s < adj.face_offsets[i + 1]; ++s) {
+      const uint32_t f = adj.face_ids[s];
+      const Vec3& n = filtered[f];
+      for (uint32_t j : mesh.triangles[f])
+        if (j != i) sum += g.areas[f] * n * n.dot(mesh.positions[j] - mesh.positions[i]);
+      weight += g.areas[f];
+    }
+    return weight > 0.0 ? Vec3(mesh.positions[i] + (o.step / weight) * sum) : mesh.positions[i];
+  }));
   return finish_result(std::move(mesh), std::move(convergence), since(start));
 }
 
@@ -90,17 +78,13 @@ StatusOr<DenoiseResult> denoise_bilateral_normal(const TriMesh& input, const Bil
   if (!(o.sigma_c_multiple > 0) || !(o.sigma_s > 0) || o.normal_iterations < 0 || o.vertex_iterations < 0)
     return Unprocessable("bilateral-normal: sigmas > 0, iterations >= 0");
   const auto start = Clock::now();
-  const Adjacency adj = build_adjacency(input);
-  const FaceRing ring = build_face_ring(input, adj);
-  FaceGeometry g;
-  compute_face_geometry(input, control.threads, g);
-  const double sigma_c = o.sigma_c_multiple * mean_adjacent_centroid_distance(input, ring, g);
+  const FilterSetup setup = prepare_filter(input, control.threads);
   int step = 0;
   const int total = o.normal_iterations + o.vertex_iterations;
-  const std::vector<Vec3> filtered =
-      bilateral_filter(ring, g, sigma_c, o.sigma_s, o.normal_iterations, control.threads, control, step, total);
+  const std::vector<Vec3> filtered = bilateral_filter(setup.ring, setup.geometry, o.sigma_c_multiple * setup.unit, o.sigma_s,
+                                                      o.normal_iterations, control.threads, control, step, total);
   if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
-  return vertex_updates(input, adj, filtered, o.vertex_iterations, control, step, total, start);
+  return vertex_updates(input, setup.adj, filtered, o.vertex_iterations, control, step, total, start);
 }
 
 namespace {
@@ -184,23 +168,21 @@ StatusOr<DenoiseResult> denoise_guided_normal(const TriMesh& input, const Guided
       o.vertex_iterations < 0)
     return Unprocessable("guided-normal: radius and sigmas > 0, iterations >= 0");
   const auto start = Clock::now();
-  const Adjacency adj = build_adjacency(input);
-  const FaceRing ring = build_face_ring(input, adj);
-  FaceGeometry g;
-  compute_face_geometry(input, control.threads, g);
-  const double unit = mean_adjacent_centroid_distance(input, ring, g);
-  const FaceRing neighbourhood = radius_neighbourhoods(ring, g, o.radius_multiple * unit);
+  const FilterSetup setup = prepare_filter(input, control.threads);
+  const FaceGeometry& g = setup.geometry;
+  const double unit = setup.unit;
+  const FaceRing neighbourhood = radius_neighbourhoods(setup.ring, g, o.radius_multiple * unit);
   std::vector<Vec3> normals = g.normals, guide(normals.size()), next(normals.size());
   int step = 0;
   const int total = o.normal_iterations + o.vertex_iterations;
   for (int it = 0; it < o.normal_iterations; ++it) {
     if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
-    guidance_normals(input, ring, g, normals, control.threads, guide);
+    guidance_normals(input, setup.ring, g, normals, control.threads, guide);
     bilateral_normal_pass(neighbourhood, g, guide, o.sigma_c_multiple * unit, o.sigma_s, control.threads, normals, next);
     normals.swap(next);
     control.report("denoise", ++step, total);
   }
-  return vertex_updates(input, adj, normals, o.vertex_iterations, control, step, total, start);
+  return vertex_updates(input, setup.adj, normals, o.vertex_iterations, control, step, total, start);
 }
 
 }  // namespace md

@@ -98,23 +98,15 @@ StatusOr<DenoiseResult> denoise_amcf(const TriMesh& input, const AmcfOptions& o,
   TriMesh mesh = input;
   const double k = o.step * std::pow(mean_edge_length(input), 2);
   const double sin_half_phi = std::sin(0.5 * o.crease_angle_deg * M_PI / 180.0);
-  FaceGeometry g;
-  std::vector<Vec3> next(mesh.vertex_count());
   std::vector<double> convergence;
-  for (int it = 0; it < o.iterations; ++it) {
-    if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
-    compute_face_geometry(mesh, control.threads, g);
-    parallel_for(mesh.vertex_count(), control.threads, [&](std::size_t i) {
-      next[i] = mesh.positions[i];
-      if (adj.fixed[i]) return;
-      double ring_area = 0.0;  // S: area of the 1-ring
-      for (uint32_t s = adj.face_offsets[i]; s < adj.face_offsets[i + 1]; ++s) ring_area += g.areas[adj.face_ids[s]];
-      if (ring_area > 0.0) next[i] += (3.0 * k / ring_area) * anisotropic_curvature(mesh, adj, g.normals, i, sin_half_phi);
-    });
-    convergence.push_back(mean_displacement(mesh.positions, next));
-    mesh.positions.swap(next);
-    control.report("denoise", it + 1, o.iterations);
-  }
+  int step = 0;
+  MD_RETURN_IF_ERROR(explicit_steps(mesh, adj, o.iterations, control, step, o.iterations, convergence,
+                                    [&](std::size_t i, const FaceGeometry& g) {
+    double ring_area = 0.0;  // S: area of the 1-ring
+    for (uint32_t s = adj.face_offsets[i]; s < adj.face_offsets[i + 1]; ++s) ring_area += g.areas[adj.face_ids[s]];
+    if (!(ring_area > 0.0)) return mesh.positions[i];
+    return Vec3(mesh.positions[i] + (3.0 * k / ring_area) * anisotropic_curvature(mesh, adj, g.normals, i, sin_half_phi));
+  }));
   return finish_result(std::move(mesh), std::move(convergence), std::chrono::duration<double>(Clock::now() - start).count());
 }
 
