@@ -12,7 +12,8 @@ ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure --timeout 900
 if [ "${MESHDENOISE_SKIP_SANITIZERS:-0}" != 1 ]; then
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-  BUILD_DIR=build-asan bash scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMESHDENOISE_SANITIZE=ON \
-    -DMESHDENOISE_BUILD_TESTS=ON -DMESHDENOISE_BUILD_BENCH=OFF
+  # -O1 -g1 (line tables): about half the build time of -O2 -g, with usable sanitizer stacks.
+  BUILD_DIR=build-asan bash scripts/build.sh -DCMAKE_BUILD_TYPE=None "-DCMAKE_CXX_FLAGS=-O1 -g1" \
+    -DMESHDENOISE_SANITIZE=ON -DMESHDENOISE_BUILD_TESTS=ON -DMESHDENOISE_BUILD_BENCH=OFF
   ctest --test-dir build-asan --output-on-failure --timeout 900
 fi

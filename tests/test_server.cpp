@@ -11,6 +11,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include <csignal>
 #include <thread>
 
 namespace md {
@@ -41,7 +42,13 @@ fs::path samples_dir() {
   return dir;
 }
 struct SamplesFolder : ::testing::Environment {
-  void SetUp() override { fs::remove_all(samples_dir()); fs::create_directories(samples_dir()); }
+  void SetUp() override {
+    // The server may answer 413 and close while a client is still sending; like curl, the
+    // tests take that as EPIPE from send(), not as a process-killing SIGPIPE.
+    signal(SIGPIPE, SIG_IGN);
+    fs::remove_all(samples_dir());
+    fs::create_directories(samples_dir());
+  }
   void TearDown() override { fs::remove_all(samples_dir()); }
 };
 const auto* const kSamplesFolder = ::testing::AddGlobalTestEnvironment(new SamplesFolder);
@@ -124,7 +131,7 @@ class ServerTest : public ::testing::Test {
 };
 
 TEST_F(ServerTest, UploadsInEveryFormatFinishWithSaliencyAndTheSameVertexCount) {
-  start();
+  ASSERT_NO_FATAL_FAILURE(start());
   for (MeshFormat f : {MeshFormat::kGlb, MeshFormat::kGltf, MeshFormat::kDrc}) {
     const json job = submit(mesh_file(f), f);
     const std::string id = job["id"];
@@ -161,7 +168,7 @@ TEST_F(ServerTest, UploadsInEveryFormatFinishWithSaliencyAndTheSameVertexCount) 
 }
 
 TEST_F(ServerTest, MultipartUploadWithFormParametersAndDracoOutput) {
-  start();
+  ASSERT_NO_FATAL_FAILURE(start());
   httplib::MultipartFormDataItems items = {{"file", mesh_file(MeshFormat::kGlb), "scan.glb", "application/octet-stream"},
                                            {"iterations", "7", "", ""}, {"draco", "true", "", ""}};
   auto res = client_->Post("/v1/jobs", items);
@@ -179,7 +186,7 @@ TEST_F(ServerTest, MultipartUploadWithFormParametersAndDracoOutput) {
 }
 
 TEST_F(ServerTest, ErrorsAreProblemDocumentsThatSayWhatToFix) {
-  start({"--max-upload-bytes", "200000"});
+  ASSERT_NO_FATAL_FAILURE(start({"--max-upload-bytes", "200000"}));
   const std::string glb = mesh_file(MeshFormat::kGlb);
   expect_problem(client_->Post("/v1/jobs", glb, "text/plain"), 415, "unsupported content type");
   expect_problem(client_->Post("/v1/jobs?iterations=5000", glb, "model/gltf-binary"), 422, "iterations");
@@ -216,7 +223,7 @@ TEST_F(ServerTest, ErrorsAreProblemDocumentsThatSayWhatToFix) {
 }
 
 TEST_F(ServerTest, EveryMethodRunsAsAJob) {
-  start();
+  ASSERT_NO_FATAL_FAILURE(start());
   for (const char* method : {"laplacian", "taubin", "amcf", "fnf", "bilateral-normal", "guided-normal"}) {
     const json job = submit(mesh_file(MeshFormat::kGlb), MeshFormat::kGlb, std::string("?method=") + method);
     EXPECT_EQ(job["parameters"]["method"], method);
@@ -227,7 +234,7 @@ TEST_F(ServerTest, EveryMethodRunsAsAJob) {
 }
 
 TEST_F(ServerTest, FinishedJobsExpireAfterTheRetention) {
-  start({"--retention", "1"});
+  ASSERT_NO_FATAL_FAILURE(start({"--retention", "1"}));
   const json job = submit(mesh_file(MeshFormat::kGlb), MeshFormat::kGlb);
   ASSERT_EQ(wait_done(job["id"])["state"], "succeeded");
   const std::string path = "/v1/jobs/" + job["id"].get<std::string>();
@@ -241,7 +248,7 @@ TEST_F(ServerTest, FinishedJobsExpireAfterTheRetention) {
 }
 
 TEST_F(ServerTest, ApiKeyIsRequiredExceptOnProbes) {
-  start({"--api-key", "s3cret"});
+  ASSERT_NO_FATAL_FAILURE(start({"--api-key", "s3cret"}));
   expect_problem(client_->Get("/v1/info"), 401, "API key");
   EXPECT_EQ(status_of(client_->Get("/healthz")), 200);
   EXPECT_EQ(status_of(client_->Get("/readyz")), 200);
@@ -257,7 +264,7 @@ TEST_F(ServerTest, ApiKeyIsRequiredExceptOnProbes) {
 }
 
 TEST_F(ServerTest, CancelStopsARunningJobAndDeleteRemovesAFinishedOne) {
-  start({"--workers", "1"});
+  ASSERT_NO_FATAL_FAILURE(start({"--workers", "1"}));
   const std::string big = mesh_file(MeshFormat::kGlb, 6, 3);  // 16,386 vertices, 1000 iterations
   const json job = submit(big, MeshFormat::kGlb, "?iterations=1000");
   const std::string id = job["id"];
@@ -278,7 +285,7 @@ TEST_F(ServerTest, CancelStopsARunningJobAndDeleteRemovesAFinishedOne) {
 }
 
 TEST_F(ServerTest, AFullQueueAnswers503WithRetryAfter) {
-  start({"--workers", "1", "--queue-size", "1"});
+  ASSERT_NO_FATAL_FAILURE(start({"--workers", "1", "--queue-size", "1"}));
   const std::string big = mesh_file(MeshFormat::kGlb, 6, 4);
   const json running = submit(big, MeshFormat::kGlb, "?iterations=1000");
   for (int i = 0; i < 500 && json::parse(body_of(client_->Get(("/v1/jobs/" + running["id"].get<std::string>()).c_str())))["state"] != "running"; ++i)
@@ -294,7 +301,7 @@ TEST_F(ServerTest, AFullQueueAnswers503WithRetryAfter) {
 }
 
 TEST_F(ServerTest, SixteenConcurrentClientsAllGetCorrectResults) {
-  start({"--queue-size", "32"});
+  ASSERT_NO_FATAL_FAILURE(start({"--queue-size", "32"}));
   std::vector<std::thread> clients;
   std::vector<std::string> failures(16);
   for (int c = 0; c < 16; ++c) {
@@ -329,7 +336,7 @@ TEST_F(ServerTest, SixteenConcurrentClientsAllGetCorrectResults) {
 }
 
 TEST_F(ServerTest, RestartAfterKill9ServesFinishedResultsAndRecordsInterruptedJobs) {
-  start({"--workers", "1"});
+  ASSERT_NO_FATAL_FAILURE(start({"--workers", "1"}));
   const json finished = submit(mesh_file(MeshFormat::kGlb), MeshFormat::kGlb);
   ASSERT_EQ(wait_done(finished["id"])["state"], "succeeded");
   const std::string result_before = body_of(client_->Get(("/v1/jobs/" + finished["id"].get<std::string>() + "/result").c_str()));
@@ -353,7 +360,7 @@ TEST_F(ServerTest, RestartAfterKill9ServesFinishedResultsAndRecordsInterruptedJo
 }
 
 TEST_F(ServerTest, SigtermDrainsAndExitsZero) {
-  start();
+  ASSERT_NO_FATAL_FAILURE(start());
   EXPECT_EQ(status_of(client_->Get("/readyz")), 200);
   const json job = submit(mesh_file(MeshFormat::kGlb), MeshFormat::kGlb);
   EXPECT_EQ(server_->stop(SIGTERM, 40), 0);
@@ -363,7 +370,7 @@ TEST_F(ServerTest, SigtermDrainsAndExitsZero) {
 }
 
 TEST_F(ServerTest, EveryRouteIsInTheOpenApiDescriptionAndResponsesMatchItsSchemas) {
-  start();
+  ASSERT_NO_FATAL_FAILURE(start());
   auto info = client_->Get("/v1/info");
   save_sample("Info", info->body);
   save_sample("Health", body_of(client_->Get("/healthz")));
