@@ -8,12 +8,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 
 #include "bench_common.h"
 #include "eval/metrics.h"
+#include "io/file_bytes.h"
 #include "io/mesh_io.h"
 #include "pipeline/denoise_document.h"
 
@@ -22,10 +22,9 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
+  std::string bytes;
+  md::read_file_bytes(p.string(), bytes);  // a missing file reads as empty and fails to parse
+  return bytes;
 }
 
 struct Row {

@@ -30,6 +30,7 @@ add_library(meshdenoise_io STATIC
   io/draco_codec.cpp
   io/drc_io.cpp
   io/mesh_io.cpp
+  io/file_bytes.cpp
   pipeline/denoise_document.cpp
 )
 target_include_directories(meshdenoise_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,7 +1,6 @@
 #include "api.h"
 
-#include <fstream>
-#include <sstream>
+#include "io/file_bytes.h"
 
 namespace mds {
 
@@ -204,12 +203,9 @@ ApiResponse Api::job_result(const ApiRequest& r) {
   if (state != JobState::kSucceeded)
     return problem_response(make_problem(409, std::string("the job is ") + state_name(state) +
                                                   "; the result is available once it has succeeded"), r.path);
-  std::ifstream f(store_.result_path(*job), std::ios::binary);
-  if (!f) return problem_response(make_problem(404, "the result has expired or was deleted"), r.path);
-  std::ostringstream s;
-  s << f.rdbuf();
   ApiResponse res;
-  res.body = s.str();
+  if (!md::read_file_bytes(store_.result_path(*job).string(), res.body))
+    return problem_response(make_problem(404, "the result has expired or was deleted"), r.path);
   res.content_type = md::content_type(job->params.output);
   res.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + job->id + "_denoised." +
                                                       md::format_name(job->params.output) + "\"");

@@ -1,5 +1,7 @@
 #include "job_store.h"
 
+#include "io/file_bytes.h"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -58,14 +60,7 @@ bool write_atomic(const fs::path& path, std::string_view bytes, StoreError* erro
   return true;
 }
 
-bool read_whole(const fs::path& path, std::string& out) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return false;
-  std::ostringstream s;
-  s << f.rdbuf();
-  out = s.str();
-  return true;
-}
+bool read_whole(const fs::path& path, std::string& out) { return md::read_file_bytes(path.string(), out); }
 
 nlohmann::json record_of(const Job& job) {
   std::lock_guard<std::mutex> lock(job.mutex);

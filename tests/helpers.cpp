@@ -1,5 +1,7 @@
 #include "helpers.h"
 
+#include "io/file_bytes.h"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -18,16 +20,12 @@ std::filesystem::path shared_dir() {
 }
 
 std::string read_file(const std::filesystem::path& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
+  std::string bytes;
+  read_file_bytes(path.string(), bytes);
+  return bytes;
 }
 
-void write_file(const std::filesystem::path& path, const std::string& bytes) {
-  std::ofstream f(path, std::ios::binary);
-  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
+void write_file(const std::filesystem::path& path, const std::string& bytes) { write_file_bytes(path.string(), bytes); }
 
 int run_command(const std::string& command, std::string* output) {
   FILE* pipe = popen(command.c_str(), "r");

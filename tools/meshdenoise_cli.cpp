@@ -3,9 +3,8 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
+#include "io/file_bytes.h"
 #include "io/mesh_io.h"
 #include "pipeline/denoise_document.h"
 
@@ -22,21 +21,6 @@ struct CliArgs {
   int draco_bits = 14;
   bool quiet = false;
 };
-
-bool read_file(const std::string& path, std::string& out) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return false;
-  std::ostringstream s;
-  s << f.rdbuf();
-  out = s.str();
-  return true;
-}
-
-bool write_file(const std::string& path, const std::string& bytes) {
-  std::ofstream f(path, std::ios::binary);
-  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  return static_cast<bool>(f);
-}
 
 int fail(const std::string& message) {
   std::fprintf(stderr, "meshdenoise: %s\n", message.c_str());
@@ -57,7 +41,7 @@ int run(const CliArgs& args) {
   if (!in_format) return fail("cannot tell the format of '" + args.input + "' (use .glb .gltf .drc .off .ply .obj)");
   if (!out_format) return fail("cannot tell the format of '" + args.output + "' (use .glb .gltf .drc .off .ply .obj)");
   std::string bytes;
-  if (!read_file(args.input, bytes)) return fail("cannot read '" + args.input + "'");
+  if (!md::read_file_bytes(args.input, bytes)) return fail("cannot read '" + args.input + "'");
   auto doc = md::read_mesh(bytes, *in_format);
   if (!doc.ok()) return fail(args.input + ": " + doc.status().message());
 
@@ -81,8 +65,8 @@ int run(const CliArgs& args) {
   write.legend_crease_angle_deg = args.crease_angle;
   auto out = md::write_mesh(doc.value(), result.value().outputs, write);
   if (!out.ok()) return fail(args.output + ": " + out.status().message());
-  if (!write_file(args.output, out.value())) return fail("cannot write '" + args.output + "'");
-  if (!args.saliency_csv.empty() && !write_file(args.saliency_csv, md::saliency_csv(result.value().outputs)))
+  if (!md::write_file_bytes(args.output, out.value())) return fail("cannot write '" + args.output + "'");
+  if (!args.saliency_csv.empty() && !md::write_file_bytes(args.saliency_csv, md::saliency_csv(result.value().outputs)))
     return fail("cannot write '" + args.saliency_csv + "'");
 
   const md::DocumentSummary& s = result.value().summary;

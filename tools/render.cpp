@@ -8,11 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include "denoise/tensor_field.h"
+#include "io/file_bytes.h"
 #include "io/mesh_io.h"
 #include "mesh/weld.h"
 
@@ -99,12 +98,11 @@ void draw(const md::TriMesh& mesh, const Camera& cam, Image& img, int x0, int ti
 }
 
 md::TriMesh load(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
+  std::string bytes;
   const auto format = md::format_from_extension(path);
   if (!format) throw std::runtime_error("unknown format: " + path);
-  auto doc = md::read_mesh(s.str(), *format);
+  if (!md::read_file_bytes(path, bytes)) throw std::runtime_error("cannot read " + path);
+  auto doc = md::read_mesh(bytes, *format);
   if (!doc.ok()) throw std::runtime_error(path + ": " + doc.status().message());
   md::TriMesh all;  // parts concatenated
   for (const md::TriMesh& part : doc.value().parts) {
