@@ -15,5 +15,7 @@ if [ "${MESHDENOISE_SKIP_SANITIZERS:-0}" != 1 ]; then
   # -O1 -g1 (line tables): about half the build time of -O2 -g, with usable sanitizer stacks.
   BUILD_DIR=build-asan bash scripts/build.sh -DCMAKE_BUILD_TYPE=None "-DCMAKE_CXX_FLAGS=-O1 -g1" \
     -DMESHDENOISE_SANITIZE=ON -DMESHDENOISE_BUILD_TESTS=ON -DMESHDENOISE_BUILD_BENCH=OFF
-  ctest --test-dir build-asan --output-on-failure --timeout 900
+  # The corpus sweep and the node-side output validation re-run, slowly, code paths that the
+  # other tests already drive under the sanitizers; they run in the Release pass above.
+  ctest --test-dir build-asan --output-on-failure --timeout 900 -E '^(Corpus\.|validate_outputs$)' 
 fi
