@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <csignal>
+#include <map>
 #include <thread>
 
 namespace md {
@@ -231,6 +232,40 @@ TEST_F(ServerTest, EveryMethodRunsAsAJob) {
     EXPECT_EQ(done["state"], "succeeded") << method << done.dump();
     EXPECT_EQ(done["statistics"]["vertices"], 258) << method;
   }
+}
+
+TEST_F(ServerTest, EveryExternalTestFileGetsASuccessOrAProblemAndTheServerStaysUp) {
+  if (test::shared_dir().empty()) GTEST_SKIP() << "../shared is absent: skipping the external-file sweep";
+  ASSERT_NO_FATAL_FAILURE(start({"--queue-size", "512"}));
+  std::map<int, int> answers;
+  int files = 0;
+  std::vector<std::string> accepted;
+  for (const auto& entry : fs::recursive_directory_iterator(test::shared_dir() / "data" / "external")) {
+    const auto format = entry.is_regular_file() ? format_from_extension(entry.path().string()) : std::nullopt;
+    if (!format) continue;
+    ++files;
+    auto res = client_->Post("/v1/jobs?iterations=1", test::read_file(entry.path()), type_of(*format));
+    ASSERT_TRUE(res) << entry.path() << ": the server did not answer";
+    ++answers[res->status];
+    if (res->status == 202) {
+      accepted.push_back(json::parse(res->body)["id"]);
+      continue;
+    }
+    EXPECT_TRUE(res->status >= 400 && res->status < 500) << entry.path() << " -> " << res->status;
+    EXPECT_EQ(res->get_header_value("Content-Type"), "application/problem+json") << entry.path();
+    EXPECT_FALSE(json::parse(res->body)["detail"].get<std::string>().empty()) << entry.path();
+  }
+  int succeeded = 0;
+  for (const std::string& id : accepted) succeeded += wait_done(id)["state"] == "succeeded";
+  EXPECT_EQ(status_of(client_->Get("/healthz")), 200);
+  std::printf("%d files:", files);
+  for (const auto& [status, n] : answers) std::printf(" %d x %d", n, status);
+  std::printf("; %d of %zu accepted jobs succeeded\n", succeeded, accepted.size());
+  EXPECT_GT(files, 150);
+  EXPECT_EQ(succeeded, static_cast<int>(accepted.size()));
+  const fs::path probes = test::shared_dir() / "data" / "external" / "generated-probes";
+  expect_problem(client_->Post("/v1/jobs", test::read_file(probes / "evil_abs_uri.gltf"), "model/gltf+json"), 415, "external file");
+  expect_problem(client_->Post("/v1/jobs", test::read_file(probes / "evil_draco.gltf"), "model/gltf+json"), 400, "bufferView 99");
 }
 
 TEST_F(ServerTest, FinishedJobsExpireAfterTheRetention) {
