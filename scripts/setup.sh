@@ -4,6 +4,7 @@
 # them build from the same package list.
 #   scripts/setup.sh            build + runtime packages
 #   scripts/setup.sh --test     also the test tools (npm packages from package-lock.json)
+#   scripts/setup.sh --fuzz     also clang and its libFuzzer/sanitizer/OpenMP runtimes (tests/fuzz/run.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,6 +18,8 @@ PACKAGES=(
   libspdlog-dev libcpp-httplib-dev libcli11-dev libstb-dev
   libgtest-dev libgmock-dev libbenchmark-dev curl
 )
+
+if [ "${1:-}" = "--fuzz" ]; then PACKAGES+=(clang-14 libclang-rt-14-dev libomp-14-dev); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

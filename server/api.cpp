@@ -12,19 +12,6 @@ ApiResponse problem_response(const Problem& p, const std::string& instance) {
   return r;
 }
 
-namespace {
-
-const char* kVersion = "0.1.0";
-
-ApiResponse json_response(int status, const nlohmann::json& j) {
-  ApiResponse r;
-  r.status = status;
-  r.body = j.dump();
-  return r;
-}
-
-// The upload's format: ?format= (or form field), else the content type, else the file name,
-// else the magic bytes of an application/octet-stream body.
 std::optional<md::MeshFormat> upload_format(const ApiRequest& r) {
   if (auto it = r.fields.find("format"); it != r.fields.end()) return md::format_from_name(it->second);
   const std::string type = r.body_type.substr(0, r.body_type.find(';'));
@@ -41,6 +28,17 @@ std::optional<md::MeshFormat> upload_format(const ApiRequest& r) {
     if (r.body.rfind("DRACO", 0) == 0) return md::MeshFormat::kDrc;
   }
   return std::nullopt;
+}
+
+namespace {
+
+const char* kVersion = "0.1.0";
+
+ApiResponse json_response(int status, const nlohmann::json& j) {
+  ApiResponse r;
+  r.status = status;
+  r.body = j.dump();
+  return r;
 }
 
 bool constant_time_equal(const std::string& a, const std::string& b) {

@@ -40,6 +40,10 @@ struct ApiResponse {
 
 ApiResponse problem_response(const Problem& p, const std::string& instance = "");
 
+// The upload's format: ?format= (or form field), else the content type, else the file name,
+// else the magic bytes of an application/octet-stream body. None when nothing names one.
+std::optional<md::MeshFormat> upload_format(const ApiRequest& r);
+
 class Api {
  public:
   Api(const ServerConfig& config, JobStore& store, JobQueue& queue, Metrics& metrics);

@@ -59,6 +59,17 @@ void apply(const ApiResponse& from, httplib::Response& to) {
   }
 }
 
+// The Content-Length a request declares, 0 when it has none.
+std::size_t declared_length(const httplib::Request& req) {
+  return std::strtoull(req.get_header_value("Content-Length").c_str(), nullptr, 10);
+}
+
+ApiResponse unauthorized() {
+  ApiResponse res = problem_response(make_problem(401, "this server requires an API key: send Authorization: Bearer KEY or X-API-Key: KEY"));
+  res.headers.emplace_back("WWW-Authenticate", "Bearer");
+  return res;
+}
+
 ApiRequest plain_request(const httplib::Request& req) {
   ApiRequest r;
   r.path = req.path;
@@ -135,62 +146,72 @@ struct HttpServer::Impl {
   Impl(const ServerConfig& c, Api& a, Metrics& m) : config(c), api(a), metrics(m) {}
 
   // Reads the body (raw, or the multipart "file" part and form fields) counting every byte
-  // after decoding, so chunked and gzip bodies meet the same limit. False when too large.
-  bool read_body(const httplib::Request& req, const httplib::ContentReader& reader, ApiRequest& r) {
-    std::size_t total = 0;
-    bool too_large = false;
-    auto count = [&](std::size_t n) {
+  // after decoding, so chunked and gzip bodies meet the same limit; returns why it is refused,
+  // or "". Past the limit the rest is still read and dropped: the client, still sending, then
+  // gets to read the 413 (closing a socket with unread input resets the connection, and most
+  // clients report a write error instead of the answer), and the connection stays in step (an
+  // unread body would be parsed as the next request). Decompressing is the one costly part of
+  // dropping, so a compressed body stops being read kDrainCompressed bytes past the limit.
+  // (httplib itself drops a body whose declared Content-Length is over the limit, see configure.)
+  static constexpr std::size_t kDrainCompressed = 64u << 20;
+  std::string too_large(std::size_t declared) const {
+    return (declared > 0 ? "the body (" + std::to_string(declared) + " bytes) is" : std::string("the body is")) +
+           " larger than the limit of " + std::to_string(config.max_upload_bytes) +
+           " bytes (counted after decompression); use a smaller mesh or ask the operator to raise --max-upload-bytes";
+  }
+  std::string read_body(const httplib::Request& req, const httplib::ContentReader& reader, ApiRequest& r,
+                        std::string refusal) {
+    std::size_t total = 0;  // `refusal`: why the body is refused, once it is ("" = not yet)
+    if (refusal.empty() && declared_length(req) > config.max_upload_bytes) refusal = too_large(declared_length(req));
+    auto keep = [&](std::size_t n) {
       total += n;
-      too_large = total > config.max_upload_bytes;
-      return !too_large;
+      if (total > config.max_upload_bytes && refusal.empty()) refusal = too_large(0);
+      if (!refusal.empty()) std::string().swap(r.body);
+      return refusal.empty();
     };
+    const bool compressed = !req.get_header_value("Content-Encoding").empty();
+    auto go_on = [&] { return refusal.empty() || !compressed || total <= config.max_upload_bytes + kDrainCompressed; };
     if (req.is_multipart_form_data()) {
       r.multipart = true;
-      std::string part;
+      auto field = r.fields.end();
       reader(
           [&](const httplib::MultipartFormData& item) {
-            part = item.name;
-            if (part == "file") {
+            field = r.fields.end();
+            if (item.name == "file") {
               r.filename = item.filename;
               r.body_type = item.content_type;
+            } else {
+              field = r.fields.emplace(item.name, std::string());
             }
             return true;
           },
           [&](const char* data, size_t n) {
-            if (!count(n)) return false;
-            if (part == "file") {
-              r.body.append(data, n);
-            } else {
-              auto it = r.fields.find(part);
-              if (it == r.fields.end()) it = r.fields.emplace(part, std::string());
-              if (it->second.size() + n > 1024) return false;  // form fields are short parameters
-              it->second.append(data, n);
-            }
-            return true;
+            if (!keep(n)) return go_on();
+            std::string& into = field == r.fields.end() ? r.body : field->second;
+            into.append(data, n);
+            if (field != r.fields.end() && into.size() > 1024 && refusal.empty())
+              refusal = "form field '" + field->first.substr(0, 64) + "' is longer than 1024 bytes; form fields are short parameters";
+            return go_on();
           });
     } else {
       reader([&](const char* data, size_t n) {
-        if (!count(n)) return false;
-        r.body.append(data, n);
-        return true;
+        if (keep(n)) r.body.append(data, n);
+        return go_on();
       });
     }
     metrics.bytes_in += total;
-    return !too_large;
+    return refusal;
   }
 
   void upload_route(const char* pattern, ApiResponse (Api::*handler)(const ApiRequest&)) {
     server.Post(pattern, [this, handler](const httplib::Request& req, httplib::Response& res,
                                          const httplib::ContentReader& reader) {
       ApiRequest r = plain_request(req);
-      if (!read_body(req, reader, r)) {
-        apply(problem_response(make_problem(413, "the body is larger than " + std::to_string(config.max_upload_bytes) +
-                                                     " bytes (after decompression); use a smaller mesh or ask the operator to raise --max-upload-bytes")),
-              res);
-        res.set_header("Connection", "close");
-        return;
-      }
-      apply((api.*handler)(r), res);
+      // Without a valid key the body is dropped (read, as any refused body is) and the answer is 401.
+      const bool authorized = api.authorized(r);
+      const std::string refusal = read_body(req, reader, r, authorized ? "" : "unauthorized");
+      if (!authorized) return apply(unauthorized(), res);
+      apply(refusal.empty() ? (api.*handler)(r) : problem_response(make_problem(413, refusal)), res);
     });
   }
 
@@ -217,16 +238,11 @@ struct HttpServer::Impl {
   // Before the body is read: request id, API key, declared length and encodings.
   httplib::Server::HandlerResponse pre_route(const httplib::Request& req, httplib::Response& res) {
     res.set_header("X-Request-Id", request_id(req));
-    if (!public_route(req.path) && !api.authorized(plain_request(req))) {
-      apply(problem_response(make_problem(401, "this server requires an API key: send Authorization: Bearer KEY or X-API-Key: KEY")), res);
-      res.set_header("WWW-Authenticate", "Bearer");
-      return httplib::Server::HandlerResponse::Handled;
-    }
-    const std::string length = req.get_header_value("Content-Length");
-    if (!length.empty() && std::strtoull(length.c_str(), nullptr, 10) > config.max_upload_bytes) {
-      apply(problem_response(make_problem(413, "Content-Length " + length + " exceeds the limit of " +
-                                                   std::to_string(config.max_upload_bytes) + " bytes")), res);
-      res.set_header("Connection", "close");
+    // A request with a body is left to its route, which reads the body before refusing it, so
+    // that the connection stays in step (see read_body); upload routes check the key there.
+    const bool has_body = declared_length(req) > 0 || req.has_header("Transfer-Encoding");
+    if (!public_route(req.path) && !api.authorized(plain_request(req)) && !(has_body && req.method == "POST")) {
+      apply(unauthorized(), res);
       return httplib::Server::HandlerResponse::Handled;
     }
     return httplib::Server::HandlerResponse::Unhandled;
@@ -246,13 +262,27 @@ struct HttpServer::Impl {
     server.set_read_timeout(60);
     server.set_write_timeout(60);
     server.set_keep_alive_timeout(10);
+    // A declared length over the limit: httplib reads and drops the body and answers 413 (the
+    // error handler words it); a client that sent "Expect: 100-continue" (curl does for large
+    // bodies) is told at once and never sends it.
     server.set_payload_max_length(config.max_upload_bytes);
+    server.set_expect_100_continue_handler([this](const httplib::Request& req, httplib::Response& res) {
+      res.set_header("X-Request-Id", request_id(req));
+      if (!api.authorized(plain_request(req))) {
+        apply(unauthorized(), res);
+        return 401;
+      }
+      if (declared_length(req) <= config.max_upload_bytes) return 100;
+      res.status = 413;  // the error handler writes the problem document
+      return 413;
+    });
     server.set_pre_routing_handler([this](const auto& req, auto& res) { return pre_route(req, res); });
     server.set_logger([this](const auto& req, const auto& res) { log(req, res); });
-    server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    server.set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
       if (!res.body.empty()) return;
-      const std::string detail = res.status == 404 ? "no route " + req.method + " " + req.path.substr(0, 100) + "; see GET /v1/info"
-                                                   : "the request could not be processed";
+      std::string detail = "the request could not be processed";
+      if (res.status == 404) detail = "no route " + req.method + " " + req.path.substr(0, 100) + "; see GET /v1/info";
+      if (res.status == 413) detail = too_large(declared_length(req));
       apply(problem_response(make_problem(res.status, detail)), res);
     });
     server.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {

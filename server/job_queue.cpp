@@ -122,6 +122,8 @@ void JobQueue::worker_loop() {
       finish(*job, JobState::kFailed, make_problem(507, "the job ran out of memory; try a smaller mesh"));
     } catch (const std::exception& e) {
       finish(*job, JobState::kFailed, make_problem(500, std::string("internal error: ") + e.what()));
+    } catch (...) {
+      finish(*job, JobState::kFailed, make_problem(500, "internal error"));
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -187,7 +189,7 @@ void JobQueue::run(const std::shared_ptr<Job>& job) {
     }
     notify_change();
   };
-  auto result = md::denoise_document(*doc, job->params.method_options(), control);
+  auto result = options_.denoise(*doc, job->params.method_options(), control);
   if (!result.ok()) {
     const bool cancelled = result.status().code() == md::StatusCode::kCancelled;
     return finish(*job, cancelled ? JobState::kCancelled : JobState::kFailed,

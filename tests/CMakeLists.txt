@@ -23,13 +23,19 @@ add_test(NAME validate_outputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/validate
 set_tests_properties(cli validate_outputs PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 
 if(TARGET meshdenoise-server)
-  add_executable(meshdenoise_server_tests helpers.cpp server_process.cpp test_server.cpp)
+  add_subdirectory(fuzz)
+  add_executable(meshdenoise_server_tests helpers.cpp server_process.cpp test_server.cpp test_server_faults.cpp)
   target_link_libraries(meshdenoise_server_tests PRIVATE meshdenoise_io PkgConfig::HTTPLIB GTest::gtest_main)
   target_include_directories(meshdenoise_server_tests PRIVATE /usr/include/nlohmann)
   target_compile_definitions(meshdenoise_server_tests PRIVATE MESHDENOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     MESHDENOISE_BIN_DIR="${CMAKE_BINARY_DIR}/bin" TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE
     TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_NO_INCLUDE_STB_IMAGE TINYGLTF_NO_INCLUDE_STB_IMAGE_WRITE)
   add_dependencies(meshdenoise_server_tests meshdenoise-server)
+  add_executable(meshdenoise_service_tests helpers.cpp server_process.cpp test_service.cpp)
+  target_link_libraries(meshdenoise_service_tests PRIVATE meshdenoise_service GTest::gtest_main)
+  target_compile_definitions(meshdenoise_service_tests PRIVATE MESHDENOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    MESHDENOISE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  gtest_discover_tests(meshdenoise_service_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
   # One process, tests in order: the API-schema test reads the responses the others saved.
   add_test(NAME server COMMAND meshdenoise_server_tests)
   add_test(NAME server_curl COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server_curl_test.sh ${CMAKE_BINARY_DIR}/bin)

@@ -1,9 +1,14 @@
 #include "server_process.h"
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <sstream>
@@ -14,6 +19,18 @@
 namespace md::test {
 
 std::filesystem::path bin_dir() { return MESHDENOISE_BIN_DIR; }
+
+std::string noisy_octahedron_file(MeshFormat format, int levels, uint32_t seed) {
+  MeshDocument doc;
+  doc.parts.push_back(add_noise(subdivided_octahedron(levels), 0.2, seed));
+  PartOutput out{doc.parts[0].positions, {}};
+  out.saliency.saliency.assign(out.positions.size(), Vec3::Zero());
+  out.saliency.classes.assign(out.positions.size(), FeatureClass::kNone);
+  out.saliency.directions.assign(out.positions.size(), Vec3::Zero());
+  WriteOptions w;
+  w.format = format;
+  return write_mesh(doc, {out}, w).value();
+}
 
 std::filesystem::path make_temp_dir(const std::string& name) {
   std::string pattern = (std::filesystem::temp_directory_path() / ("meshdenoise_" + name + "_XXXXXX")).string();
@@ -76,5 +93,91 @@ int ServerProcess::stop(int sig, int timeout_s) {
 }
 
 std::string ServerProcess::log() const { return read_file(log_path_); }
+
+RawConnection::RawConnection(int port) {
+  fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) close();
+}
+
+RawConnection::~RawConnection() { close(); }
+
+void RawConnection::close() {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+}
+
+bool RawConnection::send(const std::string& bytes) {
+  for (std::size_t sent = 0; fd_ >= 0 && sent < bytes.size();) {
+    const ssize_t n = ::send(fd_, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+    if (n <= 0) return false;
+    sent += static_cast<std::size_t>(n);
+  }
+  return fd_ >= 0;
+}
+
+bool RawConnection::fill(std::chrono::steady_clock::time_point deadline) {
+  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+  pollfd p{fd_, POLLIN, 0};
+  if (fd_ < 0 || left.count() <= 0 || ::poll(&p, 1, static_cast<int>(left.count())) <= 0) return false;
+  char buf[65536];
+  const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+  if (n <= 0) return false;
+  buffer_.append(buf, static_cast<std::size_t>(n));
+  return true;
+}
+
+RawConnection::Response RawConnection::read_response(int timeout_ms) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  std::size_t head_end;
+  while ((head_end = buffer_.find("\r\n\r\n")) == std::string::npos)
+    if (!fill(deadline)) return {};
+  Response r;
+  r.head = buffer_.substr(0, head_end + 2);
+  std::size_t length = 0;
+  std::string lower = r.head;
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (const std::size_t at = lower.find("\r\ncontent-length:"); at != std::string::npos)
+    length = std::stoul(lower.substr(at + 17));
+  while (buffer_.size() < head_end + 4 + length)
+    if (!fill(deadline)) return {};
+  r.body = buffer_.substr(head_end + 4, length);
+  buffer_.erase(0, head_end + 4 + length);
+  r.status = r.head.rfind("HTTP/1.1 ", 0) == 0 ? std::atoi(r.head.c_str() + 9) : 0;
+  return r;
+}
+
+bool RawConnection::closed_by_server(int timeout_ms) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  while (fd_ >= 0 && std::chrono::steady_clock::now() < deadline) {
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, 50) <= 0) continue;
+    char buf[4096];
+    const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+    if (n <= 0) return true;
+    buffer_.append(buf, static_cast<std::size_t>(n));
+  }
+  return false;
+}
+
+int open_fd_count(pid_t pid) {
+  int n = 0;
+  std::error_code ec;
+  for (auto it = std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec);
+       !ec && it != std::filesystem::directory_iterator(); it.increment(ec))
+    ++n;
+  return n;
+}
+
+int thread_count(pid_t pid) {
+  std::istringstream status(read_file("/proc/" + std::to_string(pid) + "/status"));
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("Threads:", 0) == 0) return std::stoi(line.substr(8));
+  return -1;
+}
 
 }  // namespace md::test

@@ -4,9 +4,12 @@
 #include <signal.h>
 #include <sys/types.h>
 
+#include <chrono>
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include "io/mesh_io.h"
 
 namespace md::test {
 
@@ -18,6 +21,7 @@ class ServerProcess {
   ~ServerProcess();  // SIGKILL if still running
 
   int port() const { return port_; }
+  pid_t pid() const { return pid_; }
   bool running() const { return port_ > 0; }
   // Sends `sig` and waits up to `timeout_s` for the exit; returns the exit status (or -1).
   int stop(int sig = SIGTERM, int timeout_s = 30);
@@ -30,6 +34,36 @@ class ServerProcess {
 };
 
 std::filesystem::path bin_dir();
+
+// A noisy subdivided octahedron as a file of `format`, written by our own writer (so no
+// ../shared is needed): levels 3 = 512 triangles, 4 = 2048, 5 = 8192, 6 = 32768.
+std::string noisy_octahedron_file(MeshFormat format, int levels = 3, uint32_t seed = 1);
+
+// One loopback TCP connection spoken to byte by byte, for what an HTTP client library hides:
+// requests with lying or huge lengths, bodies cut off, answers that come before the body.
+class RawConnection {
+ public:
+  explicit RawConnection(int port);
+  ~RawConnection();
+  bool send(const std::string& bytes);  // false when the server closed or reset the connection
+  struct Response {
+    int status = 0;  // 0: no (complete) answer within the timeout, or the connection closed
+    std::string head, body;
+  };
+  // Reads one answer: status line, headers, and a body of its Content-Length.
+  Response read_response(int timeout_ms = 5000);
+  bool closed_by_server(int timeout_ms = 2000);  // true when the server closes within the timeout
+  void close();
+
+ private:
+  bool fill(std::chrono::steady_clock::time_point deadline);  // reads more into buffer_
+  int fd_ = -1;
+  std::string buffer_;
+};
+
+// Open file descriptors and threads of process `pid`, from /proc.
+int open_fd_count(pid_t pid);
+int thread_count(pid_t pid);
 std::filesystem::path make_temp_dir(const std::string& name);
 
 }  // namespace md::test

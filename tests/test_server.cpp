@@ -21,19 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// A noisy mesh as a file of `format` (written by our own writer, so no ../shared needed).
-std::string mesh_file(MeshFormat format, int levels = 3, uint32_t seed = 1) {
-  MeshDocument doc;
-  doc.parts.push_back(test::add_noise(test::subdivided_octahedron(levels), 0.2, seed));
-  PartOutput out{doc.parts[0].positions, {}};
-  out.saliency.saliency.assign(out.positions.size(), Vec3::Zero());
-  out.saliency.classes.assign(out.positions.size(), FeatureClass::kNone);
-  out.saliency.directions.assign(out.positions.size(), Vec3::Zero());
-  WriteOptions w;
-  w.format = format;
-  return write_mesh(doc, {out}, w).value();
-}
-
 const char* type_of(MeshFormat f) { return content_type(f); }
 
 // Responses and results the tests save for the schema and validator checks: one folder per run,
@@ -134,7 +121,7 @@ class ServerTest : public ::testing::Test {
 TEST_F(ServerTest, UploadsInEveryFormatFinishWithSaliencyAndTheSameVertexCount) {
   ASSERT_NO_FATAL_FAILURE(start());
   for (MeshFormat f : {MeshFormat::kGlb, MeshFormat::kGltf, MeshFormat::kDrc}) {
-    const json job = submit(mesh_file(f), f);
+    const json job = submit(test::noisy_octahedron_file(f), f);
     const std::string id = job["id"];
     EXPECT_EQ(id.size(), 32u);
     // The event stream, read to its end, finishes with the terminal event.
@@ -170,7 +157,7 @@ TEST_F(ServerTest, UploadsInEveryFormatFinishWithSaliencyAndTheSameVertexCount) 
 
 TEST_F(ServerTest, MultipartUploadWithFormParametersAndDracoOutput) {
   ASSERT_NO_FATAL_FAILURE(start());
-  httplib::MultipartFormDataItems items = {{"file", mesh_file(MeshFormat::kGlb), "scan.glb", "application/octet-stream"},
+  httplib::MultipartFormDataItems items = {{"file", test::noisy_octahedron_file(MeshFormat::kGlb), "scan.glb", "application/octet-stream"},
                                            {"iterations", "7", "", ""}, {"draco", "true", "", ""}};
   auto res = client_->Post("/v1/jobs", items);
   ASSERT_TRUE(res);
@@ -188,24 +175,25 @@ TEST_F(ServerTest, MultipartUploadWithFormParametersAndDracoOutput) {
 
 TEST_F(ServerTest, ErrorsAreProblemDocumentsThatSayWhatToFix) {
   ASSERT_NO_FATAL_FAILURE(start({"--max-upload-bytes", "200000"}));
-  const std::string glb = mesh_file(MeshFormat::kGlb);
+  const std::string glb = test::noisy_octahedron_file(MeshFormat::kGlb);
   expect_problem(client_->Post("/v1/jobs", glb, "text/plain"), 415, "unsupported content type");
   expect_problem(client_->Post("/v1/jobs?iterations=5000", glb, "model/gltf-binary"), 422, "iterations");
   expect_problem(client_->Post("/v1/jobs?crease_angle=abc", glb, "model/gltf-binary"), 422, "crease_angle");
   expect_problem(client_->Post("/v1/jobs?colour=red", glb, "model/gltf-binary"), 422, "unknown parameter");
   expect_problem(client_->Post("/v1/jobs?method=median", glb, "model/gltf-binary"), 422, "bilateral-normal");
   expect_problem(client_->Post("/v1/jobs", "glTF but not really", "model/gltf-binary"), 400, "GLB");
-  expect_problem(client_->Post("/v1/jobs", std::string(300000, 'x'), "model/gltf-binary"), 413, "exceeds the limit");
+  expect_problem(client_->Post("/v1/jobs", std::string(300000, 'x'), "model/gltf-binary"), 413, "larger than the limit");
   expect_problem(client_->Get("/v1/jobs/0123456789abcdef0123456789abcdef"), 404, "no job");
   expect_problem(client_->Get("/v1/jobs/..%2F..%2Fetc"), 404, "no ");  // never a path from client text
   expect_problem(client_->Get("/v1/nothing"), 404, "no route");
   const std::string lines = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
   const std::string pointless = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n";
   expect_problem(client_->Post("/v1/jobs?format=ply", pointless, "application/octet-stream"), 422, "no triangles");
-  const json job = submit(lines, MeshFormat::kOff);
-  EXPECT_EQ(job["parameters"]["output"], "glb");
+  EXPECT_EQ(submit(lines, MeshFormat::kOff)["parameters"]["output"], "glb");
+  // A job still running (1000 iterations on 2k triangles take a second) has no result yet.
+  const json job = submit(test::noisy_octahedron_file(MeshFormat::kGlb, 4), MeshFormat::kGlb, "?iterations=1000");
   expect_problem(client_->Get(("/v1/jobs/" + job["id"].get<std::string>() + "/result").c_str()), 409, "");
-  wait_done(job["id"]);
+  EXPECT_EQ(status_of(client_->Delete(("/v1/jobs/" + job["id"].get<std::string>()).c_str())), 202);
   // Chunked and gzip bodies meet the same limit, counted after decoding.
   httplib::Client raw("127.0.0.1", server_->port());
   auto chunked = raw.Post("/v1/jobs", [](size_t offset, httplib::DataSink& sink) {
@@ -226,7 +214,7 @@ TEST_F(ServerTest, ErrorsAreProblemDocumentsThatSayWhatToFix) {
 TEST_F(ServerTest, EveryMethodRunsAsAJob) {
   ASSERT_NO_FATAL_FAILURE(start());
   for (const char* method : {"laplacian", "taubin", "amcf", "fnf", "bilateral-normal", "guided-normal"}) {
-    const json job = submit(mesh_file(MeshFormat::kGlb), MeshFormat::kGlb, std::string("?method=") + method);
+    const json job = submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb, std::string("?method=") + method);
     EXPECT_EQ(job["parameters"]["method"], method);
     const json done = wait_done(job["id"]);
     EXPECT_EQ(done["state"], "succeeded") << method << done.dump();
@@ -270,7 +258,7 @@ TEST_F(ServerTest, EveryExternalTestFileGetsASuccessOrAProblemAndTheServerStaysU
 
 TEST_F(ServerTest, FinishedJobsExpireAfterTheRetention) {
   ASSERT_NO_FATAL_FAILURE(start({"--retention", "1"}));
-  const json job = submit(mesh_file(MeshFormat::kGlb), MeshFormat::kGlb);
+  const json job = submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb);
   ASSERT_EQ(wait_done(job["id"])["state"], "succeeded");
   const std::string path = "/v1/jobs/" + job["id"].get<std::string>();
   int status = 200;
@@ -300,7 +288,7 @@ TEST_F(ServerTest, ApiKeyIsRequiredExceptOnProbes) {
 
 TEST_F(ServerTest, CancelStopsARunningJobAndDeleteRemovesAFinishedOne) {
   ASSERT_NO_FATAL_FAILURE(start({"--workers", "1"}));
-  const std::string big = mesh_file(MeshFormat::kGlb, 6, 3);  // 16,386 vertices, 1000 iterations
+  const std::string big = test::noisy_octahedron_file(MeshFormat::kGlb, 6, 3);  // 16,386 vertices, 1000 iterations
   const json job = submit(big, MeshFormat::kGlb, "?iterations=1000");
   const std::string id = job["id"];
   for (int i = 0; i < 500; ++i) {
@@ -321,7 +309,7 @@ TEST_F(ServerTest, CancelStopsARunningJobAndDeleteRemovesAFinishedOne) {
 
 TEST_F(ServerTest, AFullQueueAnswers503WithRetryAfter) {
   ASSERT_NO_FATAL_FAILURE(start({"--workers", "1", "--queue-size", "1"}));
-  const std::string big = mesh_file(MeshFormat::kGlb, 6, 4);
+  const std::string big = test::noisy_octahedron_file(MeshFormat::kGlb, 6, 4);
   const json running = submit(big, MeshFormat::kGlb, "?iterations=1000");
   for (int i = 0; i < 500 && json::parse(body_of(client_->Get(("/v1/jobs/" + running["id"].get<std::string>()).c_str())))["state"] != "running"; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -344,7 +332,7 @@ TEST_F(ServerTest, SixteenConcurrentClientsAllGetCorrectResults) {
       httplib::Client client("127.0.0.1", server_->port());
       client.set_connection_timeout(5);
       client.set_read_timeout(30);
-      const std::string body = mesh_file(MeshFormat::kGlb, 3, 100 + c);
+      const std::string body = test::noisy_octahedron_file(MeshFormat::kGlb, 3, 100 + c);
       auto res = client.Post("/v1/jobs", body, "model/gltf-binary");
       if (!res || res->status != 202) {
         failures[c] = "submit: " + (res ? res->body : httplib::to_string(res.error()));
@@ -372,11 +360,11 @@ TEST_F(ServerTest, SixteenConcurrentClientsAllGetCorrectResults) {
 
 TEST_F(ServerTest, RestartAfterKill9ServesFinishedResultsAndRecordsInterruptedJobs) {
   ASSERT_NO_FATAL_FAILURE(start({"--workers", "1"}));
-  const json finished = submit(mesh_file(MeshFormat::kGlb), MeshFormat::kGlb);
+  const json finished = submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb);
   ASSERT_EQ(wait_done(finished["id"])["state"], "succeeded");
   const std::string result_before = body_of(client_->Get(("/v1/jobs/" + finished["id"].get<std::string>() + "/result").c_str()));
-  const json running = submit(mesh_file(MeshFormat::kGlb, 6, 5), MeshFormat::kGlb, "?iterations=1000");
-  const json queued = submit(mesh_file(MeshFormat::kGlb), MeshFormat::kGlb);
+  const json running = submit(test::noisy_octahedron_file(MeshFormat::kGlb, 6, 5), MeshFormat::kGlb, "?iterations=1000");
+  const json queued = submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb);
   for (int i = 0; i < 500 && json::parse(body_of(client_->Get(("/v1/jobs/" + running["id"].get<std::string>()).c_str())))["state"] != "running"; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   server_->stop(SIGKILL);
@@ -397,7 +385,7 @@ TEST_F(ServerTest, RestartAfterKill9ServesFinishedResultsAndRecordsInterruptedJo
 TEST_F(ServerTest, SigtermDrainsAndExitsZero) {
   ASSERT_NO_FATAL_FAILURE(start());
   EXPECT_EQ(status_of(client_->Get("/readyz")), 200);
-  const json job = submit(mesh_file(MeshFormat::kGlb), MeshFormat::kGlb);
+  const json job = submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb);
   EXPECT_EQ(server_->stop(SIGTERM, 40), 0);
   // Every job that was accepted is finished or recorded, never lost.
   const json record = json::parse(test::read_file(data_ / "jobs" / job["id"].get<std::string>() / "job.json"));

@@ -15,6 +15,7 @@ namespace md {
 namespace {
 
 constexpr double kDelta = DBL_EPSILON;  // δ of ALGORITHM.md
+const double kMinRho = std::sqrt(DBL_MIN);  // smallest ρ whose square is a normal double
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) {
@@ -39,7 +40,10 @@ void compute_edge_rho(const TriMesh& mesh, const Adjacency& adj, const std::vect
       const Vec3 d = mesh.positions[adj.neighbors[s]] - p;
       const double l = d.norm();
       const double l_perp = (d - n.dot(d) * n).norm();
-      rho[s] = (l > 0.0 && l_perp > kDelta * l) ? l * l_perp : 0.0;
+      // Invalid (§7) also when ρ² would underflow: Eq. 22-23 divide by it, and an edge of
+      // 1e-80 next to ordinary ones would turn the update into inf/NaN (found by fuzzing).
+      const double r = l * l_perp;
+      rho[s] = (l > 0.0 && l_perp > kDelta * l && r > kMinRho) ? r : 0.0;
     }
   });
 }

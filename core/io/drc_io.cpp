@@ -2,6 +2,9 @@
 // attributes whose metadata `name` is _SALIENCY, _FEATURE_CLASS or _PRINCIPAL_DIR.
 #include <draco/mesh/mesh.h>
 
+#include <algorithm>
+#include <cctype>
+
 #include "io/draco_codec.h"
 
 namespace md {
@@ -19,8 +22,22 @@ int gltf_component_type(draco::DataType dt) {
   }
 }
 
-// glTF-style name of a Draco attribute: TEXCOORD_n, COLOR_n, or the metadata name of a generic.
-std::string semantic_name(const draco::Mesh& mesh, int att_id, int& texcoords, int& colors, int& generics) {
+// A generic attribute's metadata name as a glTF custom semantic: '_' first, then letters,
+// digits and '_' only (the name is untrusted bytes; glTF JSON must be valid UTF-8), at most 64.
+// Empty when nothing usable is left.
+std::string custom_semantic(const std::string& name) {
+  std::string out = "_";
+  for (char c : name.substr(0, 64)) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '_') out += c;
+  }
+  while (out.size() > 1 && out[1] == '_') out.erase(1, 1);
+  return out.size() > 1 ? out : std::string();
+}
+
+// glTF-style name of a Draco attribute: TEXCOORD_n, COLOR_n, or the metadata name of a generic
+// (unique among the attributes already named: `used`).
+std::string semantic_name(const draco::Mesh& mesh, int att_id, int& texcoords, int& colors, int& generics,
+                          const std::vector<RawAttribute>& used) {
   const draco::PointAttribute* att = mesh.attribute(att_id);
   switch (att->attribute_type()) {
     case draco::GeometryAttribute::TEX_COORD: return "TEXCOORD_" + std::to_string(texcoords++);
@@ -29,10 +46,12 @@ std::string semantic_name(const draco::Mesh& mesh, int att_id, int& texcoords, i
   }
   const draco::AttributeMetadata* metadata = mesh.GetAttributeMetadataByAttributeId(att_id);
   std::string name;
-  if (metadata != nullptr && metadata->GetEntryString("name", &name) && !name.empty()) {
-    return name[0] == '_' ? name : "_" + name;  // glTF custom attributes start with '_'
-  }
-  return "_GENERIC_" + std::to_string(generics++);
+  if (metadata != nullptr && metadata->GetEntryString("name", &name)) name = custom_semantic(name);
+  auto taken = [&](const std::string& n) {
+    return std::any_of(used.begin(), used.end(), [&](const RawAttribute& a) { return a.semantic == n; });
+  };
+  while (name.empty() || taken(name)) name = "_GENERIC_" + std::to_string(generics++);
+  return name;
 }
 
 }  // namespace
@@ -51,7 +70,7 @@ StatusOr<MeshDocument> read_drc(std::string_view bytes, const ReadLimits& limits
       state->had_normals = true;
       continue;
     }
-    const std::string semantic = semantic_name(*mesh, id, texcoords, colors, generics);
+    const std::string semantic = semantic_name(*mesh, id, texcoords, colors, generics, state->attributes);
     MD_ASSIGN_OR_RETURN(RawAttribute raw, raw_from_draco(*att, part.vertex_count(), semantic,
                                                          gltf_component_type(att->data_type()), att->num_components()));
     state->attributes.push_back(std::move(raw));

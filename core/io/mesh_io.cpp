@@ -1,6 +1,8 @@
 // Format dispatch and conversions between formats.
 #include "io/mesh_io.h"
 
+#include <limits>
+
 #include <algorithm>
 #include <cctype>
 
@@ -106,6 +108,9 @@ StatusOr<std::string> write_mesh(const MeshDocument& doc, const std::vector<Part
     if (outputs[i].positions.size() != doc.parts[i].vertex_count() ||
         outputs[i].saliency.classes.size() != doc.parts[i].vertex_count())
       return Status(StatusCode::kInternal, "an output does not match its part's vertex count");
+    for (const Vec3& p : outputs[i].positions)  // glTF and Draco store 32-bit floats
+      if (!p.allFinite() || p.cwiseAbs().maxCoeff() > std::numeric_limits<float>::max())
+        return Unprocessable("a denoised coordinate is beyond the 32-bit float range; scale the mesh down");
   }
   bool had_normals = false;
   const std::vector<RawAttribute>* attributes = single_part_attributes(doc, had_normals);

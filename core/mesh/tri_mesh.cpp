@@ -1,6 +1,8 @@
 #include "mesh/tri_mesh.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "mesh/adjacency.h"
@@ -13,6 +15,9 @@ Status validate_mesh(const TriMesh& mesh, MeshReport* report) {
   for (std::size_t i = 0; i < n; ++i) {
     if (!mesh.positions[i].allFinite())
       return InvalidInput("vertex " + std::to_string(i) + " has a NaN or infinite coordinate");
+    // Every output format but OFF/PLY/OBJ stores 32-bit floats (glTF, Draco).
+    if (mesh.positions[i].cwiseAbs().maxCoeff() > std::numeric_limits<float>::max())
+      return InvalidInput("vertex " + std::to_string(i) + " has a coordinate beyond the 32-bit float range (3.4e38)");
   }
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     for (uint32_t v : mesh.triangles[f]) {
@@ -21,15 +26,21 @@ Status validate_mesh(const TriMesh& mesh, MeshReport* report) {
                             " but the mesh has " + std::to_string(n) + " vertices");
     }
   }
+  // Degenerate triangles are kept (ALGORITHM.md §7), but a mesh of nothing else has no surface:
+  // no normal to filter, and Draco refuses to store it.
+  auto has_area = [&](const Triangle& t) {
+    const Vec3& a = mesh.positions[t[0]];
+    return (mesh.positions[t[1]] - a).cross(mesh.positions[t[2]] - a).squaredNorm() > 0.0;
+  };
+  if (std::none_of(mesh.triangles.begin(), mesh.triangles.end(), has_area))
+    return Unprocessable("every triangle has zero area (repeated or collinear corners): there is no surface to denoise");
   if (report == nullptr) return Status::Ok();
 
   MeshReport r;
   r.vertices = n;
   r.faces = mesh.face_count();
-  for (const Triangle& t : mesh.triangles) {
-    const Vec3& a = mesh.positions[t[0]];
-    if ((mesh.positions[t[1]] - a).cross(mesh.positions[t[2]] - a).squaredNorm() == 0.0) ++r.degenerate_faces;
-  }
+  r.degenerate_faces = static_cast<std::size_t>(std::count_if(mesh.triangles.begin(), mesh.triangles.end(),
+                                                               [&](const Triangle& t) { return !has_area(t); }));
   const Adjacency adj = build_adjacency(mesh);
   for (std::size_t v = 0; v < n; ++v) {
     if (adj.face_offsets[v] == adj.face_offsets[v + 1]) ++r.isolated_vertices;

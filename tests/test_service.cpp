@@ -1,0 +1,82 @@
+// The job queue and store without HTTP: a core that throws or runs out of memory fails its own
+// job and nothing else; the worker goes on with the next job.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <stdexcept>
+
+#include "helpers.h"
+#include "job_queue.h"
+#include "job_store.h"
+#include "metrics.h"
+#include "server_process.h"
+
+namespace mds {
+namespace {
+
+const char* kTriangleOff = "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0.1\n3 0 1 2\n3 1 3 2\n";
+
+std::shared_ptr<Job> add_job(JobStore& store, JobQueue& queue) {
+  auto doc = md::read_mesh(kTriangleOff, md::MeshFormat::kOff);
+  EXPECT_TRUE(doc.ok());
+  StoreError error;
+  auto job = store.create(JobParams{}, md::MeshFormat::kOff, kTriangleOff,
+                          std::make_shared<md::MeshDocument>(std::move(doc).value()), error);
+  EXPECT_TRUE(job) << error.message;
+  EXPECT_TRUE(queue.submit(job));
+  return job;
+}
+
+JobState wait_terminal(const JobQueue& queue, const Job& job) {
+  uint64_t seen = ~uint64_t{0};
+  for (int i = 0; i < 100; ++i) {
+    seen = queue.wait_for_change(job, seen, std::chrono::milliseconds(100));
+    std::lock_guard<std::mutex> lock(job.mutex);
+    if (is_terminal(job.state)) return job.state;
+  }
+  ADD_FAILURE() << "job " << job.id << " did not finish";
+  return JobState::kRunning;
+}
+
+TEST(JobQueue, ACoreThatThrowsOrRunsOutOfMemoryFailsOnlyItsJob) {
+  const auto dir = md::test::make_temp_dir("queue");
+  JobStore store({dir, std::chrono::seconds(3600)});
+  ASSERT_TRUE(store.open().ok());
+  Metrics metrics;
+  QueueOptions options;
+  options.workers = 1;  // one worker must survive both failures
+  std::atomic<int> calls{0};
+  options.denoise = [&](const md::MeshDocument& doc, const md::MethodOptions& method, const md::RunControl& control) {
+    switch (calls++) {
+      case 0: throw std::bad_alloc();
+      case 1: throw std::runtime_error("a bug in the core");
+      case 2: throw 42;  // not even an exception type
+      default: return md::denoise_document(doc, method, control);
+    }
+  };
+  JobQueue queue(options, store, metrics);
+  queue.start();
+  const auto oom = add_job(store, queue), bug = add_job(store, queue), odd = add_job(store, queue);
+  const auto fine = add_job(store, queue);
+  EXPECT_EQ(wait_terminal(queue, *oom), JobState::kFailed);
+  EXPECT_EQ(oom->error->status, 507);
+  EXPECT_NE(oom->error->detail.find("out of memory"), std::string::npos) << oom->error->detail;
+  EXPECT_EQ(wait_terminal(queue, *bug), JobState::kFailed);
+  EXPECT_EQ(bug->error->status, 500);
+  EXPECT_NE(bug->error->detail.find("a bug in the core"), std::string::npos);
+  EXPECT_EQ(wait_terminal(queue, *odd), JobState::kFailed);
+  EXPECT_EQ(odd->error->status, 500);
+  EXPECT_EQ(wait_terminal(queue, *fine), JobState::kSucceeded);
+  EXPECT_TRUE(std::filesystem::exists(store.result_path(*fine)));
+  EXPECT_FALSE(std::filesystem::exists(store.result_path(*oom)));
+  // The failures are recorded on disk too: a restart serves them as failed.
+  JobStore reopened({dir, std::chrono::seconds(3600)});
+  ASSERT_TRUE(reopened.open().ok());
+  EXPECT_EQ(reopened.find(oom->id)->state, JobState::kFailed);
+  EXPECT_EQ(reopened.find(fine->id)->state, JobState::kSucceeded);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace mds
