@@ -10,3 +10,18 @@ add_executable(speed speed.cpp)
 target_link_libraries(speed PRIVATE meshdenoise_core benchmark::benchmark)
 target_compile_definitions(speed PRIVATE MESHDENOISE_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 set_target_properties(speed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+# The bounded load test: starts its own server, checks every answer and result, prints figures.
+if(TARGET meshdenoise-server)
+  add_executable(load load.cpp ../tests/server_process.cpp ../tests/helpers.cpp)
+  target_include_directories(load PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(load PRIVATE meshdenoise_io PkgConfig::HTTPLIB CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_definitions(load PRIVATE MESHDENOISE_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+    MESHDENOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  set_target_properties(load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  add_dependencies(load meshdenoise-server)
+  if(MESHDENOISE_BUILD_TESTS)
+    add_test(NAME load COMMAND load)
+    set_tests_properties(load PROPERTIES TIMEOUT 600)
+  endif()
+endif()

@@ -28,6 +28,7 @@ add_library(meshdenoise_io STATIC
   io/gltf_reader.cpp
   io/gltf_writer.cpp
   io/draco_codec.cpp
+  io/draco_header.cpp
   io/drc_io.cpp
   io/mesh_io.cpp
   io/file_bytes.cpp

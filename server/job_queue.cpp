@@ -2,6 +2,8 @@
 
 #include "log.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 
 namespace mds {
@@ -129,6 +131,9 @@ void JobQueue::worker_loop() {
       std::lock_guard<std::mutex> lock(mutex_);
       std::erase(active_, job);
     }
+    // A job's working set (hundreds of MB for a scan) is freed now; give the pages back to
+    // the system rather than keep the peak resident until the next large job.
+    malloc_trim(0);
     notify_change();
   }
 }

@@ -9,6 +9,7 @@ add_executable(meshdenoise_tests
   test_metrics.cpp
   test_methods.cpp
   test_shared.cpp
+  test_draco_limits.cpp
 )
 target_link_libraries(meshdenoise_tests PRIVATE meshdenoise_io GTest::gtest_main)
 # The I/O tests look inside the glTF/Draco documents: same tinygltf macros as meshdenoise_io.

@@ -1,4 +1,5 @@
 #include "io/draco_codec.h"
+#include "io/draco_header.h"
 
 #include <draco/compression/decode.h>
 #include <draco/compression/encode.h>
@@ -21,6 +22,7 @@ StatusOr<std::unique_ptr<draco::Mesh>> decode_draco_mesh(std::string_view bytes,
   if (type.value() == draco::POINT_CLOUD)
     return Unprocessable("the Draco stream is a point cloud; meshdenoise needs a triangle mesh");
   if (type.value() != draco::TRIANGULAR_MESH) return InvalidInput("the Draco stream holds no triangle mesh");
+  MD_RETURN_IF_ERROR(check_draco_declared(bytes, limits));  // before Draco allocates for them
   draco::Decoder decoder;
   auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
   if (!decoded.ok()) return InvalidInput("the Draco stream could not be decoded: " + decoded.status().error_msg_string());
@@ -181,6 +183,7 @@ StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions
   // The glTF accessors must describe the decoded data: decode once to learn its count and bounds.
   ReadLimits unlimited;
   unlimited.max_vertices = unlimited.max_triangles = std::numeric_limits<std::size_t>::max();
+  unlimited.max_draco_elements_per_byte = 0;  // our own stream
   MD_ASSIGN_OR_RETURN(const std::unique_ptr<draco::Mesh> decoded, decode_draco_mesh(out.bytes, unlimited));
   MD_ASSIGN_OR_RETURN(const TriMesh check, draco_positions_and_faces(*decoded));
   out.decoded_points = check.vertex_count();

@@ -1,6 +1,9 @@
 // glTF 2.0 output: the input scene with each denoised primitive's POSITION replaced, NORMAL
 // recomputed, the saliency attributes added and a legend in mesh.extras; optionally every
 // denoised primitive compressed with KHR_draco_mesh_compression.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <sstream>
 
@@ -225,6 +228,21 @@ bool embed_image_bytes(const std::string*, const std::string*, const tinygltf::I
 
 // tinygltf 2.7 serialises an empty object ({}: a joint node, a default sampler) as null, which
 // no loader accepts. Put the empty objects back in the top-level arrays.
+// Accessor bounds passed through from the input that cannot be written: tinygltf writes those
+// of integer accessors through static_cast<int>, undefined out of int range (found by
+// fuzzing), and a bound of 1e400 parses as infinity, which JSON cannot hold. Such bounds are
+// invalid glTF anyway and optional outside POSITION (whose bounds we compute): they are dropped.
+void drop_unwritable_bounds(tinygltf::Model& model) {
+  for (tinygltf::Accessor& a : model.accessors) {
+    const bool integer = a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT;
+    auto fits = [&](double v) { return std::isfinite(v) && (!integer || (v >= INT32_MIN && v <= INT32_MAX)); };
+    if (!std::all_of(a.minValues.begin(), a.minValues.end(), fits) || !std::all_of(a.maxValues.begin(), a.maxValues.end(), fits)) {
+      a.minValues.clear();
+      a.maxValues.clear();
+    }
+  }
+}
+
 StatusOr<std::string> restore_empty_objects(std::string bytes, bool binary) {
   MD_ASSIGN_OR_RETURN(const std::string_view text, json_text(bytes, binary));
   nlohmann::json doc = nlohmann::json::parse(text.begin(), text.end(), nullptr, false);
@@ -265,6 +283,7 @@ StatusOr<std::string> write_gltf(const GltfState& state, const std::vector<TriMe
   set_extension_listed(model.extensionsUsed, kDraco, any_draco);
   set_extension_listed(model.extensionsRequired, kDraco, any_draco);
 
+  drop_unwritable_bounds(model);
   const bool binary = options.format == MeshFormat::kGlb;
   if (binary) model.buffers[0].uri.clear();  // buffer 0 becomes the GLB BIN chunk
   tinygltf::TinyGLTF writer;
