@@ -50,13 +50,25 @@ void run_method(benchmark::State& state, md::Method method) {
   control.threads = threads;
   const int iterations = md::main_iterations(options);
   double peak = 0;
+  md::StageSeconds stages;  // summed over the runs
+  int outer_iterations = 0;
   for (auto _ : state) {
     reset_peak_memory();
     auto result = md::denoise(mesh, options, control);
     if (!result.ok()) state.SkipWithError(result.status().message().c_str());
     benchmark::DoNotOptimize(result);
     peak = std::max(peak, peak_memory_mb());
+    if (!result.ok()) continue;
+    const md::StageSeconds& s = result.value().seconds;
+    stages.tensors += s.tensors, stages.edges += s.edges, stages.smoothing += s.smoothing, stages.update += s.update;
+    outer_iterations += result.value().iterations_run;
   }
+  // Seconds per outer iteration of each stage (ntf's stages; other methods report what they time).
+  const double per_outer = std::max(1, outer_iterations);
+  state.counters["tensors_s"] = stages.tensors / per_outer;
+  state.counters["edges_s"] = stages.edges / per_outer;
+  state.counters["smoothing_s"] = stages.smoothing / per_outer;
+  state.counters["update_s"] = stages.update / per_outer;
   const double per_run = state.iterations();
   state.counters["triangles"] = static_cast<double>(mesh.face_count());
   state.counters["threads"] = md::resolved_thread_count(threads);
@@ -103,6 +115,15 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
       std::printf("| %s | %.0f | %.0f | %.3f | %.4f | %.3g | %.0f |\n", name.substr(0, name.find('/')).c_str(),
                   counter("triangles"), counter("threads"), r.GetAdjustedRealTime(), counter("s_per_iter"),
                   counter("tri_iter_per_s"), counter("peak_MB"));
+    }
+    std::printf("\nntf, seconds per outer iteration by stage (tensors: normals, Eq. 7, eigen-decomposition, "
+                "classes; edges: rho; smoothing: T = 3 passes of Eq. 17-18; update: §4.6):\n\n"
+                "| triangles | threads | tensors | edges | smoothing | update |\n|---|---|---|---|---|---|\n");
+    for (const Run& r : rows_) {
+      if (r.benchmark_name().rfind("ntf/", 0) != 0) continue;
+      auto value = [&](const char* name) { return r.counters.at(name).value; };
+      std::printf("| %.0f | %.0f | %.4f | %.4f | %.4f | %.4f |\n", value("triangles"), value("threads"),
+                  value("tensors_s"), value("edges_s"), value("smoothing_s"), value("update_s"));
     }
   }
 

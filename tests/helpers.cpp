@@ -38,4 +38,10 @@ int run_command(const std::string& command, std::string* output) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+double max_deviation_over_diagonal(const TriMesh& a, const TriMesh& b) {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.positions.size(); ++i) worst = std::max(worst, (a.positions[i] - b.positions[i]).norm());
+  return worst / bounding_box_diagonal(a.positions);
+}
+
 }  // namespace md::test

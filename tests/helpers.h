@@ -24,6 +24,9 @@ void write_file(const std::filesystem::path& path, const std::string& bytes);
 // Runs a command, returns its exit status and stdout.
 int run_command(const std::string& command, std::string* output = nullptr);
 
+// max_i |a_i - b_i| over the bounding-box diagonal of `a` (same vertex count and order).
+double max_deviation_over_diagonal(const TriMesh& a, const TriMesh& b);
+
 // The repository root (for tests/tools and node_modules).
 std::filesystem::path source_dir();
 

@@ -182,6 +182,21 @@ TEST(Ntf, OneAndTwoThreadsAreBitIdentical) {
   EXPECT_EQ(a.value().convergence, b.value().convergence);
 }
 
+// The optimised iterations (closed-form eigenvalues, E3 only at creases) against the
+// straightforward ones (full iterative decomposition): the issue allows 1e-9 of the diagonal.
+TEST(Ntf, OptimisedAndStraightforwardVersionsAgree) {
+  const std::vector<TriMesh> meshes = {test::add_noise(test::grid_cube(12), 0.2, 5),
+                                       test::add_noise(test::subdivided_octahedron(4), 0.3, 6),
+                                       test::add_noise(test::torus(1.0, 0.4, 48, 28), 0.2, 7)};
+  for (const TriMesh& noisy : meshes) {
+    auto fast = denoise_ntf(noisy), reference = denoise_ntf_reference(noisy);
+    ASSERT_TRUE(fast.ok() && reference.ok());
+    EXPECT_LE(test::max_deviation_over_diagonal(reference.value().mesh, fast.value().mesh), 1e-9);
+    EXPECT_EQ(fast.value().saliency.classes, reference.value().saliency.classes);
+    EXPECT_EQ(fast.value().iterations_run, reference.value().iterations_run);
+  }
+}
+
 TEST(Ntf, ProgressIsReportedEveryIterationAndCancelStopsWithinOne) {
   const TriMesh noisy = test::add_noise(test::subdivided_octahedron(3), 0.2, 8);
   std::atomic<bool> cancel{false};

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 
+#include "denoise/ntf.h"
 #include "denoise/tensor_field.h"
 #include "eval/metrics.h"
 #include "helpers.h"
@@ -81,6 +83,48 @@ TEST(Corpus, EveryNoisyMeshIsDenoisedWithoutShrinkageAndWithMuchLowerNormalError
     EXPECT_NEAR(off_figures[name].ea_out, ref.first, 0.01) << name;
     EXPECT_NEAR(off_figures[name].volume_pct, ref.second, 0.01) << name;
   }
+}
+
+// The optimised iterations against the straightforward ones on every corpus case: within
+// 1e-9 of the diagonal, except where the straightforward version itself is not that stable:
+// moving its input by 1e-15 must then move its output as much (measured here, per case), and
+// the quality figures must agree (Ea to 0.01 degrees, volume of closed meshes to 0.01 %).
+TEST(Corpus, OptimisedNtfStaysWithin1e9OfTheStraightforwardVersion) {
+  MD_SKIP_WITHOUT_SHARED();
+  const fs::path corpus = test::shared_dir() / "data" / "corpus";
+  const nlohmann::json manifest = nlohmann::json::parse(test::read_file(corpus / "manifest.json"));
+  double worst_stable = 0.0;
+  int cases = 0, unstable = 0;
+  for (const auto& c : manifest["cases"]) {
+    const fs::path dir = corpus / c["dir"].get<std::string>();
+    const TriMesh noisy = read_off_file(dir / c["files"]["noisy_off"].get<std::string>());
+    auto fast = denoise_ntf(noisy), reference = denoise_ntf_reference(noisy);
+    ASSERT_TRUE(fast.ok() && reference.ok()) << c["name"];
+    const double deviation = test::max_deviation_over_diagonal(reference.value().mesh, fast.value().mesh);
+    ++cases;
+    if (deviation <= 1e-9) {
+      worst_stable = std::max(worst_stable, deviation);
+      continue;
+    }
+    TriMesh nudged = noisy;
+    for (std::size_t i = 0; i < nudged.positions.size(); ++i) nudged.positions[i][i % 3] += 1e-15;
+    const double sensitivity =
+        test::max_deviation_over_diagonal(reference.value().mesh, denoise_ntf_reference(nudged).value().mesh);
+    const TriMesh truth = read_off_file(dir / c["files"]["ground_truth"].get<std::string>());
+    const QualityFigures q_fast = evaluate_quality(fast.value().mesh, truth), q_ref = evaluate_quality(reference.value().mesh, truth);
+    std::printf("%s: optimised deviates %.3g x diagonal; the straightforward version moves %.3g when its input moves 1e-15; "
+                "Ea %.4f vs %.4f, volume %.4f vs %.4f %%\n", c["name"].get<std::string>().c_str(), deviation, sensitivity,
+                q_fast.ea_deg, q_ref.ea_deg, q_fast.volume_change_pct, q_ref.volume_change_pct);
+    EXPECT_GT(sensitivity, 1e-9) << c["name"] << ": the straightforward version is stable here, the optimised one is not";
+    EXPECT_NEAR(q_fast.ea_deg, q_ref.ea_deg, 0.01) << c["name"];
+    if (std::isfinite(q_ref.volume_change_pct))  // NaN for open meshes
+      EXPECT_NEAR(q_fast.volume_change_pct, q_ref.volume_change_pct, 0.01) << c["name"];
+    ++unstable;
+  }
+  EXPECT_EQ(cases, 33);
+  EXPECT_LE(unstable, 3) << "more than a few cases disagree";
+  std::printf("optimised vs straightforward ntf, %d corpus cases: %d within %.3g x diagonal, %d where the spec itself "
+              "amplifies round-off\n", cases, cases - unstable, worst_stable, unstable);
 }
 
 TEST(Corpus, CleanCubeAndFanDiskClassifyAsTheReference) {

@@ -118,9 +118,11 @@ double apply_displacements(TriMesh& mesh, const std::vector<Vec3>& displacement,
   return mesh.vertex_count() > 0 ? sum / static_cast<double>(mesh.vertex_count()) : 0.0;
 }
 
-}  // namespace
+// Tensor field of one iteration: the straightforward full decomposition or the optimised one.
+using TensorFieldStage = void (*)(const TriMesh&, const Adjacency&, double, int, TensorField&);
 
-StatusOr<DenoiseResult> denoise_ntf(const TriMesh& input, const NtfOptions& options, const RunControl& control) {
+StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options, const RunControl& control,
+                                TensorFieldStage tensor_field_stage) {
   MD_RETURN_IF_ERROR(validate_options(options));
   MD_RETURN_IF_ERROR(validate_mesh(input));
   const auto start = Clock::now();
@@ -142,7 +144,7 @@ StatusOr<DenoiseResult> denoise_ntf(const TriMesh& input, const NtfOptions& opti
   for (int n = 0; n < options.iterations; ++n) {
     if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
     auto t0 = Clock::now();
-    compute_tensor_field(mesh, adj, epsilon, threads, ws.field);
+    tensor_field_stage(mesh, adj, epsilon, threads, ws.field);
     result.seconds.tensors += seconds_since(t0);
     t0 = Clock::now();
     compute_edge_rho(mesh, adj, ws.field.vertex_normals, threads, ws.rho);
@@ -168,6 +170,16 @@ StatusOr<DenoiseResult> denoise_ntf(const TriMesh& input, const NtfOptions& opti
   control.report("saliency", 1, 1);
   result.seconds.total = seconds_since(start);
   return result;
+}
+
+}  // namespace
+
+StatusOr<DenoiseResult> denoise_ntf(const TriMesh& input, const NtfOptions& options, const RunControl& control) {
+  return run_ntf(input, options, control, compute_tensor_field_for_iterations);
+}
+
+StatusOr<DenoiseResult> denoise_ntf_reference(const TriMesh& input, const NtfOptions& options, const RunControl& control) {
+  return run_ntf(input, options, control, compute_tensor_field);
 }
 
 }  // namespace md

@@ -15,4 +15,10 @@ namespace md {
 StatusOr<DenoiseResult> denoise_ntf(const TriMesh& mesh, const NtfOptions& options = {},
                                     const RunControl& control = {});
 
+// The straightforward version of the same (the full iterative eigen-decomposition of every
+// tensor in every iteration), kept to test the optimised one against: their outputs agree to
+// within 1e-9 of the bounding-box diagonal.
+StatusOr<DenoiseResult> denoise_ntf_reference(const TriMesh& mesh, const NtfOptions& options = {},
+                                              const RunControl& control = {});
+
 }  // namespace md

@@ -99,7 +99,57 @@ void reconfigure(const Vec3& normal, FeatureClass cls, const Vec3& sigma, Mat3& 
   tensor.noalias() = frame * sigma.asDiagonal() * frame.transpose();
 }
 
+// Unit eigenvector of symmetric `a` for the simple eigenvalue `lambda`: the longest cross
+// product of two rows of A - lambda I (they span the plane orthogonal to it).
+Vec3 eigenvector_of(const Mat3& a, double lambda) {
+  const Mat3 m = a - lambda * Mat3::Identity();
+  const Vec3 c[3] = {m.row(0).cross(m.row(1)), m.row(0).cross(m.row(2)), m.row(1).cross(m.row(2))};
+  int best = 0;
+  for (int k = 1; k < 3; ++k)
+    if (c[k].squaredNorm() > c[best].squaredNorm()) best = k;
+  const double len = c[best].norm();
+  return len > 0.0 ? Vec3(c[best] / len) : Vec3::Zero();
+}
+
+// What the iterations need of Eq. 8-10 and 3.3 at one valid vertex, without the full frame:
+// surface and corner vertices keep A (3.3), so only their eigenvalues (for the class) are
+// needed, and those come in closed form; a crease vertex also needs E3 to rebuild A. Returns
+// false when E3 cannot be had this way (then the caller decomposes A in full).
+bool analyse_tensor_fast(double epsilon, const Vec3& normal, Mat3& tensor, Vec3& sigma, FeatureClass& cls) {
+  Eigen::SelfAdjointEigenSolver<Mat3> solver;
+  solver.computeDirect(tensor, Eigen::EigenvaluesOnly);
+  const Vec3& ascending = solver.eigenvalues();
+  for (int k = 0; k < 3; ++k) sigma[k] = std::max(ascending[2 - k], 0.0);
+  cls = classify_eigenvalues(sigma, epsilon);
+  if (cls != FeatureClass::kCrease) return true;
+  const Vec3 e3 = eigenvector_of(tensor, ascending[0]);
+  const Vec3 projected = normal - normal.dot(e3) * e3;
+  const double len = projected.norm();
+  if (e3.isZero(0.0) || len < 1e-12) return false;
+  const Vec3 e1 = projected / len;
+  const Vec3 e2 = e3.cross(e1);
+  tensor.noalias() = sigma[0] * e1 * e1.transpose() + sigma[1] * e2 * e2.transpose() + sigma[2] * e3 * e3.transpose();
+  return true;
+}
+
 }  // namespace
+
+void compute_tensor_field_for_iterations(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
+                                         TensorField& field) {
+  compute_face_normals(mesh, threads, field.face_normals);
+  parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
+    Mat3& tensor = field.tensors[v];
+    if (!accumulate_tensor(mesh, adj, field.face_normals, v, tensor, field.vertex_normals[v])) {
+      field.eigenvalues[v].setZero();
+      field.classes[v] = FeatureClass::kNone;
+      return;
+    }
+    if (analyse_tensor_fast(epsilon, field.vertex_normals[v], tensor, field.eigenvalues[v], field.classes[v])) return;
+    decompose_tensor(tensor, field.eigenvalues[v], field.frames[v]);
+    field.classes[v] = classify_eigenvalues(field.eigenvalues[v], epsilon);
+    reconfigure(field.vertex_normals[v], field.classes[v], field.eigenvalues[v], field.frames[v], tensor);
+  });
+}
 
 void compute_tensor_field(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
                           TensorField& field) {

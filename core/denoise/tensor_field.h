@@ -29,6 +29,13 @@ struct TensorField {
 void compute_tensor_field(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
                           TensorField& field);
 
+// The same tensors and classes as compute_tensor_field, for the denoising iterations, which
+// use nothing else: eigenvalues in closed form (Eigen's computeDirect) and E3 only at crease
+// vertices, where 3.3 rebuilds A; `frames` is left unset. Several times faster than the full
+// iterative decomposition; within round-off of it (tested against it).
+void compute_tensor_field_for_iterations(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
+                                         TensorField& field);
+
 // Eigen-decomposition of a symmetric 3x3 tensor, eigenvalues descending and clamped at 0;
 // the columns of `frame` are the matching unit eigenvectors E1 E2 E3.
 void decompose_tensor(const Mat3& tensor, Vec3& eigenvalues, Mat3& frame);
