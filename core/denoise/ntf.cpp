@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 #include "denoise/tensor_field.h"
 #include "mesh/adjacency.h"
@@ -22,13 +23,21 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// Everything the iterations need, allocated once.
+// Everything the iterations need, allocated once. T is how a tensor is stored: Mat3 in the
+// straightforward version, SymTensor (six entries) in the optimised one.
+template <typename T>
 struct Workspace {
   TensorField field;
-  std::vector<Mat3> smoothed;       // A^{t+1} during tensor smoothing (Jacobi double buffer)
+  std::vector<T> smoothed;          // A^{t+1} during tensor smoothing (Jacobi double buffer)
   std::vector<double> rho;          // ρ_ij = l_ij l⊥_ij per directed edge; 0 = invalid edge (§7)
   std::vector<Vec3> displacement;   // ΔV_i
+
+  std::vector<T>& tensors();        // the field's A_i in storage T
 };
+template <>
+std::vector<Mat3>& Workspace<Mat3>::tensors() { return field.tensors; }
+template <>
+std::vector<SymTensor>& Workspace<SymTensor>::tensors() { return field.sym_tensors; }
 
 // l, l⊥, ρ per directed edge (Eq. 16 text), from the current positions and normals at i.
 void compute_edge_rho(const TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& normals, int threads,
@@ -49,40 +58,44 @@ void compute_edge_rho(const TriMesh& mesh, const Adjacency& adj, const std::vect
 }
 
 // One Jacobi pass of Eq. 17-18 from `current` into `next`; crease and invalid vertices keep A.
+template <typename T>
 void smooth_tensors_once(const TriMesh& mesh, const Adjacency& adj, const std::vector<FeatureClass>& classes,
-                         const std::vector<double>& rho, int threads, const std::vector<Mat3>& current,
-                         std::vector<Mat3>& next) {
+                         const std::vector<double>& rho, int threads, const std::vector<T>& current,
+                         std::vector<T>& next) {
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t i) {
-    const Mat3& a_i = current[i];
+    const T& a_i = current[i];
     next[i] = a_i;
     if (classes[i] == FeatureClass::kCrease || classes[i] == FeatureClass::kNone) return;
-    Mat3 pull = Mat3::Zero();
+    T pull;
+    set_zero(pull);
     double weight_sum = 0.0;
     for (uint32_t s = adj.neighbor_offsets[i]; s < adj.neighbor_offsets[i + 1]; ++s) {
       if (rho[s] == 0.0) continue;
       const uint32_t j = adj.neighbors[s];
       const Vec3 d = mesh.positions[j] - mesh.positions[i];
-      const double kappa = std::sqrt(2.0 * d.dot(a_i * d)) / rho[s];  // ||κ~_ij|| (Eq. 16)
-      const double w = 1.0 / std::max(kappa, kDelta);                 // Eq. 18
-      pull.noalias() += w * (current[j] - a_i);
+      const double kappa = std::sqrt(2.0 * quadratic_form(a_i, d)) / rho[s];  // ||κ~_ij|| (Eq. 16)
+      const double w = 1.0 / std::max(kappa, kDelta);                         // Eq. 18
+      pull += w * (current[j] - a_i);
       weight_sum += w;
     }
-    if (weight_sum > 0.0) next[i].noalias() += pull / weight_sum;
+    if (weight_sum > 0.0) next[i] += pull / weight_sum;
   });
 }
 
-// T passes of smoothing; the result ends in ws.field.tensors.
-void smooth_tensors(const TriMesh& mesh, const Adjacency& adj, int passes, int threads, Workspace& ws) {
+// T passes of smoothing; the result ends in ws.tensors().
+template <typename T>
+void smooth_tensors(const TriMesh& mesh, const Adjacency& adj, int passes, int threads, Workspace<T>& ws) {
   for (int t = 0; t < passes; ++t) {
-    smooth_tensors_once(mesh, adj, ws.field.classes, ws.rho, threads, ws.field.tensors, ws.smoothed);
-    ws.field.tensors.swap(ws.smoothed);
+    smooth_tensors_once(mesh, adj, ws.field.classes, ws.rho, threads, ws.tensors(), ws.smoothed);
+    ws.tensors().swap(ws.smoothed);
   }
 }
 
 // Normative vertex update of ALGORITHM.md §4.6 with the step k_i of Eq. 23.
-void compute_displacements(const TriMesh& mesh, const Adjacency& adj, const Workspace& ws, int threads,
+template <typename T>
+void compute_displacements(const TriMesh& mesh, const Adjacency& adj, Workspace<T>& ws, int threads,
                            std::vector<Vec3>& displacement) {
-  const std::vector<Mat3>& a = ws.field.tensors;
+  const std::vector<T>& a = ws.tensors();
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t i) {
     displacement[i].setZero();
     if (adj.fixed[i] || ws.field.classes[i] == FeatureClass::kNone) return;
@@ -118,11 +131,11 @@ double apply_displacements(TriMesh& mesh, const std::vector<Vec3>& displacement,
   return mesh.vertex_count() > 0 ? sum / static_cast<double>(mesh.vertex_count()) : 0.0;
 }
 
-// Tensor field of one iteration: the straightforward full decomposition or the optimised one.
-using TensorFieldStage = void (*)(const TriMesh&, const Adjacency&, double, int, TensorField&);
-
-StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options, const RunControl& control,
-                                TensorFieldStage tensor_field_stage) {
+// Algorithm 1. T = Mat3: the straightforward version (full decomposition every iteration);
+// T = SymTensor: the optimised one (closed-form eigenvalues, six-entry tensors).
+template <typename T>
+StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options, const RunControl& control) {
+  constexpr bool kOptimised = std::is_same_v<T, SymTensor>;
   MD_RETURN_IF_ERROR(validate_options(options));
   MD_RETURN_IF_ERROR(validate_mesh(input));
   const auto start = Clock::now();
@@ -134,8 +147,12 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
   DenoiseResult result;
   result.mesh = input;
   TriMesh& mesh = result.mesh;
-  Workspace ws;
-  ws.field.resize(mesh.vertex_count(), mesh.face_count());
+  Workspace<T> ws;
+  if constexpr (kOptimised) {
+    ws.field.resize_for_iterations(mesh.vertex_count(), mesh.face_count());
+  } else {
+    ws.field.resize(mesh.vertex_count(), mesh.face_count());
+  }
   ws.smoothed.resize(mesh.vertex_count());
   ws.rho.resize(adj.neighbors.size());
   ws.displacement.resize(mesh.vertex_count());
@@ -144,7 +161,11 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
   for (int n = 0; n < options.iterations; ++n) {
     if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
     auto t0 = Clock::now();
-    tensor_field_stage(mesh, adj, epsilon, threads, ws.field);
+    if constexpr (kOptimised) {
+      compute_tensor_field_for_iterations(mesh, adj, epsilon, threads, ws.field);
+    } else {
+      compute_tensor_field(mesh, adj, epsilon, threads, ws.field);
+    }
     result.seconds.tensors += seconds_since(t0);
     t0 = Clock::now();
     compute_edge_rho(mesh, adj, ws.field.vertex_normals, threads, ws.rho);
@@ -164,6 +185,9 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
 
   if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
   const auto t0 = Clock::now();
+  std::vector<T>().swap(ws.smoothed);  // memory for the full field (frames) of §5
+  std::vector<SymTensor>().swap(ws.field.sym_tensors);
+  ws.field.resize(mesh.vertex_count(), mesh.face_count());
   compute_tensor_field(mesh, adj, epsilon, threads, ws.field);  // §5: raw tensor of the output
   result.saliency = saliency_from_field(ws.field);
   result.seconds.saliency = seconds_since(t0);
@@ -175,11 +199,11 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
 }  // namespace
 
 StatusOr<DenoiseResult> denoise_ntf(const TriMesh& input, const NtfOptions& options, const RunControl& control) {
-  return run_ntf(input, options, control, compute_tensor_field_for_iterations);
+  return run_ntf<SymTensor>(input, options, control);
 }
 
 StatusOr<DenoiseResult> denoise_ntf_reference(const TriMesh& input, const NtfOptions& options, const RunControl& control) {
-  return run_ntf(input, options, control, compute_tensor_field);
+  return run_ntf<Mat3>(input, options, control);
 }
 
 }  // namespace md

@@ -17,6 +17,14 @@ void TensorField::resize(std::size_t vertices, std::size_t faces) {
   classes.resize(vertices);
 }
 
+void TensorField::resize_for_iterations(std::size_t vertices, std::size_t faces) {
+  face_normals.resize(faces);
+  vertex_normals.resize(vertices);
+  sym_tensors.resize(vertices);
+  eigenvalues.resize(vertices);
+  classes.resize(vertices);
+}
+
 void decompose_tensor(const Mat3& tensor, Vec3& eigenvalues, Mat3& frame) {
   // Eigen's iterative solver (tridiagonalisation + QR) sorts ascending; we want descending.
   Eigen::SelfAdjointEigenSolver<Mat3> solver(tensor, Eigen::ComputeEigenvectors);
@@ -138,16 +146,20 @@ void compute_tensor_field_for_iterations(const TriMesh& mesh, const Adjacency& a
                                          TensorField& field) {
   compute_face_normals(mesh, threads, field.face_normals);
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
-    Mat3& tensor = field.tensors[v];
+    Mat3 tensor;
     if (!accumulate_tensor(mesh, adj, field.face_normals, v, tensor, field.vertex_normals[v])) {
+      field.sym_tensors[v] = SymTensor{};
       field.eigenvalues[v].setZero();
       field.classes[v] = FeatureClass::kNone;
       return;
     }
-    if (analyse_tensor_fast(epsilon, field.vertex_normals[v], tensor, field.eigenvalues[v], field.classes[v])) return;
-    decompose_tensor(tensor, field.eigenvalues[v], field.frames[v]);
-    field.classes[v] = classify_eigenvalues(field.eigenvalues[v], epsilon);
-    reconfigure(field.vertex_normals[v], field.classes[v], field.eigenvalues[v], field.frames[v], tensor);
+    if (!analyse_tensor_fast(epsilon, field.vertex_normals[v], tensor, field.eigenvalues[v], field.classes[v])) {
+      Mat3 frame;
+      decompose_tensor(tensor, field.eigenvalues[v], frame);
+      field.classes[v] = classify_eigenvalues(field.eigenvalues[v], epsilon);
+      reconfigure(field.vertex_normals[v], field.classes[v], field.eigenvalues[v], frame, tensor);
+    }
+    field.sym_tensors[v] = SymTensor::from(tensor);
   });
 }
 

@@ -6,33 +6,34 @@
 #include <vector>
 
 #include "denoise/run_control.h"
+#include "denoise/sym_tensor.h"
 #include "mesh/adjacency.h"
 #include "mesh/tri_mesh.h"
 
 namespace md {
-
-using Mat3 = Eigen::Matrix3d;
 
 // Flat per-element arrays, sized once and reused by every iteration (no allocation in the loop).
 struct TensorField {
   std::vector<Vec3> face_normals;      // N^f_k, (0,0,0) for a degenerate face
   std::vector<Vec3> vertex_normals;    // N^v_i (Max-weighted), (0,0,0) for an invalid vertex
   std::vector<Mat3> tensors;           // A_i (Eq. 7, normalised, reconfigured by 3.3); 0 if invalid
+  std::vector<SymTensor> sym_tensors;  // the same A_i, six entries each (the optimised iterations)
   std::vector<Vec3> eigenvalues;       // sigma1 >= sigma2 >= sigma3 >= 0 (Eq. 8)
   std::vector<Mat3> frames;            // columns E1 E2 E3 after reconfiguration (3.3)
   std::vector<FeatureClass> classes;   // Eq. 10; kNone for an invalid vertex
 
-  void resize(std::size_t vertices, std::size_t faces);
+  void resize(std::size_t vertices, std::size_t faces);                 // all but sym_tensors
+  void resize_for_iterations(std::size_t vertices, std::size_t faces);  // no tensors, no frames
 };
 
 // Eq. 7-11 and 3.3 for every vertex of `mesh` with classification weight `epsilon`.
 void compute_tensor_field(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
                           TensorField& field);
 
-// The same tensors and classes as compute_tensor_field, for the denoising iterations, which
-// use nothing else: eigenvalues in closed form (Eigen's computeDirect) and E3 only at crease
-// vertices, where 3.3 rebuilds A; `frames` is left unset. Several times faster than the full
-// iterative decomposition; within round-off of it (tested against it).
+// The same tensors (into sym_tensors), eigenvalues and classes as compute_tensor_field, for
+// the denoising iterations, which use nothing else: eigenvalues in closed form (Eigen's
+// computeDirect) and E3 only at crease vertices, where 3.3 rebuilds A; no frames. Several
+// times faster than the full iterative decomposition, within round-off of it (tested).
 void compute_tensor_field_for_iterations(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
                                          TensorField& field);
 
