@@ -5,6 +5,8 @@
 #include <draco/compression/encode.h>
 #include <draco/mesh/mesh.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 
@@ -73,6 +75,17 @@ bool convert_all(const draco::PointAttribute& att, std::size_t points, int compo
   return true;
 }
 
+// DT_BOOL values read as bytes (nonzero = 1): Draco's own conversion loads them as C++ bool,
+// undefined for a stored byte other than 0 or 1 (found by fuzzing).
+bool copy_bools(const draco::PointAttribute& att, std::size_t points, int components, uint8_t* out) {
+  for (std::size_t i = 0; i < points; ++i) {
+    const uint8_t* value = att.GetAddress(att.mapped_index(draco::PointIndex(static_cast<uint32_t>(i))));
+    if (!att.IsAddressValid(value) || !att.IsAddressValid(value + components - 1)) return false;
+    for (int k = 0; k < components; ++k) out[i * components + k] = value[k] != 0;
+  }
+  return true;
+}
+
 }  // namespace
 
 StatusOr<RawAttribute> raw_from_draco(const draco::PointAttribute& att, std::size_t points, const std::string& semantic,
@@ -87,14 +100,19 @@ StatusOr<RawAttribute> raw_from_draco(const draco::PointAttribute& att, std::siz
   raw.count = points;
   raw.bytes.resize(points * components * component_size(component_type));
   bool ok = false;
-  switch (component_type) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: ok = convert_all<int8_t>(att, points, components, raw.bytes.data()); break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: ok = convert_all<uint8_t>(att, points, components, raw.bytes.data()); break;
-    case TINYGLTF_COMPONENT_TYPE_SHORT: ok = convert_all<int16_t>(att, points, components, raw.bytes.data()); break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: ok = convert_all<uint16_t>(att, points, components, raw.bytes.data()); break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: ok = convert_all<uint32_t>(att, points, components, raw.bytes.data()); break;
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: ok = convert_all<float>(att, points, components, raw.bytes.data()); break;
-    default: return InvalidInput("attribute " + semantic + " has an unsupported component type");
+  if (att.data_type() == draco::DT_BOOL) {
+    if (component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) return InvalidInput("Draco attribute " + semantic + " is boolean");
+    ok = copy_bools(att, points, components, raw.bytes.data());
+  } else {
+    switch (component_type) {
+      case TINYGLTF_COMPONENT_TYPE_BYTE: ok = convert_all<int8_t>(att, points, components, raw.bytes.data()); break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: ok = convert_all<uint8_t>(att, points, components, raw.bytes.data()); break;
+      case TINYGLTF_COMPONENT_TYPE_SHORT: ok = convert_all<int16_t>(att, points, components, raw.bytes.data()); break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: ok = convert_all<uint16_t>(att, points, components, raw.bytes.data()); break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: ok = convert_all<uint32_t>(att, points, components, raw.bytes.data()); break;
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: ok = convert_all<float>(att, points, components, raw.bytes.data()); break;
+      default: return InvalidInput("attribute " + semantic + " has an unsupported component type");
+    }
   }
   if (!ok) return InvalidInput("Draco attribute " + semantic + " could not be converted");
   return raw;
@@ -142,6 +160,39 @@ int add_attribute(draco::Mesh& mesh, const std::string& semantic, int component_
 
 }  // namespace
 
+namespace {
+
+// Draco's integer attribute encoder sizes an entropy histogram by the range of the values (a
+// range of 1.3e9 made it allocate 1.7 GB, one of 4e9 made it fail: found by fuzzing), so
+// integer attributes passed through to Draco output may span at most 2^20.
+constexpr int64_t kMaxDracoIntegerRange = int64_t{1} << 20;
+
+template <typename T>
+int64_t value_range(const std::vector<uint8_t>& bytes) {
+  int64_t lo = INT64_MAX, hi = INT64_MIN;
+  for (std::size_t at = 0; at + sizeof(T) <= bytes.size(); at += sizeof(T)) {
+    T v;
+    std::memcpy(&v, bytes.data() + at, sizeof(T));
+    lo = std::min<int64_t>(lo, v), hi = std::max<int64_t>(hi, v);
+  }
+  return hi >= lo ? hi - lo : 0;
+}
+
+Status check_integer_range(const RawAttribute& raw) {
+  int64_t range = 0;
+  switch (raw.component_type) {
+    case TINYGLTF_COMPONENT_TYPE_SHORT: range = value_range<int16_t>(raw.bytes); break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: range = value_range<uint16_t>(raw.bytes); break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: range = value_range<uint32_t>(raw.bytes); break;
+    default: return Status::Ok();  // bytes span at most 255; floats are not entropy-coded by range
+  }
+  if (range <= kMaxDracoIntegerRange) return Status::Ok();
+  return Unprocessable("attribute " + raw.semantic + " holds integers spanning " + std::to_string(range) +
+                       " (more than 2^20), which Draco output cannot store; ask for glTF output without Draco");
+}
+
+}  // namespace
+
 StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles,
                                               const std::vector<DracoInputAttribute>& attributes,
                                               const WriteOptions& options) {
@@ -166,6 +217,7 @@ StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions
     if (a.vec3 != nullptr) {
       add_vec3(a.semantic, *a.vec3);
     } else {
+      MD_RETURN_IF_ERROR(check_integer_range(*a.raw));
       const int id = add_attribute(mesh, a.semantic, a.raw->component_type, a.raw->components, a.raw->bytes.data());
       out.attribute_ids.emplace_back(a.semantic, mesh.attribute(id)->unique_id());
     }

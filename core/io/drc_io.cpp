@@ -18,7 +18,8 @@ int gltf_component_type(draco::DataType dt) {
     case draco::DT_INT16: return TINYGLTF_COMPONENT_TYPE_SHORT;
     case draco::DT_UINT16: return TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
     case draco::DT_UINT32: return TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-    default: return TINYGLTF_COMPONENT_TYPE_FLOAT;  // int32, float64, bool: stored as float
+    case draco::DT_BOOL: return TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
+    default: return TINYGLTF_COMPONENT_TYPE_FLOAT;  // int32, float64: stored as float
   }
 }
 

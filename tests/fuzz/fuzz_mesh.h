@@ -1,7 +1,7 @@
 // What every reader fuzz target does with its input: read it as one format with small limits,
 // and when that succeeds, validate, denoise (two iterations) and write it back, so the core and
 // the writers see every mesh a reader can produce. Any crash, sanitizer report or broken
-// invariant (write_mesh refusing what read_mesh accepted) aborts the run.
+// invariant (write_mesh failing on what read_mesh accepted, but for a clear refusal) aborts the run.
 #pragma once
 
 #include <cstdint>
@@ -14,8 +14,10 @@
 
 namespace md::fuzz {
 
+// A writer may refuse what a format cannot store (kUnprocessable, with a message: e.g. integer
+// attributes too wide for Draco); anything else is a bug.
 inline void expect_ok(const Status& status, const char* what) {
-  if (status.ok()) return;
+  if (status.ok() || (status.code() == StatusCode::kUnprocessable && !status.message().empty())) return;
   std::fprintf(stderr, "writing %s failed: %s\n", what, status.message().c_str());
   std::abort();
 }
