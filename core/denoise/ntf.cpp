@@ -73,12 +73,24 @@ void smooth_tensors_once(const TriMesh& mesh, const Adjacency& adj, const std::v
       if (rho[s] == 0.0) continue;
       const uint32_t j = adj.neighbors[s];
       const Vec3 d = mesh.positions[j] - mesh.positions[i];
-      const double kappa = std::sqrt(2.0 * quadratic_form(a_i, d)) / rho[s];  // ||κ~_ij|| (Eq. 16)
-      const double w = 1.0 / std::max(kappa, kDelta);                         // Eq. 18
-      pull += w * (current[j] - a_i);
-      weight_sum += w;
+      if constexpr (std::is_same_v<T, Mat3>) {  // straightforward: Eq. 16-18 as written
+        const double kappa = std::sqrt(2.0 * quadratic_form(a_i, d)) / rho[s];  // ||κ~_ij|| (Eq. 16)
+        const double w = 1.0 / std::max(kappa, kDelta);                         // Eq. 18
+        pull += w * (current[j] - a_i);
+        weight_sum += w;
+      } else {  // the same weight with one division: 1 / max(r/ρ, δ) = ρ/r when r >= δρ
+        const double root = std::sqrt(2.0 * quadratic_form(a_i, d));
+        const double w = root >= kDelta * rho[s] ? rho[s] / root : 1.0 / kDelta;
+        pull += w * current[j];
+        weight_sum += w;
+      }
     }
-    if (weight_sum > 0.0) next[i] += pull / weight_sum;
+    if (weight_sum <= 0.0) return;
+    if constexpr (std::is_same_v<T, Mat3>) {
+      next[i] += pull / weight_sum;  // Eq. 17
+    } else {
+      next[i] = pull / weight_sum;   // Eq. 17 rearranged: A_i + sum w (A_j - A_i) / W = sum w A_j / W
+    }
   });
 }
 
@@ -110,10 +122,17 @@ void compute_displacements(const TriMesh& mesh, const Adjacency& adj, Workspace<
       const double rho_sq = rho * rho;
       const Vec3 a_i_d = a[i] * d;
       const Vec3 a_j_d = a[j] * d;
-      const double w_ij = 1.0 / std::max(2.0 * d.dot(a_i_d) / rho_sq, kDelta * kDelta);  // Eq. 22
-      const double w_ji = 1.0 / std::max(2.0 * d.dot(a_j_d) / rho_sq, kDelta * kDelta);  // reverse edge, ρ_ij
-      numerator += (w_ij * a_i_d + w_ji * a_j_d) / rho_sq;
-      denominator += w_ij + w_ji;
+      if constexpr (std::is_same_v<T, Mat3>) {  // straightforward: Eq. 22 as written
+        const double w_ij = 1.0 / std::max(2.0 * d.dot(a_i_d) / rho_sq, kDelta * kDelta);  // Eq. 22
+        const double w_ji = 1.0 / std::max(2.0 * d.dot(a_j_d) / rho_sq, kDelta * kDelta);  // reverse edge, ρ_ij
+        numerator += (w_ij * a_i_d + w_ji * a_j_d) / rho_sq;
+        denominator += w_ij + w_ji;
+      } else {  // the same with two divisions: w / ρ² = 1 / max(2 d.A d, δ² ρ²)
+        const double u_ij = 1.0 / std::max(2.0 * d.dot(a_i_d), kDelta * kDelta * rho_sq);
+        const double u_ji = 1.0 / std::max(2.0 * d.dot(a_j_d), kDelta * kDelta * rho_sq);
+        numerator += u_ij * a_i_d + u_ji * a_j_d;
+        denominator += (u_ij + u_ji) * rho_sq;
+      }
       min_rho_sq = std::min(min_rho_sq, rho_sq);
     }
     if (denominator > 0.0) {
