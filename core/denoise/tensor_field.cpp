@@ -19,6 +19,7 @@ void TensorField::resize(std::size_t vertices, std::size_t faces) {
 
 void TensorField::resize_for_iterations(std::size_t vertices, std::size_t faces) {
   face_normals.resize(faces);
+  face_double_areas.resize(faces);
   vertex_normals.resize(vertices);
   sym_tensors.resize(vertices);
   eigenvalues.resize(vertices);
@@ -47,14 +48,51 @@ FeatureClass classify_eigenvalues(const Vec3& sigma, double epsilon) {
 
 namespace {
 
-void compute_face_normals(const TriMesh& mesh, int threads, std::vector<Vec3>& normals) {
+// Unit face normals, and (when `double_areas` is not null) |e1 x e2|, twice the face's area:
+// the numerator of the Max weight at each of its corners.
+void compute_face_normals(const TriMesh& mesh, int threads, std::vector<Vec3>& normals,
+                          std::vector<double>* double_areas = nullptr) {
   parallel_for(mesh.face_count(), threads, [&](std::size_t f) {
     const Triangle& t = mesh.triangles[f];
     const Vec3& a = mesh.positions[t[0]];
     const Vec3 c = (mesh.positions[t[1]] - a).cross(mesh.positions[t[2]] - a);
     const double len = c.norm();
     normals[f] = len > 0.0 ? Vec3(c / len) : Vec3::Zero();  // degenerate: no normal (§7)
+    if (double_areas) (*double_areas)[f] = len;
   });
+}
+
+// accumulate_tensor for the optimised iterations: the same sums into six entries, with the
+// face's |e1 x e2| computed once per face instead of once per corner.
+bool accumulate_tensor_fast(const TriMesh& mesh, const Adjacency& adj, const TensorField& field, std::size_t v,
+                            SymTensor& tensor, Vec3& normal) {
+  tensor = SymTensor{};
+  Vec3 normal_sum = Vec3::Zero();
+  double weight_sum = 0.0;
+  const Vec3& p = mesh.positions[v];
+  for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s) {
+    const uint32_t f = adj.face_ids[s];
+    const double area2 = field.face_double_areas[f];
+    if (area2 == 0.0) continue;  // degenerate: zero normal (§7)
+    const Vec3& n = field.face_normals[f];
+    const Triangle& t = mesh.triangles[f];
+    const int c = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+    const double denom = (mesh.positions[t[(c + 1) % 3]] - p).squaredNorm() * (mesh.positions[t[(c + 2) % 3]] - p).squaredNorm();
+    if (denom <= 0.0) continue;
+    const double w = area2 / denom;  // Max 1999: sin(theta)/(|e1||e2|)
+    const Vec3 wn = w * n;
+    tensor += SymTensor{wn[0] * n[0], wn[1] * n[1], wn[2] * n[2], wn[0] * n[1], wn[0] * n[2], wn[1] * n[2]};
+    normal_sum += wn;
+    weight_sum += w;
+  }
+  const double len = normal_sum.norm();
+  if (!(weight_sum > 0.0) || !(len > 0.0) || !std::isfinite(weight_sum)) {
+    normal.setZero();
+    return false;
+  }
+  tensor = tensor / weight_sum;  // trace 1 (§2, not in paper)
+  normal = normal_sum / len;
+  return true;
 }
 
 // Eq. 7 with Max weights at vertex v, and the Max-weighted vertex normal. Returns false for an
@@ -144,22 +182,23 @@ bool analyse_tensor_fast(double epsilon, const Vec3& normal, Mat3& tensor, Vec3&
 
 void compute_tensor_field_for_iterations(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
                                          TensorField& field) {
-  compute_face_normals(mesh, threads, field.face_normals);
+  compute_face_normals(mesh, threads, field.face_normals, &field.face_double_areas);
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
-    Mat3 tensor;
-    if (!accumulate_tensor(mesh, adj, field.face_normals, v, tensor, field.vertex_normals[v])) {
-      field.sym_tensors[v] = SymTensor{};
+    SymTensor& sym = field.sym_tensors[v];
+    if (!accumulate_tensor_fast(mesh, adj, field, v, sym, field.vertex_normals[v])) {
+      sym = SymTensor{};
       field.eigenvalues[v].setZero();
       field.classes[v] = FeatureClass::kNone;
       return;
     }
+    Mat3 tensor = sym.full();
     if (!analyse_tensor_fast(epsilon, field.vertex_normals[v], tensor, field.eigenvalues[v], field.classes[v])) {
       Mat3 frame;
       decompose_tensor(tensor, field.eigenvalues[v], frame);
       field.classes[v] = classify_eigenvalues(field.eigenvalues[v], epsilon);
       reconfigure(field.vertex_normals[v], field.classes[v], field.eigenvalues[v], frame, tensor);
     }
-    field.sym_tensors[v] = SymTensor::from(tensor);
+    if (field.classes[v] == FeatureClass::kCrease) sym = SymTensor::from(tensor);  // rebuilt by 3.3
   });
 }
 

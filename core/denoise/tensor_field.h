@@ -15,6 +15,7 @@ namespace md {
 // Flat per-element arrays, sized once and reused by every iteration (no allocation in the loop).
 struct TensorField {
   std::vector<Vec3> face_normals;      // N^f_k, (0,0,0) for a degenerate face
+  std::vector<double> face_double_areas;  // |e1 x e2| per face (the optimised iterations only)
   std::vector<Vec3> vertex_normals;    // N^v_i (Max-weighted), (0,0,0) for an invalid vertex
   std::vector<Mat3> tensors;           // A_i (Eq. 7, normalised, reconfigured by 3.3); 0 if invalid
   std::vector<SymTensor> sym_tensors;  // the same A_i, six entries each (the optimised iterations)
