@@ -162,6 +162,16 @@ Vec3 eigenvector_of(const Mat3& a, double lambda) {
 // needed, and those come in closed form; a crease vertex also needs E3 to rebuild A. Returns
 // false when E3 cannot be had this way (then the caller decomposes A in full).
 bool analyse_tensor_fast(double epsilon, const Vec3& normal, Mat3& tensor, Vec3& sigma, FeatureClass& cls) {
+  // Eq. 10 without the eigenvalues where they cannot but give "surface" (most vertices once the
+  // noise is down): with trace 1 and I2 = s1 s2 + s1 s3 + s2 s3 >= s1 (s2 + s3), s1 >= 1/3 gives
+  // s2 <= 3 I2 and s1 >= 1 - 3 I2, so S_su >= 1 - 6 I2 while eps S_cr and eps S_co <= 3 eps I2.
+  const double i2 = tensor(0, 0) * tensor(1, 1) - tensor(0, 1) * tensor(0, 1) + tensor(0, 0) * tensor(2, 2) -
+                    tensor(0, 2) * tensor(0, 2) + tensor(1, 1) * tensor(2, 2) - tensor(1, 2) * tensor(1, 2);
+  if (i2 <= (1.0 - 1e-9) / (6.0 + 3.0 * epsilon)) {  // the margin covers round-off in I2
+    sigma.setZero();  // not computed: the iterations need no eigenvalues at surface vertices
+    cls = FeatureClass::kSurface;
+    return true;
+  }
   Eigen::SelfAdjointEigenSolver<Mat3> solver;
   solver.computeDirect(tensor, Eigen::EigenvaluesOnly);
   const Vec3& ascending = solver.eigenvalues();

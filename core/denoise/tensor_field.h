@@ -31,10 +31,11 @@ struct TensorField {
 void compute_tensor_field(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
                           TensorField& field);
 
-// The same tensors (into sym_tensors), eigenvalues and classes as compute_tensor_field, for
-// the denoising iterations, which use nothing else: eigenvalues in closed form (Eigen's
-// computeDirect) and E3 only at crease vertices, where 3.3 rebuilds A; no frames. Several
-// times faster than the full iterative decomposition, within round-off of it (tested).
+// The same tensors (into sym_tensors) and classes as compute_tensor_field, for the denoising
+// iterations, which use nothing else: no eigenvalues where an invariant already shows the
+// vertex is surface (eigenvalues then 0), else in closed form (Eigen's computeDirect), and E3
+// only at crease vertices, where 3.3 rebuilds A; no frames. Several times faster than the full
+// iterative decomposition, within round-off of it (tested).
 void compute_tensor_field_for_iterations(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
                                          TensorField& field);
 
