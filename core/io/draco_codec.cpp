@@ -41,6 +41,8 @@ StatusOr<std::unique_ptr<draco::Mesh>> decode_draco_mesh(std::string_view bytes,
 StatusOr<TriMesh> draco_positions_and_faces(const draco::Mesh& mesh) {
   const draco::PointAttribute* pos = mesh.GetNamedAttribute(draco::GeometryAttribute::POSITION);
   if (pos == nullptr || pos->num_components() != 3) return InvalidInput("the Draco mesh has no 3-component POSITION");
+  if (pos->data_type() == draco::DT_BOOL || pos->data_type() == draco::DT_INVALID)  // Draco would load them as bool
+    return InvalidInput("the Draco POSITION attribute is not numeric");
   TriMesh out;
   out.positions.resize(mesh.num_points());
   for (uint32_t i = 0; i < mesh.num_points(); ++i) {
