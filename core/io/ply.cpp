@@ -161,7 +161,8 @@ Status read_instance(PlyBody& body, const PlyElement& e, Vec3* xyz, std::vector<
       continue;
     }
     double count = 0;
-    if (!body.read(p.count_type, count) || count < 0 || count > static_cast<double>(body.remaining()))
+    // Written so that a NaN count (a float count type) fails too (found by fuzzing).
+    if (!body.read(p.count_type, count) || !(count >= 0 && count <= static_cast<double>(body.remaining())))
       return InvalidInput("PLY " + e.name + " list is truncated or has a bad length");
     const bool wanted = polygon && is_face_list(p);
     if (wanted) polygon->clear();
