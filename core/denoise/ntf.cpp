@@ -40,6 +40,8 @@ template <>
 std::vector<SymTensor>& Workspace<SymTensor>::tensors() { return field.sym_tensors; }
 
 // l, l⊥, ρ per directed edge (Eq. 16 text), from the current positions and normals at i.
+// kOneRoot: the optimised version's ρ = sqrt(l² l⊥²), one square root instead of two.
+template <bool kOneRoot>
 void compute_edge_rho(const TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& normals, int threads,
                       std::vector<double>& rho) {
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t i) {
@@ -47,12 +49,19 @@ void compute_edge_rho(const TriMesh& mesh, const Adjacency& adj, const std::vect
     const Vec3& n = normals[i];
     for (uint32_t s = adj.neighbor_offsets[i]; s < adj.neighbor_offsets[i + 1]; ++s) {
       const Vec3 d = mesh.positions[adj.neighbors[s]] - p;
-      const double l = d.norm();
-      const double l_perp = (d - n.dot(d) * n).norm();
+      const Vec3 d_perp = d - n.dot(d) * n;
       // Invalid (§7) also when ρ² would underflow: Eq. 22-23 divide by it, and an edge of
       // 1e-80 next to ordinary ones would turn the update into inf/NaN (found by fuzzing).
-      const double r = l * l_perp;
-      rho[s] = (l > 0.0 && l_perp > kDelta * l && r > kMinRho) ? r : 0.0;
+      if constexpr (kOneRoot) {
+        const double l2 = d.squaredNorm(), perp2 = d_perp.squaredNorm();
+        const double r2 = l2 * perp2;
+        rho[s] = (l2 > 0.0 && perp2 > kDelta * kDelta * l2 && r2 > DBL_MIN) ? std::sqrt(r2) : 0.0;
+      } else {
+        const double l = d.norm();
+        const double l_perp = d_perp.norm();
+        const double r = l * l_perp;
+        rho[s] = (l > 0.0 && l_perp > kDelta * l && r > kMinRho) ? r : 0.0;
+      }
     }
   });
 }
@@ -187,7 +196,7 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
     }
     result.seconds.tensors += seconds_since(t0);
     t0 = Clock::now();
-    compute_edge_rho(mesh, adj, ws.field.vertex_normals, threads, ws.rho);
+    compute_edge_rho<kOptimised>(mesh, adj, ws.field.vertex_normals, threads, ws.rho);
     result.seconds.edges += seconds_since(t0);
     t0 = Clock::now();
     smooth_tensors(mesh, adj, options.tensor_iterations, threads, ws);
