@@ -44,6 +44,7 @@ int run(const CliArgs& args) {
   if (!md::read_file_bytes(args.input, bytes)) return fail("cannot read '" + args.input + "'");
   auto doc = md::read_mesh(bytes, *in_format);
   if (!doc.ok()) return fail(args.input + ": " + doc.status().message());
+  std::string().swap(bytes);  // the document holds what the writer needs; a scan's file is 100+ MB
 
   md::RunControl control;
   control.threads = args.threads;
