@@ -213,11 +213,9 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
 
   if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
   const auto t0 = Clock::now();
-  std::vector<T>().swap(ws.smoothed);  // memory for the full field (frames) of §5
-  std::vector<SymTensor>().swap(ws.field.sym_tensors);
-  ws.field.resize(mesh.vertex_count(), mesh.face_count());
-  compute_tensor_field(mesh, adj, epsilon, threads, ws.field);  // §5: raw tensor of the output
-  result.saliency = saliency_from_field(ws.field);
+  std::vector<Vec3> face_normals = std::move(ws.field.face_normals);
+  ws = Workspace<T>{};  // §5 needs none of it: its memory goes back before the saliency pass
+  result.saliency = compute_saliency(mesh, adj, epsilon, threads, face_normals);  // §5: raw tensor of the output
   result.seconds.saliency = seconds_since(t0);
   control.report("saliency", 1, 1);
   result.seconds.total = seconds_since(start);

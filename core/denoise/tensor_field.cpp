@@ -22,7 +22,6 @@ void TensorField::resize_for_iterations(std::size_t vertices, std::size_t faces)
   face_double_areas.resize(faces);
   vertex_normals.resize(vertices);
   sym_tensors.resize(vertices);
-  eigenvalues.resize(vertices);
   classes.resize(vertices);
 }
 
@@ -197,16 +196,16 @@ void compute_tensor_field_for_iterations(const TriMesh& mesh, const Adjacency& a
     SymTensor& sym = field.sym_tensors[v];
     if (!accumulate_tensor_fast(mesh, adj, field, v, sym, field.vertex_normals[v])) {
       sym = SymTensor{};
-      field.eigenvalues[v].setZero();
       field.classes[v] = FeatureClass::kNone;
       return;
     }
     Mat3 tensor = sym.full();
-    if (!analyse_tensor_fast(epsilon, field.vertex_normals[v], tensor, field.eigenvalues[v], field.classes[v])) {
+    Vec3 sigma;  // needed here only (3.3 at creases), not kept
+    if (!analyse_tensor_fast(epsilon, field.vertex_normals[v], tensor, sigma, field.classes[v])) {
       Mat3 frame;
-      decompose_tensor(tensor, field.eigenvalues[v], frame);
-      field.classes[v] = classify_eigenvalues(field.eigenvalues[v], epsilon);
-      reconfigure(field.vertex_normals[v], field.classes[v], field.eigenvalues[v], frame, tensor);
+      decompose_tensor(tensor, sigma, frame);
+      field.classes[v] = classify_eigenvalues(sigma, epsilon);
+      reconfigure(field.vertex_normals[v], field.classes[v], sigma, frame, tensor);
     }
     if (field.classes[v] == FeatureClass::kCrease) sym = SymTensor::from(tensor);  // rebuilt by 3.3
   });
@@ -244,12 +243,38 @@ VertexSaliency saliency_from_field(const TensorField& field) {
   return out;
 }
 
+VertexSaliency compute_saliency(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
+                                std::vector<Vec3>& face_normals) {
+  face_normals.resize(mesh.face_count());
+  compute_face_normals(mesh, threads, face_normals);
+  VertexSaliency out;
+  out.saliency.resize(mesh.vertex_count());
+  out.classes.resize(mesh.vertex_count());
+  out.directions.resize(mesh.vertex_count());
+  parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
+    // The same steps as compute_tensor_field + saliency_from_field, one vertex at a time.
+    Mat3 tensor, frame;
+    Vec3 normal, sigma;
+    out.directions[v].setZero();
+    if (!accumulate_tensor(mesh, adj, face_normals, v, tensor, normal)) {
+      out.saliency[v].setZero();
+      out.classes[v] = FeatureClass::kNone;
+      return;
+    }
+    decompose_tensor(tensor, sigma, frame);
+    const FeatureClass cls = classify_eigenvalues(sigma, epsilon);
+    reconfigure(normal, cls, sigma, frame, tensor);
+    out.saliency[v] = Vec3(sigma[0] - sigma[1], sigma[1] - sigma[2], sigma[2]);
+    out.classes[v] = cls;
+    if (cls == FeatureClass::kSurface) out.directions[v] = frame.col(0);
+    if (cls == FeatureClass::kCrease) out.directions[v] = frame.col(2);
+  });
+  return out;
+}
+
 VertexSaliency compute_saliency(const TriMesh& mesh, double crease_angle_deg, int threads) {
-  const Adjacency adj = build_adjacency(mesh);
-  TensorField field;
-  field.resize(mesh.vertex_count(), mesh.face_count());
-  compute_tensor_field(mesh, adj, crease_epsilon(crease_angle_deg), threads, field);
-  return saliency_from_field(field);
+  std::vector<Vec3> face_normals;
+  return compute_saliency(mesh, build_adjacency(mesh), crease_epsilon(crease_angle_deg), threads, face_normals);
 }
 
 }  // namespace md

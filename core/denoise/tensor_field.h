@@ -24,7 +24,7 @@ struct TensorField {
   std::vector<FeatureClass> classes;   // Eq. 10; kNone for an invalid vertex
 
   void resize(std::size_t vertices, std::size_t faces);                 // all but sym_tensors
-  void resize_for_iterations(std::size_t vertices, std::size_t faces);  // no tensors, no frames
+  void resize_for_iterations(std::size_t vertices, std::size_t faces);  // no tensors, eigenvalues, frames
 };
 
 // Eq. 7-11 and 3.3 for every vertex of `mesh` with classification weight `epsilon`.
@@ -33,7 +33,7 @@ void compute_tensor_field(const TriMesh& mesh, const Adjacency& adj, double epsi
 
 // The same tensors (into sym_tensors) and classes as compute_tensor_field, for the denoising
 // iterations, which use nothing else: no eigenvalues where an invariant already shows the
-// vertex is surface (eigenvalues then 0), else in closed form (Eigen's computeDirect), and E3
+// vertex is surface, else in closed form (Eigen's computeDirect; not kept), and E3
 // only at crease vertices, where 3.3 rebuilds A; no frames. Several times faster than the full
 // iterative decomposition, within round-off of it (tested).
 void compute_tensor_field_for_iterations(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
@@ -48,6 +48,11 @@ FeatureClass classify_eigenvalues(const Vec3& sigma, double epsilon);
 
 // §5 output of a field: saliency triple, class and principal direction per vertex.
 VertexSaliency saliency_from_field(const TensorField& field);
+
+// §5 with the adjacency given, vertex by vertex (no per-vertex tensor or frame is kept, so
+// this needs little memory beyond its output); `face_normals` is scratch space.
+VertexSaliency compute_saliency(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
+                                std::vector<Vec3>& face_normals);
 
 // §5 for a whole mesh: builds adjacency and the raw tensor field of the mesh as it is.
 VertexSaliency compute_saliency(const TriMesh& mesh, double crease_angle_deg, int threads = 0);
