@@ -5,7 +5,7 @@
 #include "helpers.h"
 #include "io/gltf_model.h"
 #include "io/mesh_io.h"
-#include "server_process.h"
+#include "server_fixture.h"
 
 #include <gtest/gtest.h>
 #include <httplib.h>
@@ -51,24 +51,8 @@ int status_of(const httplib::Result& r) {
   return r ? r->status : -1;
 }
 
-class ServerTest : public ::testing::Test {
+class ServerTest : public test::ServerFixture {
  protected:
-  void start(std::vector<std::string> args = {}) {
-    data_ = test::make_temp_dir("server");
-    server_ = std::make_unique<test::ServerProcess>(data_, args);
-    ASSERT_TRUE(server_->running()) << server_->log();
-    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
-    client_->set_read_timeout(60);
-  }
-  void TearDown() override {
-    if (HasFailure() && server_) std::printf("--- server log ---\n%s", server_->log().c_str());
-    client_.reset();
-    server_.reset();
-    std::error_code ec;
-    fs::remove_all(data_, ec);
-    fs::remove(data_.string() + ".log", ec);
-    fs::remove(data_.string() + ".out", ec);
-  }
   json submit(const std::string& body, MeshFormat f, const std::string& query = "") {
     auto res = client_->Post(("/v1/jobs" + query).c_str(), body, type_of(f));
     EXPECT_TRUE(res) << "no answer";
@@ -113,9 +97,6 @@ class ServerTest : public ::testing::Test {
     save_sample("Problem", res->body);
   }
 
-  fs::path data_;
-  std::unique_ptr<test::ServerProcess> server_;
-  std::unique_ptr<httplib::Client> client_;
 };
 
 TEST_F(ServerTest, UploadsInEveryFormatFinishWithSaliencyAndTheSameVertexCount) {

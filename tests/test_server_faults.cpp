@@ -4,7 +4,7 @@
 // threads, file descriptors and temporary files.
 // (md headers first: httplib.h's <resolv.h> breaks Eigen when included before it.)
 #include "helpers.h"
-#include "server_process.h"
+#include "server_fixture.h"
 
 #include <gtest/gtest.h>
 #include <httplib.h>
@@ -46,25 +46,8 @@ struct TmpfsMount {
   bool make_read_only() const { return ::mount("tmpfs", dir.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, nullptr) == 0; }
 };
 
-class ServerFaults : public ::testing::Test {
+class ServerFaults : public test::ServerFixture {
  protected:
-  void start(std::vector<std::string> args = {}, fs::path data = {}) {
-    owns_data_ = data.empty();
-    data_ = owns_data_ ? test::make_temp_dir("faults") : data;  // its log goes beside it, not in it
-    server_ = std::make_unique<test::ServerProcess>(data_, args);
-    ASSERT_TRUE(server_->running()) << server_->log();
-    client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
-    client_->set_read_timeout(60);
-  }
-  void TearDown() override {
-    if (HasFailure() && server_) std::printf("--- server log ---\n%s", server_->log().c_str());
-    client_.reset();
-    server_.reset();
-    std::error_code ec;
-    if (owns_data_) fs::remove_all(data_, ec);
-    fs::remove(data_.string() + ".log", ec);
-    fs::remove(data_.string() + ".out", ec);
-  }
   // POSTs a small noisy mesh; returns the status and the job id (empty unless 202).
   std::pair<int, std::string> submit(const std::string& query = "", int levels = 3) {
     auto res = client_->Post(("/v1/jobs" + query).c_str(), test::noisy_octahedron_file(MeshFormat::kGlb, levels),
@@ -91,10 +74,6 @@ class ServerFaults : public ::testing::Test {
     return found;
   }
 
-  fs::path data_;
-  bool owns_data_ = true;
-  std::unique_ptr<test::ServerProcess> server_;
-  std::unique_ptr<httplib::Client> client_;
 };
 
 TEST_F(ServerFaults, RefusedBodiesAreReadSoTheConnectionStaysInStep) {
