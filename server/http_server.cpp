@@ -235,7 +235,7 @@ struct HttpServer::Impl {
     }
   }
 
-  // Before the body is read: request id, API key, declared length and encodings.
+  // Before the body is read: request id, and the API key of requests without a body.
   httplib::Server::HandlerResponse pre_route(const httplib::Request& req, httplib::Response& res) {
     res.set_header("X-Request-Id", request_id(req));
     // A request with a body is left to its route, which reads the body before refusing it, so
