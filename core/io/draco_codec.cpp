@@ -224,6 +224,13 @@ StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions
       out.attribute_ids.emplace_back(a.semantic, mesh.attribute(id)->unique_id());
     }
   }
+  // Draco quantises positions over their bounding box in float: a box wider than the float
+  // range makes its quantiser produce garbage symbols and its entropy coder crash (found by
+  // fuzzing), so such a mesh is refused rather than encoded.
+  Vec3 lo = positions.empty() ? Vec3::Zero() : positions[0], hi = lo;
+  for (const Vec3& p : positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  if (options.draco_position_bits > 0 && !((hi - lo).cast<float>().allFinite()))
+    return Unprocessable("the mesh is wider than the 32-bit float range along an axis; Draco cannot quantise it");
   draco::Encoder encoder;
   if (options.draco_position_bits > 0)
     encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, options.draco_position_bits);
