@@ -4,7 +4,9 @@
 // Filter with --benchmark_filter (e.g. 'ntf/' or '/1000' for the 1M mesh).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <tuple>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -79,12 +81,15 @@ void run_method(benchmark::State& state, md::Method method) {
   state.counters["peak_MB"] = peak;
 }
 
+// Every 1-thread run comes before the first multi-threaded one: after a parallel region,
+// OpenMP's idle workers spin for a while, and a 1-thread run next to a spinning worker is
+// measured up to 1.6x too slow (seen here). The table is sorted back by method and size.
 void register_all() {
   const int all = md::resolved_thread_count(0);
-  for (md::Method method : md::all_methods()) {
-    for (const auto& [kilo, n] : kGrid) {
-      for (int threads : {1, all}) {
-        if (threads == all && all == 1) continue;
+  for (int threads : {1, all}) {
+    if (threads == all && all == 1) continue;
+    for (md::Method method : md::all_methods()) {
+      for (const auto& [kilo, n] : kGrid) {
         auto* b = benchmark::RegisterBenchmark((std::string(md::method_name(method)) + "/" + std::to_string(kilo) + "k").c_str(),
                                                [method](benchmark::State& s) { run_method(s, method); });
         b->Args({kilo, threads})->ArgNames({"ktri", "threads"})->Unit(benchmark::kSecond)->UseRealTime();
@@ -103,6 +108,13 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
+    auto key = [](const Run& r) {
+      const std::string name = r.benchmark_name();
+      const auto method = md::method_from_name(name.substr(0, name.find('/')));
+      return std::make_tuple(method ? static_cast<int>(*method) : 99, r.counters.at("triangles").value,
+                             r.counters.at("threads").value);
+    };
+    std::stable_sort(rows_.begin(), rows_.end(), [&](const Run& a, const Run& b) { return key(a) < key(b); });
     std::printf("\n| method | triangles | threads | seconds | s per iteration | triangle-iterations/s | peak MB |\n"
                 "|---|---|---|---|---|---|---|\n");
     for (const Run& r : rows_) {
