@@ -166,28 +166,33 @@ namespace {
 
 // Draco's integer attribute encoder sizes an entropy histogram by the range of the values (a
 // range of 1.3e9 made it allocate 1.7 GB, one of 4e9 made it fail: found by fuzzing), so
-// integer attributes passed through to Draco output may span at most 2^20.
+// integer attributes passed through to Draco output may span at most 2^20 (and stay below 2^31).
 constexpr int64_t kMaxDracoIntegerRange = int64_t{1} << 20;
 
+// The span of the values, and (in `largest`) the largest of them.
 template <typename T>
-int64_t value_range(const std::vector<uint8_t>& bytes) {
+int64_t value_range(const std::vector<uint8_t>& bytes, int64_t& largest) {
   int64_t lo = INT64_MAX, hi = INT64_MIN;
   for (std::size_t at = 0; at + sizeof(T) <= bytes.size(); at += sizeof(T)) {
     T v;
     std::memcpy(&v, bytes.data() + at, sizeof(T));
     lo = std::min<int64_t>(lo, v), hi = std::max<int64_t>(hi, v);
   }
+  largest = hi;
   return hi >= lo ? hi - lo : 0;
 }
 
 Status check_integer_range(const RawAttribute& raw) {
-  int64_t range = 0;
+  int64_t range = 0, largest = 0;
   switch (raw.component_type) {
-    case TINYGLTF_COMPONENT_TYPE_SHORT: range = value_range<int16_t>(raw.bytes); break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: range = value_range<uint16_t>(raw.bytes); break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: range = value_range<uint32_t>(raw.bytes); break;
+    case TINYGLTF_COMPONENT_TYPE_SHORT: range = value_range<int16_t>(raw.bytes, largest); break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: range = value_range<uint16_t>(raw.bytes, largest); break;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: range = value_range<uint32_t>(raw.bytes, largest); break;
     default: return Status::Ok();  // bytes span at most 255; floats are not entropy-coded by range
   }
+  if (largest > INT32_MAX)  // Draco's integer coder works in int32: its encode fails (fuzzing)
+    return Unprocessable("attribute " + raw.semantic + " holds integers above 2^31 - 1, which Draco output cannot store; "
+                         "ask for glTF output without Draco");
   if (range <= kMaxDracoIntegerRange) return Status::Ok();
   return Unprocessable("attribute " + raw.semantic + " holds integers spanning " + std::to_string(range) +
                        " (more than 2^20), which Draco output cannot store; ask for glTF output without Draco");
