@@ -144,6 +144,15 @@ void reconfigure(const Vec3& normal, FeatureClass cls, const Vec3& sigma, Mat3& 
   tensor.noalias() = frame * sigma.asDiagonal() * frame.transpose();
 }
 
+// Eq. 8-10 and 3.3 at a valid vertex with the full decomposition: eigenvalues, class, and the
+// reconfigured frame and tensor.
+FeatureClass analyse_tensor(double epsilon, const Vec3& normal, Mat3& tensor, Vec3& sigma, Mat3& frame) {
+  decompose_tensor(tensor, sigma, frame);
+  const FeatureClass cls = classify_eigenvalues(sigma, epsilon);
+  reconfigure(normal, cls, sigma, frame, tensor);
+  return cls;
+}
+
 // Unit eigenvector of symmetric `a` for the simple eigenvalue `lambda`: the longest cross
 // product of two rows of A - lambda I (they span the plane orthogonal to it).
 Vec3 eigenvector_of(const Mat3& a, double lambda) {
@@ -203,9 +212,7 @@ void compute_tensor_field_for_iterations(const TriMesh& mesh, const Adjacency& a
     Vec3 sigma;  // needed here only (3.3 at creases), not kept
     if (!analyse_tensor_fast(epsilon, field.vertex_normals[v], tensor, sigma, field.classes[v])) {
       Mat3 frame;
-      decompose_tensor(tensor, sigma, frame);
-      field.classes[v] = classify_eigenvalues(sigma, epsilon);
-      reconfigure(field.vertex_normals[v], field.classes[v], sigma, frame, tensor);
+      field.classes[v] = analyse_tensor(epsilon, field.vertex_normals[v], tensor, sigma, frame);
     }
     if (field.classes[v] == FeatureClass::kCrease) sym = SymTensor::from(tensor);  // rebuilt by 3.3
   });
@@ -222,25 +229,8 @@ void compute_tensor_field(const TriMesh& mesh, const Adjacency& adj, double epsi
       field.classes[v] = FeatureClass::kNone;
       return;
     }
-    decompose_tensor(tensor, field.eigenvalues[v], field.frames[v]);
-    field.classes[v] = classify_eigenvalues(field.eigenvalues[v], epsilon);
-    reconfigure(field.vertex_normals[v], field.classes[v], field.eigenvalues[v], field.frames[v], tensor);
+    field.classes[v] = analyse_tensor(epsilon, field.vertex_normals[v], tensor, field.eigenvalues[v], field.frames[v]);
   });
-}
-
-VertexSaliency saliency_from_field(const TensorField& field) {
-  const std::size_t n = field.classes.size();
-  VertexSaliency out;
-  out.saliency.resize(n);
-  out.classes = field.classes;
-  out.directions.assign(n, Vec3::Zero());
-  for (std::size_t v = 0; v < n; ++v) {
-    const Vec3& s = field.eigenvalues[v];
-    out.saliency[v] = Vec3(s[0] - s[1], s[1] - s[2], s[2]);
-    if (field.classes[v] == FeatureClass::kSurface) out.directions[v] = field.frames[v].col(0);
-    if (field.classes[v] == FeatureClass::kCrease) out.directions[v] = field.frames[v].col(2);
-  }
-  return out;
 }
 
 VertexSaliency compute_saliency(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
@@ -252,7 +242,7 @@ VertexSaliency compute_saliency(const TriMesh& mesh, const Adjacency& adj, doubl
   out.classes.resize(mesh.vertex_count());
   out.directions.resize(mesh.vertex_count());
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
-    // The same steps as compute_tensor_field + saliency_from_field, one vertex at a time.
+    // The same steps as compute_tensor_field, one vertex at a time, keeping only the §5 output.
     Mat3 tensor, frame;
     Vec3 normal, sigma;
     out.directions[v].setZero();
@@ -261,9 +251,7 @@ VertexSaliency compute_saliency(const TriMesh& mesh, const Adjacency& adj, doubl
       out.classes[v] = FeatureClass::kNone;
       return;
     }
-    decompose_tensor(tensor, sigma, frame);
-    const FeatureClass cls = classify_eigenvalues(sigma, epsilon);
-    reconfigure(normal, cls, sigma, frame, tensor);
+    const FeatureClass cls = analyse_tensor(epsilon, normal, tensor, sigma, frame);
     out.saliency[v] = Vec3(sigma[0] - sigma[1], sigma[1] - sigma[2], sigma[2]);
     out.classes[v] = cls;
     if (cls == FeatureClass::kSurface) out.directions[v] = frame.col(0);

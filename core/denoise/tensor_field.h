@@ -23,8 +23,8 @@ struct TensorField {
   std::vector<Mat3> frames;            // columns E1 E2 E3 after reconfiguration (3.3)
   std::vector<FeatureClass> classes;   // Eq. 10; kNone for an invalid vertex
 
-  void resize(std::size_t vertices, std::size_t faces);                 // all but sym_tensors
-  void resize_for_iterations(std::size_t vertices, std::size_t faces);  // no tensors, eigenvalues, frames
+  void resize(std::size_t vertices, std::size_t faces);                 // straightforward: not sym_tensors, face_double_areas
+  void resize_for_iterations(std::size_t vertices, std::size_t faces);  // optimised: no tensors, eigenvalues, frames
 };
 
 // Eq. 7-11 and 3.3 for every vertex of `mesh` with classification weight `epsilon`.
@@ -46,10 +46,8 @@ void decompose_tensor(const Mat3& tensor, Vec3& eigenvalues, Mat3& frame);
 // Eq. 10: argmax{S_Su, eps S_Cr, eps S_Co}, ties to the first (surface, crease, corner).
 FeatureClass classify_eigenvalues(const Vec3& sigma, double epsilon);
 
-// §5 output of a field: saliency triple, class and principal direction per vertex.
-VertexSaliency saliency_from_field(const TensorField& field);
-
-// §5 with the adjacency given, vertex by vertex (no per-vertex tensor or frame is kept, so
+// §5 output (saliency triple, class and principal direction per vertex) with the adjacency
+// given, vertex by vertex (no per-vertex tensor or frame is kept, so
 // this needs little memory beyond its output); `face_normals` is scratch space.
 VertexSaliency compute_saliency(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
                                 std::vector<Vec3>& face_normals);
