@@ -32,10 +32,7 @@ int main(int argc, char** argv) {
   md::MeshDocument doc;
   doc.parts.push_back(md::shapes::add_noise(md::shapes::grid_cube(grid), 0.2, 7));
   const std::size_t triangles = doc.parts[0].face_count();
-  md::PartOutput plain{doc.parts[0].positions, {}};  // what a job writes: positions and saliency
-  plain.saliency.saliency.assign(plain.positions.size(), md::Vec3::Zero());
-  plain.saliency.classes.assign(plain.positions.size(), md::FeatureClass::kSurface);
-  plain.saliency.directions.assign(plain.positions.size(), md::Vec3::UnitX());
+  const md::PartOutput plain = md::unscored_output(doc.parts[0].positions);  // every attribute a job writes
 
   std::printf("| format | triangles | bytes | write s | read s |\n|---|---|---|---|---|\n");
   for (md::MeshFormat format : {md::MeshFormat::kGlb, md::MeshFormat::kDrc}) {

@@ -8,7 +8,6 @@
 //   load [--jobs 200] [--clients 16] [--pollers 4] [--followers 4] [--workers 2]
 // (md headers first: httplib.h's <resolv.h> breaks Eigen when included before it.)
 #include "io/mesh_io.h"
-#include "mesh/shapes.h"
 #include "pipeline/denoise_document.h"
 #include "server_process.h"
 
@@ -148,13 +147,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> inputs;
   std::vector<std::vector<md::Vec3>> expected;
   for (int s = 0; s < kDistinctMeshes; ++s) {
-    md::MeshDocument doc;
-    doc.parts.push_back(md::shapes::add_noise(md::shapes::subdivided_octahedron(3), 0.2, 100 + s));
-    md::PartOutput plain{doc.parts[0].positions, {}};
-    plain.saliency.saliency.assign(plain.positions.size(), md::Vec3::Zero());
-    plain.saliency.classes.assign(plain.positions.size(), md::FeatureClass::kNone);
-    plain.saliency.directions.assign(plain.positions.size(), md::Vec3::Zero());
-    inputs.push_back(md::write_mesh(doc, {plain}, {}).value());
+    inputs.push_back(md::test::noisy_octahedron_file(md::MeshFormat::kGlb, 3, 100 + s));
     const md::MeshDocument read = md::read_mesh(inputs.back(), md::MeshFormat::kGlb).value();  // as the server sees it
     md::RunControl one_thread;
     one_thread.threads = 1;

@@ -159,9 +159,12 @@ struct HttpServer::Impl {
            " larger than the limit of " + std::to_string(config.max_upload_bytes) +
            " bytes (counted after decompression); use a smaller mesh or ask the operator to raise --max-upload-bytes";
   }
+  // `drop_all`: the request is refused already (no key); the body is only read and dropped.
   std::string read_body(const httplib::Request& req, const httplib::ContentReader& reader, ApiRequest& r,
-                        std::string refusal) {
-    std::size_t total = 0;  // `refusal`: why the body is refused, once it is ("" = not yet)
+                        bool drop_all) {
+    std::size_t total = 0;
+    std::string refusal;  // why the body is refused, once it is ("" = not yet)
+    if (drop_all) refusal = "refused before its body";
     if (refusal.empty() && declared_length(req) > config.max_upload_bytes) refusal = too_large(declared_length(req));
     auto keep = [&](std::size_t n) {
       total += n;
@@ -209,7 +212,7 @@ struct HttpServer::Impl {
       ApiRequest r = plain_request(req);
       // Without a valid key the body is dropped (read, as any refused body is) and the answer is 401.
       const bool authorized = api.authorized(r);
-      const std::string refusal = read_body(req, reader, r, authorized ? "" : "unauthorized");
+      const std::string refusal = read_body(req, reader, r, !authorized);
       if (!authorized) return apply(unauthorized(), res);
       apply(refusal.empty() ? (api.*handler)(r) : problem_response(make_problem(413, refusal)), res);
     });

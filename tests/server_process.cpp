@@ -23,13 +23,9 @@ std::filesystem::path bin_dir() { return MESHDENOISE_BIN_DIR; }
 std::string noisy_octahedron_file(MeshFormat format, int levels, uint32_t seed) {
   MeshDocument doc;
   doc.parts.push_back(add_noise(subdivided_octahedron(levels), 0.2, seed));
-  PartOutput out{doc.parts[0].positions, {}};
-  out.saliency.saliency.assign(out.positions.size(), Vec3::Zero());
-  out.saliency.classes.assign(out.positions.size(), FeatureClass::kNone);
-  out.saliency.directions.assign(out.positions.size(), Vec3::Zero());
   WriteOptions w;
   w.format = format;
-  return write_mesh(doc, {out}, w).value();
+  return write_mesh(doc, {unscored_output(doc.parts[0].positions)}, w).value();
 }
 
 std::filesystem::path make_temp_dir(const std::string& name) {

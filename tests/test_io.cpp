@@ -149,10 +149,7 @@ MeshDocument split_cube_glb() {
   std::memcpy(tex.bytes.data(), uv.data(), tex.bytes.size());
   const GltfState state = make_single_mesh_state({tex}, true);
   MeshDocument doc = document_of(split);
-  PartOutput identity{split.positions, {}};
-  identity.saliency.saliency.assign(split.vertex_count(), Vec3::Zero());
-  identity.saliency.classes.assign(split.vertex_count(), FeatureClass::kNone);
-  identity.saliency.directions.assign(split.vertex_count(), Vec3::Zero());
+  const PartOutput identity = unscored_output(split.positions);
   WriteOptions w;
   auto bytes = write_gltf(state, doc.parts, {identity}, w);
   EXPECT_TRUE(bytes.ok());

@@ -101,6 +101,15 @@ StatusOr<MeshDocument> read_mesh(std::string_view bytes, MeshFormat format, cons
   return doc;
 }
 
+PartOutput unscored_output(std::vector<Vec3> positions) {
+  PartOutput out;
+  out.saliency.saliency.assign(positions.size(), Vec3::Zero());
+  out.saliency.classes.assign(positions.size(), FeatureClass::kNone);
+  out.saliency.directions.assign(positions.size(), Vec3::Zero());
+  out.positions = std::move(positions);
+  return out;
+}
+
 StatusOr<std::string> write_mesh(const MeshDocument& doc, const std::vector<PartOutput>& outputs,
                                  const WriteOptions& options) {
   if (outputs.size() != doc.parts.size()) return Status(StatusCode::kInternal, "one output per part is required");

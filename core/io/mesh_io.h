@@ -41,6 +41,10 @@ struct PartOutput {
   VertexSaliency saliency;
 };
 
+// `positions` with no saliency (zero triples and directions, class kNone): for a file that is
+// written without being denoised (generated or converted meshes).
+PartOutput unscored_output(std::vector<Vec3> positions);
+
 struct WriteOptions {
   MeshFormat format = MeshFormat::kGlb;
   bool draco = false;               // glTF output: compress with KHR_draco_mesh_compression
