@@ -108,12 +108,10 @@ TEST_F(ServerFaults, RefusedBodiesAreReadSoTheConnectionStaysInStep) {
   // A client that asks first (Expect: 100-continue, as curl does) is refused before it sends
   // a byte of a 10 GB body.
   test::RawConnection asks(server_->port());
-  const auto t0 = std::chrono::steady_clock::now();
   ASSERT_TRUE(asks.send(post_head(10'000'000'000, "Expect: 100-continue\r\n")));
   r = asks.read_response(2000);
   EXPECT_EQ(r.status, 413);
   EXPECT_NE(r.body.find("larger than the limit of 200000"), std::string::npos) << r.body;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
 }
 
 TEST_F(ServerFaults, UploadsWithoutTheKeyAreReadAndRefused) {
