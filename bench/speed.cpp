@@ -61,8 +61,7 @@ void run_method(benchmark::State& state, md::Method method) {
     benchmark::DoNotOptimize(result);
     peak = std::max(peak, peak_memory_mb());
     if (!result.ok()) continue;
-    const md::StageSeconds& s = result.value().seconds;
-    stages.tensors += s.tensors, stages.edges += s.edges, stages.smoothing += s.smoothing, stages.update += s.update;
+    stages += result.value().seconds;
     outer_iterations += result.value().iterations_run;
   }
   // Seconds per outer iteration of each stage (ntf's stages; other methods report what they time).

@@ -47,6 +47,12 @@ struct StageSeconds {
   double update = 0;     // vertex update (4.6)
   double saliency = 0;   // §5 on the output mesh
   double total = 0;
+
+  StageSeconds& operator+=(const StageSeconds& s) {
+    tensors += s.tensors, edges += s.edges, smoothing += s.smoothing, update += s.update;
+    saliency += s.saliency, total += s.total;
+    return *this;
+  }
 };
 
 struct DenoiseResult {

@@ -18,15 +18,6 @@ void add_report(MeshReport& total, const MeshReport& r) {
   total.isolated_vertices += r.isolated_vertices;
 }
 
-void add_seconds(StageSeconds& total, const StageSeconds& s) {
-  total.tensors += s.tensors;
-  total.edges += s.edges;
-  total.smoothing += s.smoothing;
-  total.update += s.update;
-  total.saliency += s.saliency;
-  total.total += s.total;
-}
-
 void count_classes(const std::vector<FeatureClass>& classes, DocumentSummary& s) {
   for (FeatureClass c : classes) {
     if (c == FeatureClass::kSurface) ++s.surface;
@@ -78,7 +69,7 @@ StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const MethodO
     summary.faces += part.face_count();
     count_classes(denoised.saliency.classes, summary);
     summary.iterations = std::max(summary.iterations, denoised.iterations_run);
-    add_seconds(summary.seconds, denoised.seconds);
+    summary.seconds += denoised.seconds;
     if (part.face_count() >= largest) {
       largest = part.face_count();
       summary.convergence = denoised.convergence;
