@@ -5,6 +5,11 @@ target_compile_definitions(quality PRIVATE MESHDENOISE_SOURCE_DIR="${CMAKE_SOURC
   MESHDENOISE_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 set_target_properties(quality PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
+add_executable(robustness robustness.cpp)
+target_link_libraries(robustness PRIVATE meshdenoise_core CLI11::CLI11)
+target_compile_definitions(robustness PRIVATE MESHDENOISE_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+set_target_properties(robustness PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
 add_executable(io io.cpp)
 target_link_libraries(io PRIVATE meshdenoise_io CLI11::CLI11)
 target_compile_definitions(io PRIVATE MESHDENOISE_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

@@ -72,17 +72,42 @@ void print_summary(const std::map<std::string, std::vector<std::pair<std::string
                 s[3] / n, s[4] / n, s[5]);
 }
 
+// adaptive with one part off at a time, and with other discrepancy factors (README's ablation).
+void add_ablation_variants(std::vector<std::pair<std::string, md::MethodOptions>>& variants) {
+  md::MethodOptions base;
+  base.method = md::Method::kAdaptive;
+  const std::pair<const char*, bool md::AdaptiveOptions::*> parts[] = {
+      {"adaptive -stop", &md::AdaptiveOptions::use_discrepancy_stop},
+      {"adaptive -second-difference", &md::AdaptiveOptions::use_second_difference_noise},
+      {"adaptive -spikes", &md::AdaptiveOptions::use_spike_removal},
+      {"adaptive -volume", &md::AdaptiveOptions::use_volume_correction}};
+  for (const auto& [label, part] : parts) {
+    md::MethodOptions o = base;
+    o.adaptive.*part = false;
+    variants.emplace_back(label, o);
+  }
+  for (double tau : {1.0, 1.15, 1.5, 2.0}) {
+    md::MethodOptions o = base;
+    o.adaptive.discrepancy = tau;
+    char label[48];
+    std::snprintf(label, sizeof label, "adaptive tau=%.2f", tau);
+    variants.emplace_back(label, o);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string corpus = fs::path(MESHDENOISE_SOURCE_DIR).parent_path() / "shared" / "data" / "corpus";
   std::string methods_arg, filter;
   int threads = 0;
+  bool ablation = false;
   CLI::App app{"bench/quality: quality figures of every method on a corpus"};
   app.add_option("--corpus", corpus, "folder with manifest.json")->capture_default_str();
   app.add_option("--methods", methods_arg, "comma-separated methods (default: all)");
   app.add_option("--cases", filter, "only cases whose name contains one of these comma-separated strings");
   app.add_option("--threads", threads, "threads (0 = all)");
+  app.add_flag("--ablation", ablation, "also adaptive with each of its parts switched off and other discrepancy factors");
   CLI11_PARSE(app, argc, argv);
   std::vector<md::Method> methods;
   std::stringstream list(methods_arg);
@@ -92,6 +117,13 @@ int main(int argc, char** argv) {
     methods.push_back(*m);
   }
   if (methods.empty()) methods = md::all_methods();
+  std::vector<std::pair<std::string, md::MethodOptions>> variants;
+  for (md::Method method : methods) {
+    md::MethodOptions options;
+    options.method = method;
+    variants.emplace_back(md::method_name(method), options);
+  }
+  if (ablation) add_ablation_variants(variants);
   const fs::path dir(corpus);
   if (!fs::exists(dir / "manifest.json")) return std::fprintf(stderr, "no manifest.json in %s\n", corpus.c_str()), 2;
   const nlohmann::json manifest = nlohmann::json::parse(slurp(dir / "manifest.json"));
@@ -111,14 +143,12 @@ int main(int argc, char** argv) {
     if (!noisy.ok() || !truth.ok()) return std::fprintf(stderr, "%s: cannot read the case\n", name.c_str()), 1;
     const md::TriMesh& gt = truth.value().parts[0];
     std::vector<std::pair<std::string, Row>> rows;
-    for (md::Method method : methods) {
-      md::MethodOptions options;
-      options.method = method;
+    for (const auto& [label, options] : variants) {
       auto result = md::denoise_document(noisy.value(), options, control);
-      if (!result.ok()) return std::fprintf(stderr, "%s %s: %s\n", name.c_str(), md::method_name(method),
+      if (!result.ok()) return std::fprintf(stderr, "%s %s: %s\n", name.c_str(), label.c_str(),
                                             result.status().message().c_str()), 1;
       const md::TriMesh out{result.value().outputs[0].positions, gt.triangles};
-      rows.push_back({md::method_name(method), {md::evaluate_quality(out, gt), result.value().summary.seconds.total}});
+      rows.push_back({label, {md::evaluate_quality(out, gt), result.value().summary.seconds.total}});
     }
     print_case(name, rows, md::evaluate_quality(noisy.value().parts[0], gt));
     std::fflush(stdout);

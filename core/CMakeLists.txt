@@ -10,6 +10,7 @@ add_library(meshdenoise_core STATIC
   denoise/face_ops.cpp
   denoise/smoothing_methods.cpp
   denoise/normal_methods.cpp
+  denoise/adaptive.cpp
   denoise/methods.cpp
   eval/metrics.cpp
   eval/surface_distance.cpp

@@ -236,7 +236,11 @@ components:
     method:
       name: method
       in: query
-      schema: {type: string, enum: [ntf, laplacian, taubin, amcf, fnf, bilateral-normal, guided-normal], default: ntf}
+      description: >-
+        Denoising method. ntf is the paper's normal-tensor method (the default); adaptive measures its
+        scales on the mesh and scores best on the dev corpus but is not the default (README, "The adaptive
+        method"); the others are the comparison methods. GET /v1/info lists each with its parameters.
+      schema: {type: string, enum: [ntf, laplacian, taubin, amcf, fnf, bilateral-normal, guided-normal, adaptive], default: ntf}
   requestBodies:
     Mesh:
       required: true
@@ -293,7 +297,7 @@ components:
       additionalProperties: false
       required: [method, crease_angle, iterations, tensor_iterations, output, draco]
       properties:
-        method: {type: string, enum: [ntf, laplacian, taubin, amcf, fnf, bilateral-normal, guided-normal]}
+        method: {type: string, enum: [ntf, laplacian, taubin, amcf, fnf, bilateral-normal, guided-normal, adaptive]}
         crease_angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 180}
         iterations: {type: integer, minimum: 0, maximum: 1000}
         tensor_iterations: {type: integer, minimum: 0, maximum: 100}

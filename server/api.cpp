@@ -69,7 +69,9 @@ nlohmann::json methods_json() {
       {"amcf", "anisotropic mean curvature flow (Hildebrandt & Polthier 2004)"},
       {"fnf", "face-normal-field vertex update from bilateral-filtered normals (Eq. 6)"},
       {"bilateral-normal", "bilateral normal filtering (Zheng et al., IEEE TVCG 2011)"},
-      {"guided-normal", "guided mesh normal filtering (Zhang et al., Pacific Graphics 2015)"}};
+      {"guided-normal", "guided mesh normal filtering (Zhang et al., Pacific Graphics 2015)"},
+      {"adaptive", "bilateral normal filtering with every scale measured on the mesh: noise estimate, spike removal, "
+                   "discrepancy stop, volume restored"}};
   nlohmann::json list = nlohmann::json::array();
   for (md::Method m : md::all_methods()) {
     md::MethodOptions o;

@@ -8,6 +8,7 @@ add_executable(meshdenoise_tests
   test_io.cpp
   test_metrics.cpp
   test_methods.cpp
+  test_adaptive.cpp
   test_shared.cpp
   test_draco_limits.cpp
 )

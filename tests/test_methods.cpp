@@ -13,7 +13,7 @@ namespace md {
 namespace {
 
 TEST(Methods, NamesRoundTrip) {
-  EXPECT_EQ(all_methods().size(), 7u);
+  EXPECT_EQ(all_methods().size(), 8u);
   for (Method m : all_methods()) EXPECT_EQ(method_from_name(method_name(m)), m);
   EXPECT_FALSE(method_from_name("median"));
   EXPECT_EQ(method_from_name("bilateral-normal"), Method::kBilateralNormal);

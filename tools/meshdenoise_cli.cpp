@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.001, 179.999))->capture_default_str();
   app.add_option("--iterations", args.iterations,
                  "main iterations: ntf N (40), laplacian/amcf steps (40), taubin pairs (20), fnf vertex steps (20), "
-                 "bilateral/guided normal iterations (20)")->check(CLI::Range(0, 10000));
+                 "bilateral/guided normal iterations (20), adaptive rounds at most (60)")->check(CLI::Range(0, 10000));
   app.add_option("--tensor-iterations", m.ntf.tensor_iterations, "ntf: tensor smoothing passes T")
       ->check(CLI::Range(0, 100))->capture_default_str();
   app.add_option("--lambda", m.laplacian.lambda, "laplacian: step")->capture_default_str();
@@ -103,7 +103,10 @@ int main(int argc, char** argv) {
   app.add_option("--amcf-step", m.amcf.step, "amcf: step k in units of mean edge length squared")->capture_default_str();
   app.add_option("--fnf-step", m.fnf.step, "fnf: step k of Eq. 6")->capture_default_str();
   app.add_option("--sigma-s", m.bilateral.sigma_s, "bilateral-normal/guided-normal/fnf: range sigma")
-      ->each([&m](const std::string& v) { m.guided.sigma_s = m.fnf.sigma_s = std::stod(v); })->capture_default_str();
+      ->each([&m](const std::string& v) { m.guided.sigma_s = m.fnf.sigma_s = m.adaptive.sigma_s = std::stod(v); })
+      ->capture_default_str();
+  app.add_option("--discrepancy", m.adaptive.discrepancy, "adaptive: stop at this x the estimated noise of RMS movement")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--vertex-iterations", m.bilateral.vertex_iterations, "bilateral-normal/guided-normal: vertex updates")
       ->each([&m](const std::string& v) { m.guided.vertex_iterations = std::stoi(v); })->capture_default_str();
   app.add_option("--radius", m.guided.radius_multiple, "guided-normal: neighbourhood radius in mean face distances")

@@ -16,7 +16,7 @@ constexpr MethodName kNames[] = {
     {Method::kNtf, "ntf"},           {Method::kLaplacian, "laplacian"},
     {Method::kTaubin, "taubin"},     {Method::kAmcf, "amcf"},
     {Method::kFnf, "fnf"},           {Method::kBilateralNormal, "bilateral-normal"},
-    {Method::kGuidedNormal, "guided-normal"},
+    {Method::kGuidedNormal, "guided-normal"}, {Method::kAdaptive, "adaptive"},
 };
 }  // namespace
 
@@ -50,6 +50,7 @@ void set_main_iterations(MethodOptions& o, int iterations) {
     case Method::kFnf: o.fnf.iterations = iterations; break;
     case Method::kBilateralNormal: o.bilateral.normal_iterations = iterations; break;
     case Method::kGuidedNormal: o.guided.normal_iterations = iterations; break;
+    case Method::kAdaptive: o.adaptive.max_outer_iterations = iterations; break;
   }
 }
 
@@ -62,6 +63,7 @@ int main_iterations(const MethodOptions& o) {
     case Method::kFnf: return o.fnf.iterations;
     case Method::kBilateralNormal: return o.bilateral.normal_iterations;
     case Method::kGuidedNormal: return o.guided.normal_iterations;
+    case Method::kAdaptive: return o.adaptive.max_outer_iterations;
   }
   return 0;
 }
@@ -82,6 +84,7 @@ StatusOr<DenoiseResult> denoise(const TriMesh& mesh, const MethodOptions& o, con
     case Method::kFnf: r = denoise_fnf(mesh, o.fnf, control); break;
     case Method::kBilateralNormal: r = denoise_bilateral_normal(mesh, o.bilateral, control); break;
     case Method::kGuidedNormal: r = denoise_guided_normal(mesh, o.guided, control); break;
+    case Method::kAdaptive: r = denoise_adaptive(mesh, o.adaptive, control); break;
   }
   if (!r.ok()) return r;
   if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");

@@ -7,13 +7,14 @@
 #include <optional>
 #include <string_view>
 
+#include "denoise/adaptive.h"
 #include "denoise/ntf_options.h"
 #include "denoise/run_control.h"
 #include "mesh/tri_mesh.h"
 
 namespace md {
 
-enum class Method { kNtf, kLaplacian, kTaubin, kAmcf, kFnf, kBilateralNormal, kGuidedNormal };
+enum class Method { kNtf, kLaplacian, kTaubin, kAmcf, kFnf, kBilateralNormal, kGuidedNormal, kAdaptive };
 
 std::optional<Method> method_from_name(std::string_view name);  // "ntf", "bilateral-normal", ...
 const char* method_name(Method m);
@@ -78,11 +79,13 @@ struct MethodOptions {
   FnfOptions fnf;
   BilateralNormalOptions bilateral;
   GuidedNormalOptions guided;
+  AdaptiveOptions adaptive;
   double saliency_crease_angle_deg = 10.0;  // for the §5 output of methods other than ntf
 };
 
 // The count a user means by "iterations" for each method: ntf N; laplacian, taubin, amcf and
-// fnf vertex steps; bilateral-normal and guided-normal normal-filtering iterations.
+// fnf vertex steps; bilateral-normal and guided-normal normal-filtering iterations; adaptive
+// the upper bound on its outer iterations.
 void set_main_iterations(MethodOptions& options, int iterations);
 int main_iterations(const MethodOptions& options);
 // The crease angle feeds ntf's classification, amcf's damping and every method's §5 saliency.

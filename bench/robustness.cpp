@@ -1,0 +1,133 @@
+// bench/robustness: meshes and noise the dev corpus does not have, generated here: Gaussian
+// noise along the normals, impulse noise (spikes), 4:1 anisotropic triangles, strongly
+// non-uniform triangle sizes and an open mesh, each denoised by the methods asked for (default
+// adaptive, ntf, bilateral-normal) and scored against the clean mesh (Ea, Ev, volume).
+// Prints Markdown; a '!' marks a result worse than its noisy input on Ea or Ev.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <sstream>
+
+#include "bench_common.h"
+#include "denoise/methods.h"
+#include "eval/metrics.h"
+#include "mesh/shapes.h"
+
+namespace {
+
+using md::TriMesh;
+using md::Vec3;
+
+std::vector<Vec3> vertex_normals(const TriMesh& m) {
+  std::vector<Vec3> n(m.vertex_count(), Vec3::Zero());
+  for (const md::Triangle& t : m.triangles) {
+    const Vec3 c = (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]);
+    for (uint32_t v : t) n[v] += c;
+  }
+  for (Vec3& x : n) x.normalize();
+  return n;
+}
+
+// Each vertex moved by sigma x mean edge x N(0,1) along its own normal.
+TriMesh normal_noise(const TriMesh& clean, double sigma, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gauss;
+  const std::vector<Vec3> n = vertex_normals(clean);
+  const double step = sigma * md::mean_edge_length(clean);
+  TriMesh out = clean;
+  for (std::size_t v = 0; v < out.vertex_count(); ++v) out.positions[v] += step * gauss(rng) * n[v];
+  return out;
+}
+
+// `fraction` of the vertices pushed by `amplitude` mean edges along +-(their normal).
+TriMesh impulse_noise(const TriMesh& clean, double fraction, double amplitude, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uniform;
+  const std::vector<Vec3> n = vertex_normals(clean);
+  const double step = amplitude * md::mean_edge_length(clean);
+  TriMesh out = clean;
+  for (std::size_t v = 0; v < out.vertex_count(); ++v)
+    if (uniform(rng) < fraction) out.positions[v] += (uniform(rng) < 0.5 ? -step : step) * n[v];
+  return out;
+}
+
+std::vector<std::pair<std::string, TriMesh>> clean_shapes() {
+  namespace s = md::shapes;
+  std::vector<std::pair<std::string, TriMesh>> out = {
+      {"cube 16x16", s::grid_cube(16)}, {"octahedron", s::subdivided_octahedron(4)}, {"torus", s::torus(1.0, 0.4, 64, 32)}};
+  TriMesh box = s::grid_cube(16);  // 4:1 triangles: the box stretched along x
+  for (Vec3& p : box.positions) p[0] *= 4.0;
+  out.emplace_back("box, 4:1 triangles", box);
+  TriMesh graded = s::grid_cube(16);  // x -> sign(x) x^2 keeps every face planar, sizes vary 30:1
+  for (Vec3& p : graded.positions) p[0] = std::copysign(p[0] * p[0], p[0]);
+  out.emplace_back("cube, graded sizes", graded);
+  TriMesh open = s::grid_cube(16);  // the top face removed: a boundary loop
+  std::vector<md::Triangle> kept;
+  for (const md::Triangle& t : open.triangles)
+    if (open.positions[t[0]][2] + open.positions[t[1]][2] + open.positions[t[2]][2] < 2.999) kept.push_back(t);
+  std::vector<uint32_t> index(open.vertex_count(), UINT32_MAX);
+  TriMesh compact;  // without the top's now unused vertices (they would count in Ev)
+  for (md::Triangle& t : kept)
+    for (uint32_t& v : t) {
+      if (index[v] == UINT32_MAX) {
+        index[v] = static_cast<uint32_t>(compact.positions.size());
+        compact.positions.push_back(open.positions[v]);
+      }
+      v = index[v];
+    }
+  compact.triangles = kept;
+  out.emplace_back("open box", compact);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string methods_arg = "adaptive,ntf,bilateral-normal";
+  int threads = 0;
+  CLI::App app{"bench/robustness: denoisers on generated meshes and noise outside the dev corpus"};
+  app.add_option("--methods", methods_arg, "comma-separated methods")->capture_default_str();
+  app.add_option("--threads", threads, "threads (0 = all)");
+  CLI11_PARSE(app, argc, argv);
+  std::vector<md::Method> methods;
+  std::stringstream list(methods_arg);
+  for (std::string name; std::getline(list, name, ',');) {
+    auto m = md::method_from_name(name);
+    if (!m) return std::fprintf(stderr, "unknown method %s\n", name.c_str()), 2;
+    methods.push_back(*m);
+  }
+  std::printf("bench/robustness: %s\n\nEach cell: Ea (deg) / Ev (1e-3) / volume %%; '!' = worse than the noisy input on Ea or Ev.\n\n"
+              "| mesh | noise | noisy input |", md::bench::machine_line(threads).c_str());
+  for (md::Method m : methods) std::printf(" %s |", md::method_name(m));
+  std::printf("\n|---|---|---|");
+  for (std::size_t k = 0; k < methods.size(); ++k) std::printf("---|");
+  std::printf("\n");
+  md::RunControl control;
+  control.threads = threads;
+  for (const auto& [name, clean] : clean_shapes()) {
+    const std::pair<const char*, TriMesh> noisy_versions[] = {
+        {"Gaussian 0.3, random direction", md::shapes::add_noise(clean, 0.3, 7)},
+        {"Gaussian 0.3 along the normal", normal_noise(clean, 0.3, 8)},
+        {"impulse: 10 % of vertices, 1 edge", impulse_noise(clean, 0.1, 1.0, 9)}};
+    for (const auto& [noise, noisy] : noisy_versions) {
+      const md::QualityFigures before = md::evaluate_quality(noisy, clean);
+      std::printf("| %s | %s | %.2f / %.3f |", name.c_str(), noise, before.ea_deg, before.ev * 1e3);
+      for (md::Method m : methods) {
+        md::MethodOptions o;
+        o.method = m;
+        auto r = md::denoise(noisy, o, control);
+        if (!r.ok()) return std::fprintf(stderr, "%s: %s\n", md::method_name(m), r.status().message().c_str()), 1;
+        const md::QualityFigures q = md::evaluate_quality(r.value().mesh, clean);
+        const bool worse = q.ea_deg > before.ea_deg || q.ev > before.ev;
+        char volume[32] = "open";  // no enclosed volume
+        if (std::isfinite(q.volume_change_pct)) std::snprintf(volume, sizeof volume, "%+.2f", q.volume_change_pct);
+        std::printf(" %.2f / %.3f / %s%s |", q.ea_deg, q.ev * 1e3, volume, worse ? " !" : "");
+      }
+      std::printf("\n");
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,305 @@
+#include "denoise/adaptive.h"
+
+#include <algorithm>
+#include <chrono>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "denoise/face_ops.h"
+#include "util/parallel.h"
+
+namespace md {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+// An outer iteration that moves the vertices by less than this x the noise on average has
+// reached the filter's fixed point: more would change nothing visible.
+constexpr double kFixedPoint = 1e-3;
+constexpr double kNoiseFloor = 1e-6;
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Median of `values` (reordered).
+double median_of(std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+// Area-weighted vertex normals (unit; 0 where the faces cancel or are degenerate).
+void vertex_normals(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g, int threads, std::vector<Vec3>& out) {
+  out.resize(mesh.vertex_count());
+  parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
+    Vec3 sum = Vec3::Zero();
+    for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s) sum += g.areas[adj.face_ids[s]] * g.normals[adj.face_ids[s]];
+    const double len = sum.norm();
+    out[v] = len > 0.0 ? Vec3(sum / len) : Vec3::Zero();
+  });
+}
+
+// Moves the free vertices of a closed mesh by one common distance along their normals so that
+// the enclosed volume returns to `target` (two Newton steps: dV/dt = sum_i |dV/dp_i|).
+void restore_volume(TriMesh& mesh, const Adjacency& adj, double target, int threads) {
+  FaceGeometry g;
+  std::vector<Vec3> normals;
+  for (int step = 0; step < 2; ++step) {
+    compute_face_geometry(mesh, threads, g);
+    vertex_normals(mesh, adj, g, threads, normals);
+    double rate = 0.0;  // dV/dt: each vertex's share, |grad_i V| = |sum_f A_f n_f| / 3
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+      if (adj.fixed[v]) continue;
+      Vec3 grad = Vec3::Zero();
+      for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s) grad += g.areas[adj.face_ids[s]] * g.normals[adj.face_ids[s]];
+      rate += grad.norm() / 3.0;
+    }
+    if (!(rate > 0.0)) return;
+    const double t = (target - signed_volume(mesh)) / rate;
+    parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
+      if (!adj.fixed[v]) mesh.positions[v] += t * normals[v];
+    });
+  }
+}
+
+bool is_closed(const Adjacency& adj) {
+  return std::none_of(adj.fixed.begin(), adj.fixed.end(), [](uint8_t f) { return f != 0; });
+}
+
+double rms_movement(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Adjacency& adj) {
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < from.size(); ++v) {
+    if (adj.fixed[v]) continue;
+    sum += (to[v] - from[v]).squaredNorm();
+    ++count;
+  }
+  return count ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
+}
+
+// The last step overshot the discrepancy target: go back along it to the point whose RMS
+// movement from the input is the target (bisection on the blend of the step's two ends).
+void land_on_target(const std::vector<Vec3>& input, const std::vector<Vec3>& before, double target, const Adjacency& adj,
+                    std::vector<Vec3>& positions) {
+  const std::vector<Vec3> after = positions;
+  double lo = 0.0, hi = 1.0;
+  for (int k = 0; k < 30; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    for (std::size_t v = 0; v < positions.size(); ++v) positions[v] = before[v] + mid * (after[v] - before[v]);
+    (rms_movement(input, positions, adj) < target ? lo : hi) = mid;
+  }
+  for (std::size_t v = 0; v < positions.size(); ++v) positions[v] = before[v] + hi * (after[v] - before[v]);
+}
+
+// MAD of values about their median, scaled to a Gaussian's sigma.
+double robust_sigma(std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  const double centre = median_of(values);
+  for (double& x : values) x = std::abs(x - centre);
+  return 1.4826 * median_of(values);
+}
+
+// z_v = r_v - mean_j r_j over the 1-ring of v, divided by the norm of row v of L L (L x =
+// x_v - mean_j x_j), so that i.i.d. noise of deviation s gives every z deviation s. The row is
+// accumulated exactly over the mesh's own rings. Vertices with an unusable ring are skipped.
+std::vector<double> second_differences(const Adjacency& adj, const std::vector<double>& r, const std::vector<uint8_t>& usable) {
+  const std::size_t n = r.size();
+  std::vector<double> z, row;     // row: coefficients of L L at the current vertex, by `slot`
+  std::vector<uint32_t> touched, slot(n, UINT32_MAX);
+  auto add = [&](uint32_t u, double c) {
+    if (slot[u] == UINT32_MAX) {
+      slot[u] = static_cast<uint32_t>(row.size());
+      row.push_back(0.0);
+      touched.push_back(u);
+    }
+    row[slot[u]] += c;
+  };
+  auto add_laplacian_row = [&](uint32_t u, double scale) {  // scale x row u of L
+    const uint32_t ub = adj.neighbor_offsets[u], ue = adj.neighbor_offsets[u + 1];
+    add(u, scale);
+    for (uint32_t s = ub; s < ue; ++s) add(adj.neighbors[s], -scale / static_cast<double>(ue - ub));
+  };
+  for (std::size_t v = 0; v < n; ++v) {
+    const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
+    if (!usable[v] || !std::all_of(adj.neighbors.begin() + b, adj.neighbors.begin() + e, [&](uint32_t j) { return usable[j] != 0; }))
+      continue;
+    touched.clear();
+    row.clear();
+    double value = r[v];
+    add_laplacian_row(static_cast<uint32_t>(v), 1.0);
+    for (uint32_t s = b; s < e; ++s) {
+      value -= r[adj.neighbors[s]] / static_cast<double>(e - b);
+      add_laplacian_row(adj.neighbors[s], -1.0 / static_cast<double>(e - b));
+    }
+    double gain2 = 0.0;
+    for (double c : row) gain2 += c * c;
+    for (uint32_t u : touched) slot[u] = UINT32_MAX;
+    if (gain2 > 0.0) z.push_back(value / std::sqrt(gain2));
+  }
+  return z;
+}
+
+// The two noise estimates of estimate_normal_noise: from r = L x along the normal (inflated by
+// curvature) and from L r (inflated near creases).
+std::pair<double, double> first_and_second_difference_noise(const TriMesh& mesh, const Adjacency& adj) {
+  FaceGeometry g;
+  compute_face_geometry(mesh, 1, g);
+  std::vector<Vec3> normals;
+  vertex_normals(mesh, adj, g, 1, normals);
+  const std::size_t n = mesh.vertex_count();
+  std::vector<double> r(n, 0.0), first;
+  std::vector<uint8_t> usable(n, 0);
+  for (std::size_t v = 0; v < n; ++v) {
+    const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
+    if (adj.fixed[v] || e - b < 3 || normals[v].isZero(0.0)) continue;
+    Vec3 mean = Vec3::Zero();
+    for (uint32_t s = b; s < e; ++s) mean += mesh.positions[adj.neighbors[s]];
+    mean /= static_cast<double>(e - b);
+    r[v] = normals[v].dot(mesh.positions[v] - mean);
+    usable[v] = 1;
+    first.push_back(r[v] / std::sqrt(1.0 + 1.0 / static_cast<double>(e - b)));  // divided by the row norm of L
+  }
+  std::vector<double> second = second_differences(adj, r, usable);
+  return {robust_sigma(first), robust_sigma(second)};
+}
+
+}  // namespace
+
+double estimate_normal_noise(const TriMesh& mesh, const Adjacency& adj, bool use_second_difference) {
+  const auto [first, second] = first_and_second_difference_noise(mesh, adj);
+  if (!use_second_difference) return first;
+  return std::min(first, second);  // each errs only upwards (curvature, creases): take the lower
+}
+
+namespace {
+
+// A spike is a vertex far off the plane of its 1-ring while that ring is flat to within the
+// noise and lies on the plane of the ring beyond it (the 2-ring): the surface goes on flat
+// around the vertex and only the vertex leaves it. Gaussian noise puts a vertex 4 sigma off with
+// probability 6e-5; along a crease the 1-ring bends, and at a corner whose 1-ring is flat (the
+// apex of an octahedron) the 1-ring sits off the 2-ring's plane, so neither is taken for a spike.
+constexpr double kSpikeSigmas = 4.0;
+constexpr double kOnPlaneSigmas = 2.0;
+constexpr int kSpikePasses = 5;  // a spike next to another may be found only once that one is gone
+
+// Least-squares plane through `points`: centre and unit normal.
+std::pair<Vec3, Vec3> fit_plane(const std::vector<Vec3>& points) {
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& p : points) centre += p;
+  centre /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : points) scatter.noalias() += (p - centre) * (p - centre).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+  solver.computeDirect(scatter);
+  return {centre, solver.eigenvectors().col(0)};
+}
+
+double median_distance(const std::vector<Vec3>& points, const Vec3& centre, const Vec3& normal, std::vector<double>& scratch) {
+  scratch.clear();
+  for (const Vec3& p : points) scratch.push_back(std::abs(normal.dot(p - centre)));
+  return median_of(scratch);
+}
+
+// The move that puts v on its 1-ring's plane if v is a spike, else zero.
+Vec3 spike_correction(const TriMesh& mesh, const Adjacency& adj, std::size_t v, double noise) {
+  thread_local std::vector<Vec3> ring, outer;
+  thread_local std::vector<uint32_t> outer_ids;
+  thread_local std::vector<double> scratch;
+  const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
+  if (adj.fixed[v] || e - b < 3) return Vec3::Zero();
+  ring.clear();
+  outer_ids.clear();
+  for (uint32_t s = b; s < e; ++s) {
+    const uint32_t j = adj.neighbors[s];
+    ring.push_back(mesh.positions[j]);
+    for (uint32_t t = adj.neighbor_offsets[j]; t < adj.neighbor_offsets[j + 1]; ++t) outer_ids.push_back(adj.neighbors[t]);
+  }
+  std::sort(outer_ids.begin(), outer_ids.end());
+  outer_ids.erase(std::unique(outer_ids.begin(), outer_ids.end()), outer_ids.end());
+  outer.clear();
+  for (uint32_t u : outer_ids)
+    if (u != v && !std::binary_search(adj.neighbors.begin() + b, adj.neighbors.begin() + e, u)) outer.push_back(mesh.positions[u]);
+  if (outer.size() < 3) return Vec3::Zero();
+  const auto [centre, normal] = fit_plane(ring);
+  double ring_sq = 0.0;
+  for (const Vec3& p : ring) ring_sq += normal.dot(p - centre) * normal.dot(p - centre);
+  const double limit = kOnPlaneSigmas * noise;
+  if (std::sqrt(ring_sq / static_cast<double>(ring.size())) > limit) return Vec3::Zero();  // the ring bends: a crease
+  const auto [outer_centre, outer_normal] = fit_plane(outer);
+  if (median_distance(ring, outer_centre, outer_normal, scratch) > limit) return Vec3::Zero();  // a corner's apex
+  const double offset = normal.dot(mesh.positions[v] - centre);
+  const double k = static_cast<double>(ring.size());
+  return std::abs(offset) > kSpikeSigmas * noise * std::sqrt(1.0 + 1.0 / k) ? Vec3(-offset * normal) : Vec3::Zero();
+}
+
+// Moves every spike onto its surroundings' plane: a median-type filter for impulse noise, which
+// the bilateral filter would keep (its range weight sees a spike's faces as a feature). Jacobi
+// passes, each vertex writing only its own correction. Returns the number of vertices moved.
+std::size_t remove_spikes(TriMesh& mesh, const Adjacency& adj, double noise, int threads) {
+  std::vector<Vec3> correction(mesh.vertex_count());
+  std::size_t moved_total = 0;
+  for (int pass = 0; pass < kSpikePasses; ++pass) {
+    parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) { correction[v] = spike_correction(mesh, adj, v, noise); });
+    std::size_t moved = 0;
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+      if (correction[v].isZero(0.0)) continue;
+      mesh.positions[v] += correction[v];
+      ++moved;
+    }
+    moved_total += moved;
+    if (moved == 0) break;
+  }
+  return moved_total;
+}
+
+}  // namespace
+
+StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOptions& o, const RunControl& control) {
+  MD_RETURN_IF_ERROR(validate_mesh(input));
+  if (o.max_outer_iterations < 0 || o.normal_passes < 0 || o.vertex_passes < 0 || !(o.sigma_s > 0) || !(o.discrepancy > 0))
+    return Unprocessable("adaptive: iterations and passes >= 0, sigma_s and discrepancy > 0");
+  const auto start = Clock::now();
+  const int threads = control.threads;
+  FilterSetup setup = prepare_filter(input, threads);
+  const Adjacency& adj = setup.adj;
+  // The floor (a millionth of the face spacing) keeps the rules below defined on a noise-free
+  // mesh, whose estimate can be exactly 0; it moves nothing visible.
+  const double noise = std::max(estimate_normal_noise(input, adj, o.use_second_difference_noise), kNoiseFloor * setup.unit);
+  const double target = o.discrepancy * noise;
+  const double input_volume = signed_volume(input);
+
+  TriMesh mesh = input;
+  if (o.use_spike_removal && remove_spikes(mesh, adj, noise, threads) > 0) compute_face_geometry(mesh, threads, setup.geometry);
+  const std::vector<Vec3> start_positions = mesh.positions;  // the discrepancy is measured from here
+  FaceGeometry& g = setup.geometry;
+  std::vector<Vec3> normals, next;
+  std::vector<double> convergence;
+  const int total = o.max_outer_iterations;
+  for (int it = 0; it < total; ++it) {
+    if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+    if (it > 0) compute_face_geometry(mesh, threads, g);
+    normals = g.normals;
+    next.resize(normals.size());
+    for (int p = 0; p < o.normal_passes; ++p) {
+      bilateral_normal_pass(setup.ring, g, normals, setup.unit, o.sigma_s, threads, normals, next);
+      normals.swap(next);
+    }
+    const std::vector<Vec3> before = mesh.positions;
+    for (int p = 0; p < o.vertex_passes; ++p) vertex_update_from_normals(mesh, adj, normals, threads);
+    const double moved = rms_movement(start_positions, mesh.positions, adj);
+    if (o.use_discrepancy_stop && moved >= target) {
+      land_on_target(start_positions, before, target, adj, mesh.positions);
+      convergence.push_back(mean_displacement(before, mesh.positions));
+      control.report("denoise", total, total);
+      break;
+    }
+    convergence.push_back(mean_displacement(before, mesh.positions));
+    control.report("denoise", it + 1, total);
+    if (o.use_discrepancy_stop && convergence.back() < kFixedPoint * noise) break;
+  }
+  if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+  if (o.use_volume_correction && is_closed(adj)) restore_volume(mesh, adj, input_volume, threads);
+  return finish_result(std::move(mesh), std::move(convergence), since(start));
+}
+
+}  // namespace md

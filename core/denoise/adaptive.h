@@ -1,0 +1,46 @@
+// The `adaptive` method: bilateral face-normal filtering alternating with vertex updates
+// (Sun et al. 2007), with every scale taken from the mesh itself:
+//  - the spatial sigma is the mean distance between centroids of edge-adjacent faces;
+//  - the noise along the normal is estimated robustly (estimate_normal_noise);
+//  - impulse spikes (vertices far off the plane their flat surroundings continue, measured in
+//    that noise) are projected back first, since the bilateral filter would keep them;
+//  - the iterations stop by the discrepancy principle: once the vertices have moved (RMS) by
+//    `discrepancy` x the noise, landing exactly on that amount;
+//  - on a closed mesh the enclosed volume of the input is restored by one common offset along
+//    the vertex normals.
+// The measurements behind each part (bench/quality --ablation) are in README "The adaptive method".
+#pragma once
+
+#include "denoise/run_control.h"
+#include "mesh/adjacency.h"
+#include "mesh/tri_mesh.h"
+#include "util/status.h"
+
+namespace md {
+
+// The numbers are multiples of quantities measured on the mesh, so none depends on its size or
+// units. The use_* switches exist for the ablation (bench/quality --ablation); all on is the method.
+struct AdaptiveOptions {
+  int max_outer_iterations = 60;  // upper bound on filter+update rounds; the stopping rule ends most runs earlier
+  int normal_passes = 2;          // bilateral face-normal passes per round
+  int vertex_passes = 8;          // vertex updates per round, towards the filtered normals
+  double sigma_s = 0.35;          // range sigma on |n_f - n_g| (Zheng et al.'s value)
+  double discrepancy = 1.3;       // stop at an RMS movement of this x the estimated noise (Morozov's tau > 1:
+                                  // the movement also holds the filter's own error; swept in README)
+  bool use_discrepancy_stop = true;         // false: always run max_outer_iterations
+  bool use_second_difference_noise = true;  // false: noise from the first difference only (curvature inflates it)
+  bool use_spike_removal = true;            // false: no impulse pre-pass
+  bool use_volume_correction = true;        // false: no final volume restoration
+};
+
+// Robust estimate of the noise along the normal, in length units. Two estimates, each the
+// median absolute deviation (scaled to a Gaussian's sigma) of a per-vertex statistic divided by
+// the exact gain that statistic has on i.i.d. noise over the vertex's own rings: the first
+// difference r = n.(p - mean of the 1-ring) (inflated by curvature), and its second difference
+// r_i - mean_j r_j (which cancels smooth curvature, but is inflated near creases). Each errs only
+// upwards, so the lower is returned (the first alone when `use_second_difference` is false).
+double estimate_normal_noise(const TriMesh& mesh, const Adjacency& adj, bool use_second_difference = true);
+
+StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& mesh, const AdaptiveOptions& o, const RunControl& control);
+
+}  // namespace md

@@ -1,0 +1,142 @@
+// The adaptive method's parts, each against a figure it must reach: the noise estimate against
+// known noise, the discrepancy stop, the spike pass on impulse noise, the volume restoration,
+// and a clean mesh left where it is.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "denoise/adaptive.h"
+#include "eval/metrics.h"
+#include "helpers.h"
+#include "mesh/adjacency.h"
+
+namespace md {
+namespace {
+
+// add_noise moves each vertex by sigma_rel x mean edge x N(0,1) along a random direction, so
+// the part along the normal has deviation sigma_rel x mean edge / sqrt(3).
+double normal_part_of_noise(const TriMesh& clean, double sigma_rel) {
+  return sigma_rel * mean_edge_length(clean) / std::sqrt(3.0);
+}
+
+// `fraction` of the vertices pushed by `amplitude` mean edges along +-(their normal), seeded.
+TriMesh add_spikes(const TriMesh& clean, double fraction, double amplitude, uint32_t seed) {
+  std::vector<Vec3> normals(clean.vertex_count(), Vec3::Zero());
+  for (const Triangle& t : clean.triangles) {
+    const Vec3 c = (clean.positions[t[1]] - clean.positions[t[0]]).cross(clean.positions[t[2]] - clean.positions[t[0]]);
+    for (uint32_t v : t) normals[v] += c;
+  }
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  TriMesh out = clean;
+  const double step = amplitude * mean_edge_length(clean);
+  for (std::size_t v = 0; v < out.vertex_count(); ++v)
+    if (uniform(rng) < fraction) out.positions[v] += (uniform(rng) < 0.5 ? -step : step) * normals[v].normalized();
+  return out;
+}
+
+double rms_distance(const TriMesh& a, const TriMesh& b) {
+  double sum = 0.0;
+  for (std::size_t v = 0; v < a.vertex_count(); ++v) sum += (a.positions[v] - b.positions[v]).squaredNorm();
+  return std::sqrt(sum / static_cast<double>(a.vertex_count()));
+}
+
+// The estimate reads low by 5-20 %: the noisy normals lean with the noise and absorb part of
+// it (more at higher noise). The discrepancy factor is chosen on top of that (README).
+TEST(Adaptive, NoiseEstimateFindsTheNormalPartOfKnownNoiseOnFlatAndCurvedShapes) {
+  const TriMesh shapes[] = {test::grid_cube(20), test::subdivided_octahedron(5), test::torus(1.0, 0.4, 96, 48)};
+  for (const TriMesh& clean : shapes) {
+    for (double sigma : {0.1, 0.3}) {
+      const TriMesh noisy = test::add_noise(clean, sigma, 31);
+      const double ratio = estimate_normal_noise(noisy, build_adjacency(noisy)) / normal_part_of_noise(clean, sigma);
+      std::printf("sigma %.1f: estimate / truth %.3f\n", sigma, ratio);
+      EXPECT_GT(ratio, 0.75);
+      EXPECT_LT(ratio, 1.05);
+    }
+  }
+}
+
+TEST(Adaptive, SecondDifferenceKeepsCurvatureOutOfTheNoiseEstimateOnACoarseShape) {
+  const TriMesh clean = test::torus(1.0, 0.5, 16, 8);  // 22.5 and 45 degrees between rings
+  const TriMesh noisy = test::add_noise(clean, 0.05, 36);
+  const Adjacency adj = build_adjacency(noisy);
+  const double truth = normal_part_of_noise(clean, 0.05);
+  const double both = estimate_normal_noise(noisy, adj) / truth, first = estimate_normal_noise(noisy, adj, false) / truth;
+  std::printf("coarse torus: estimate / truth %.2f, first difference alone %.2f\n", both, first);
+  EXPECT_LT(both, 0.5 * first);
+  EXPECT_LT(both, 2.0);
+}
+
+TEST(Adaptive, StopsWhenTheMeshHasMovedByTheDiscrepancyTimesTheNoise) {
+  const TriMesh clean = test::torus(1.0, 0.4, 96, 48);
+  const TriMesh noisy = test::add_noise(clean, 0.2, 32);
+  AdaptiveOptions o;
+  o.use_volume_correction = false;  // so that the movement is the iterations' own
+  o.use_spike_removal = false;
+  auto r = denoise_adaptive(noisy, o, {});
+  ASSERT_TRUE(r.ok());
+  ASSERT_LT(r.value().iterations_run, o.max_outer_iterations);
+  const double target = o.discrepancy * estimate_normal_noise(noisy, build_adjacency(noisy));
+  EXPECT_NEAR(rms_distance(r.value().mesh, noisy) / target, 1.0, 1e-6);
+  const QualityFigures before = evaluate_quality(noisy, clean), after = evaluate_quality(r.value().mesh, clean);
+  EXPECT_LT(after.ea_deg, 0.25 * before.ea_deg);
+}
+
+TEST(Adaptive, SpikePassRemovesImpulseNoiseThatTheFilterAloneKeeps) {
+  const TriMesh clean = test::grid_cube(16);
+  const TriMesh spiky = add_spikes(clean, 0.1, 1.0, 33);
+  const double noisy_ea = evaluate_quality(spiky, clean).ea_deg;
+  AdaptiveOptions with, without;
+  without.use_spike_removal = false;
+  auto a = denoise_adaptive(spiky, with, {}), b = denoise_adaptive(spiky, without, {});
+  ASSERT_TRUE(a.ok() && b.ok());
+  const double ea_with = evaluate_quality(a.value().mesh, clean).ea_deg;
+  const double ea_without = evaluate_quality(b.value().mesh, clean).ea_deg;
+  std::printf("impulse noise: Ea %.2f, adaptive %.2f, without the spike pass %.2f\n", noisy_ea, ea_with, ea_without);
+  EXPECT_LT(ea_with, 0.15 * noisy_ea);
+  EXPECT_LT(ea_with, 0.5 * ea_without);
+}
+
+TEST(Adaptive, SpikePassLeavesCornersAndCreasesOfGaussianNoisyShapes) {
+  // The octahedron's apexes have flat 1-rings: the 2-ring test must keep them.
+  const TriMesh clean = test::subdivided_octahedron(4);
+  const TriMesh noisy = test::add_noise(clean, 0.1, 34);
+  AdaptiveOptions with, without;
+  without.use_spike_removal = false;
+  auto a = denoise_adaptive(noisy, with, {}), b = denoise_adaptive(noisy, without, {});
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_LT(evaluate_quality(a.value().mesh, clean).ea_deg, evaluate_quality(b.value().mesh, clean).ea_deg + 0.1);
+}
+
+TEST(Adaptive, RestoresTheEnclosedVolumeOfAClosedInput) {
+  const TriMesh noisy = test::add_noise(test::torus(1.0, 0.4, 64, 32), 0.3, 35);
+  AdaptiveOptions o;
+  auto r = denoise_adaptive(noisy, o, {});
+  ASSERT_TRUE(r.ok());
+  EXPECT_NEAR(signed_volume(r.value().mesh) / signed_volume(noisy), 1.0, 1e-6);
+  o.use_volume_correction = false;
+  auto uncorrected = denoise_adaptive(noisy, o, {});
+  ASSERT_TRUE(uncorrected.ok());
+  EXPECT_GT(std::abs(signed_volume(uncorrected.value().mesh) / signed_volume(noisy) - 1.0), 1e-4);
+}
+
+TEST(Adaptive, LeavesACleanMeshWhereItIs) {
+  const TriMesh clean = test::grid_cube(12);
+  auto r = denoise_adaptive(clean, AdaptiveOptions{}, {});
+  ASSERT_TRUE(r.ok());
+  EXPECT_LT(test::max_deviation_over_diagonal(clean, r.value().mesh), 1e-6);
+}
+
+TEST(Adaptive, RefusesOptionsOutOfRange) {
+  const TriMesh mesh = test::grid_cube(4);
+  AdaptiveOptions o;
+  o.discrepancy = 0.0;
+  EXPECT_EQ(denoise_adaptive(mesh, o, {}).status().code(), StatusCode::kUnprocessable);
+  o = AdaptiveOptions{};
+  o.vertex_passes = -1;
+  EXPECT_EQ(denoise_adaptive(mesh, o, {}).status().code(), StatusCode::kUnprocessable);
+}
+
+}  // namespace
+}  // namespace md
