@@ -10,6 +10,7 @@
 #include "io/mesh_io.h"
 #include "pipeline/denoise_document.h"
 #include "server_process.h"
+#include "util/huge_pages.h"
 
 #include <CLI/CLI.hpp>
 #include <httplib.h>
@@ -135,6 +136,7 @@ double percentile(std::vector<double> v, double q) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  md::reexec_with_huge_pages(argv);
   CLI::App app{"bounded load test of meshdenoise-server on loopback"};
   int jobs = 200, clients = 16, pollers = 4, followers = 4, workers = 2;
   app.add_option("--jobs", jobs, "job submissions")->check(CLI::Range(1, 100000));

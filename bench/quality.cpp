@@ -16,6 +16,7 @@
 #include "io/file_bytes.h"
 #include "io/mesh_io.h"
 #include "pipeline/denoise_document.h"
+#include "util/huge_pages.h"
 
 namespace fs = std::filesystem;
 
@@ -98,6 +99,7 @@ void add_ablation_variants(std::vector<std::pair<std::string, md::MethodOptions>
 }  // namespace
 
 int main(int argc, char** argv) {
+  md::reexec_with_huge_pages(argv);
   std::string corpus = fs::path(MESHDENOISE_SOURCE_DIR).parent_path() / "shared" / "data" / "corpus";
   std::string methods_arg, filter;
   int threads = 0;

@@ -15,6 +15,7 @@
 #include "bench_common.h"
 #include "denoise/methods.h"
 #include "mesh/shapes.h"
+#include "util/huge_pages.h"
 
 namespace {
 
@@ -72,6 +73,7 @@ void run_method(benchmark::State& state, md::Method method) {
   state.counters["update_s"] = stages.update / per_outer;
   const double per_run = state.iterations();
   state.counters["triangles"] = static_cast<double>(mesh.face_count());
+  state.counters["vertices"] = static_cast<double>(mesh.vertex_count());
   state.counters["threads"] = md::resolved_thread_count(threads);
   state.counters["s_per_iter"] =
       benchmark::Counter(per_run * iterations, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -136,6 +138,39 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
       std::printf("| %.0f | %.0f | %.4f | %.4f | %.4f | %.4f |\n", value("triangles"), value("threads"),
                   value("tensors_s"), value("edges_s"), value("smoothing_s"), value("update_s"));
     }
+    print_memory_floor();
+  }
+
+  // The least each ntf stage must move through memory per outer iteration (every array it reads
+  // or writes, once), the time that takes at this machine's stream rate (12 GB/s on one core,
+  // 17 GB/s on two, measured for the scan-scale issue), and how far the measured stage is above it.
+  void print_memory_floor() const {
+    std::printf("\nntf per outer iteration against the memory floor (bytes each stage must touch at the least; floor "
+                "= bytes / (12 GB/s on 1 thread, 17 GB/s on 2); x = measured / floor):\n\n"
+                "| triangles | threads | tensors MB, floor ms, x | edges | smoothing | update |\n|---|---|---|---|---|---|\n");
+    for (const Run& r : rows_) {
+      if (r.benchmark_name().rfind("ntf/", 0) != 0) continue;
+      auto value = [&](const char* name) { return r.counters.at(name).value; };
+      const double v = value("vertices"), f = value("triangles"), e = 3.0 * f;  // directed edges of a closed mesh
+      const double csr_v = 4.0 * v, csr_e = 4.0 * e;                           // offsets, neighbour ids
+      // tensors: positions 24 V and triangles 12 F read, face normals and |e1 x e2| written then read
+      // (2 x 32 F), vertex->face CSR (4 V + 12 F), six-entry tensors 48 V, normals 24 V, classes V written.
+      const double tensors = 24 * v + 12 * f + 64 * f + 4 * v + 12 * f + 48 * v + 24 * v + v;
+      // edges: neighbour CSR, positions, normals read; rho 8 E written.
+      const double edges = csr_v + csr_e + 24 * v + 24 * v + 8 * e;
+      // smoothing, per pass: tensors 48 V read and 48 V written, positions, classes, CSR, rho.
+      const double smoothing = 3 * (96 * v + 24 * v + v + csr_v + csr_e + 8 * e);
+      // update: tensors, positions, classes, fixed flags, CSR, rho read; displacements 24 V written,
+      // then read with the positions read and written to apply them.
+      const double update = 48 * v + 24 * v + 2 * v + csr_v + csr_e + 8 * e + 24 * v + 24 * v + 48 * v;
+      const double rate = value("threads") > 1 ? 17e9 : 12e9;
+      std::printf("| %.0f | %.0f |", f, value("threads"));
+      const std::pair<double, const char*> stages[] = {{tensors, "tensors_s"}, {edges, "edges_s"}, {smoothing, "smoothing_s"},
+                                                        {update, "update_s"}};
+      for (const auto& [bytes, counter] : stages)
+        std::printf(" %.0f MB, %.1f ms, %.1fx |", bytes / 1e6, bytes / rate * 1e3, value(counter) / (bytes / rate));
+      std::printf("\n");
+    }
   }
 
  private:
@@ -145,6 +180,7 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
+  md::reexec_with_huge_pages(argv);
   std::printf("bench/speed: %s\n", md::bench::machine_line(0).c_str());
   register_all();
   benchmark::Initialize(&argc, argv);

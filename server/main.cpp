@@ -13,9 +13,11 @@
 #include "job_queue.h"
 #include "job_store.h"
 #include "log.h"
+#include "util/huge_pages.h"
 
 
 int main(int argc, char** argv) {
+  md::reexec_with_huge_pages(argv);
   int exit_code = 0;
   const auto config = mds::parse_config(argc, argv, exit_code);
   if (!config) return exit_code;

@@ -7,6 +7,7 @@
 #include "io/file_bytes.h"
 #include "io/mesh_io.h"
 #include "pipeline/denoise_document.h"
+#include "util/huge_pages.h"
 
 namespace {
 
@@ -82,6 +83,7 @@ int run(const CliArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  md::reexec_with_huge_pages(argv);
   CliArgs args;
   CLI::App app{"meshdenoise: feature-preserving mesh denoising (normal tensor framework, Tsuchie & Higashi 2012)"};
   app.add_option("input", args.input, "input mesh (.glb .gltf .drc .off .ply .obj)")->required();
