@@ -286,16 +286,12 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     }
     const std::vector<Vec3> before = mesh.positions;
     for (int p = 0; p < o.vertex_passes; ++p) vertex_update_from_normals(mesh, adj, normals, threads);
-    const double moved = rms_movement(start_positions, mesh.positions, adj);
-    if (o.use_discrepancy_stop && moved >= target) {
-      land_on_target(start_positions, before, target, adj, mesh.positions);
-      convergence.push_back(mean_displacement(before, mesh.positions));
-      control.report("denoise", total, total);
-      break;
-    }
+    const bool reached = o.use_discrepancy_stop && rms_movement(start_positions, mesh.positions, adj) >= target;
+    if (reached) land_on_target(start_positions, before, target, adj, mesh.positions);
     convergence.push_back(mean_displacement(before, mesh.positions));
-    control.report("denoise", it + 1, total);
-    if (o.use_discrepancy_stop && convergence.back() < kFixedPoint * noise) break;
+    const bool fixed_point = o.use_discrepancy_stop && convergence.back() < kFixedPoint * noise;
+    control.report("denoise", reached || fixed_point ? total : it + 1, total);  // a stop ends the stage
+    if (reached || fixed_point) break;
   }
   if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
   if (o.use_volume_correction && is_closed(adj)) restore_volume(mesh, adj, input_volume, threads);
