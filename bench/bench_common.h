@@ -1,10 +1,15 @@
 // What every benchmark prints with its figures: machine, threads, build type.
 #pragma once
 
+#include <cstdio>
 #include <fstream>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include "denoise/methods.h"
 #include "util/parallel.h"
 
 namespace md::bench {
@@ -19,6 +24,21 @@ inline std::string cpu_model() {
 inline std::string machine_line(int threads) {
   return "machine: " + cpu_model() + ", " + std::to_string(std::thread::hardware_concurrency()) + " cores; threads: " +
          std::to_string(resolved_thread_count(threads)) + "; build: " + MESHDENOISE_BUILD_TYPE;
+}
+
+// "a,b,c" -> methods; an unknown name is reported on stderr and gives nullopt.
+inline std::optional<std::vector<Method>> parse_methods(const std::string& comma_separated) {
+  std::vector<Method> methods;
+  std::stringstream list(comma_separated);
+  for (std::string name; std::getline(list, name, ',');) {
+    const auto m = method_from_name(name);
+    if (!m) {
+      std::fprintf(stderr, "unknown method %s\n", name.c_str());
+      return std::nullopt;
+    }
+    methods.push_back(*m);
+  }
+  return methods;
 }
 
 }  // namespace md::bench

@@ -111,13 +111,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "threads (0 = all)");
   app.add_flag("--ablation", ablation, "also adaptive with each of its parts switched off and other discrepancy factors");
   CLI11_PARSE(app, argc, argv);
-  std::vector<md::Method> methods;
-  std::stringstream list(methods_arg);
-  for (std::string name; std::getline(list, name, ',');) {
-    auto m = md::method_from_name(name);
-    if (!m) return std::fprintf(stderr, "unknown method %s\n", name.c_str()), 2;
-    methods.push_back(*m);
-  }
+  const auto parsed = md::bench::parse_methods(methods_arg);
+  if (!parsed) return 2;
+  std::vector<md::Method> methods = *parsed;
   if (methods.empty()) methods = md::all_methods();
   std::vector<std::pair<std::string, md::MethodOptions>> variants;
   for (md::Method method : methods) {

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
-#include <sstream>
 
 #include "bench_common.h"
 #include "denoise/methods.h"
@@ -93,13 +92,9 @@ int main(int argc, char** argv) {
   app.add_option("--methods", methods_arg, "comma-separated methods")->capture_default_str();
   app.add_option("--threads", threads, "threads (0 = all)");
   CLI11_PARSE(app, argc, argv);
-  std::vector<md::Method> methods;
-  std::stringstream list(methods_arg);
-  for (std::string name; std::getline(list, name, ',');) {
-    auto m = md::method_from_name(name);
-    if (!m) return std::fprintf(stderr, "unknown method %s\n", name.c_str()), 2;
-    methods.push_back(*m);
-  }
+  const auto parsed = md::bench::parse_methods(methods_arg);
+  if (!parsed) return 2;
+  std::vector<md::Method> methods = *parsed;
   std::printf("bench/robustness: %s\n\nEach cell: Ea (deg) / Ev (1e-3) / volume %%; '!' = worse than the noisy input on Ea or Ev.\n\n"
               "| mesh | noise | noisy input |", md::bench::machine_line(threads).c_str());
   for (md::Method m : methods) std::printf(" %s |", md::method_name(m));
