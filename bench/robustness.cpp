@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <random>
 
 #include "bench_common.h"
 #include "denoise/methods.h"
@@ -19,39 +18,6 @@ namespace {
 
 using md::TriMesh;
 using md::Vec3;
-
-std::vector<Vec3> vertex_normals(const TriMesh& m) {
-  std::vector<Vec3> n(m.vertex_count(), Vec3::Zero());
-  for (const md::Triangle& t : m.triangles) {
-    const Vec3 c = (m.positions[t[1]] - m.positions[t[0]]).cross(m.positions[t[2]] - m.positions[t[0]]);
-    for (uint32_t v : t) n[v] += c;
-  }
-  for (Vec3& x : n) x.normalize();
-  return n;
-}
-
-// Each vertex moved by sigma x mean edge x N(0,1) along its own normal.
-TriMesh normal_noise(const TriMesh& clean, double sigma, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> gauss;
-  const std::vector<Vec3> n = vertex_normals(clean);
-  const double step = sigma * md::mean_edge_length(clean);
-  TriMesh out = clean;
-  for (std::size_t v = 0; v < out.vertex_count(); ++v) out.positions[v] += step * gauss(rng) * n[v];
-  return out;
-}
-
-// `fraction` of the vertices pushed by `amplitude` mean edges along +-(their normal).
-TriMesh impulse_noise(const TriMesh& clean, double fraction, double amplitude, uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uniform;
-  const std::vector<Vec3> n = vertex_normals(clean);
-  const double step = amplitude * md::mean_edge_length(clean);
-  TriMesh out = clean;
-  for (std::size_t v = 0; v < out.vertex_count(); ++v)
-    if (uniform(rng) < fraction) out.positions[v] += (uniform(rng) < 0.5 ? -step : step) * n[v];
-  return out;
-}
 
 std::vector<std::pair<std::string, TriMesh>> clean_shapes() {
   namespace s = md::shapes;
@@ -106,8 +72,8 @@ int main(int argc, char** argv) {
   for (const auto& [name, clean] : clean_shapes()) {
     const std::pair<const char*, TriMesh> noisy_versions[] = {
         {"Gaussian 0.3, random direction", md::shapes::add_noise(clean, 0.3, 7)},
-        {"Gaussian 0.3 along the normal", normal_noise(clean, 0.3, 8)},
-        {"impulse: 10 % of vertices, 1 edge", impulse_noise(clean, 0.1, 1.0, 9)}};
+        {"Gaussian 0.3 along the normal", md::shapes::add_normal_noise(clean, 0.3, 8)},
+        {"impulse: 10 % of vertices, 1 edge", md::shapes::add_spikes(clean, 0.1, 1.0, 9)}};
     for (const auto& [noise, noisy] : noisy_versions) {
       const md::QualityFigures before = md::evaluate_quality(noisy, clean);
       std::printf("| %s | %s | %.2f / %.3f |", name.c_str(), noise, before.ea_deg, before.ev * 1e3);

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "denoise/adaptive.h"
 #include "eval/metrics.h"
@@ -18,22 +17,6 @@ namespace {
 // the part along the normal has deviation sigma_rel x mean edge / sqrt(3).
 double normal_part_of_noise(const TriMesh& clean, double sigma_rel) {
   return sigma_rel * mean_edge_length(clean) / std::sqrt(3.0);
-}
-
-// `fraction` of the vertices pushed by `amplitude` mean edges along +-(their normal), seeded.
-TriMesh add_spikes(const TriMesh& clean, double fraction, double amplitude, uint32_t seed) {
-  std::vector<Vec3> normals(clean.vertex_count(), Vec3::Zero());
-  for (const Triangle& t : clean.triangles) {
-    const Vec3 c = (clean.positions[t[1]] - clean.positions[t[0]]).cross(clean.positions[t[2]] - clean.positions[t[0]]);
-    for (uint32_t v : t) normals[v] += c;
-  }
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  TriMesh out = clean;
-  const double step = amplitude * mean_edge_length(clean);
-  for (std::size_t v = 0; v < out.vertex_count(); ++v)
-    if (uniform(rng) < fraction) out.positions[v] += (uniform(rng) < 0.5 ? -step : step) * normals[v].normalized();
-  return out;
 }
 
 double rms_distance(const TriMesh& a, const TriMesh& b) {
@@ -85,7 +68,7 @@ TEST(Adaptive, StopsWhenTheMeshHasMovedByTheDiscrepancyTimesTheNoise) {
 
 TEST(Adaptive, SpikePassRemovesImpulseNoiseThatTheFilterAloneKeeps) {
   const TriMesh clean = test::grid_cube(16);
-  const TriMesh spiky = add_spikes(clean, 0.1, 1.0, 33);
+  const TriMesh spiky = shapes::add_spikes(clean, 0.1, 1.0, 33);
   const double noisy_ea = evaluate_quality(spiky, clean).ea_deg;
   AdaptiveOptions with, without;
   without.use_spike_removal = false;

@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <Eigen/Eigenvalues>
 #include <cmath>
+
+#include <Eigen/Eigenvalues>
 
 #include "denoise/face_ops.h"
 #include "util/parallel.h"
@@ -28,42 +29,45 @@ double median_of(std::vector<double>& values) {
   return *mid;
 }
 
-// Area-weighted vertex normals (unit; 0 where the faces cancel or are degenerate).
-void vertex_normals(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g, int threads, std::vector<Vec3>& out) {
+// Per vertex, the sum of area x unit normal over its faces: three times the gradient of the
+// enclosed volume at the vertex (restore_volume), and, normalised, its area-weighted normal.
+void area_normal_sums(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g, int threads, std::vector<Vec3>& out) {
   out.resize(mesh.vertex_count());
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
     Vec3 sum = Vec3::Zero();
     for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s) sum += g.areas[adj.face_ids[s]] * g.normals[adj.face_ids[s]];
-    const double len = sum.norm();
-    out[v] = len > 0.0 ? Vec3(sum / len) : Vec3::Zero();
+    out[v] = sum;
   });
 }
 
-// Moves the free vertices of a closed mesh by one common distance along their normals so that
-// the enclosed volume returns to `target` (two Newton steps: dV/dt = sum_i |dV/dp_i|).
-void restore_volume(TriMesh& mesh, const Adjacency& adj, double target, int threads) {
-  FaceGeometry g;
-  std::vector<Vec3> normals;
-  for (int step = 0; step < 2; ++step) {
-    compute_face_geometry(mesh, threads, g);
-    vertex_normals(mesh, adj, g, threads, normals);
-    double rate = 0.0;  // dV/dt: each vertex's share, |grad_i V| = |sum_f A_f n_f| / 3
-    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-      if (adj.fixed[v]) continue;
-      Vec3 grad = Vec3::Zero();
-      for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s) grad += g.areas[adj.face_ids[s]] * g.normals[adj.face_ids[s]];
-      rate += grad.norm() / 3.0;
-    }
-    if (!(rate > 0.0)) return;
-    const double t = (target - signed_volume(mesh)) / rate;
-    parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
-      if (!adj.fixed[v]) mesh.positions[v] += t * normals[v];
-    });
+// Area-weighted unit vertex normals (0 where the faces cancel or are degenerate).
+void vertex_normals(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g, int threads, std::vector<Vec3>& out) {
+  area_normal_sums(mesh, adj, g, threads, out);
+  for (Vec3& n : out) {
+    const double len = n.norm();
+    n = len > 0.0 ? Vec3(n / len) : Vec3::Zero();
   }
 }
 
-bool is_closed(const Adjacency& adj) {
-  return std::none_of(adj.fixed.begin(), adj.fixed.end(), [](uint8_t f) { return f != 0; });
+// Moves the free vertices of a closed mesh by one common distance t along their normals so that
+// the enclosed volume returns to `target`: two Newton steps with dV/dt = sum_i |grad_i V|,
+// |grad_i V| = |sum_f A_f n_f| / 3.
+void restore_volume(TriMesh& mesh, const Adjacency& adj, double target, int threads) {
+  FaceGeometry g;
+  std::vector<Vec3> sums;
+  for (int step = 0; step < 2; ++step) {
+    compute_face_geometry(mesh, threads, g);
+    area_normal_sums(mesh, adj, g, threads, sums);
+    double rate = 0.0;  // serial: the same order for every thread count
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+      if (!adj.fixed[v]) rate += sums[v].norm() / 3.0;
+    if (!(rate > 0.0)) return;
+    const double t = (target - signed_volume(mesh)) / rate;
+    parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
+      const double len = sums[v].norm();
+      if (!adj.fixed[v] && len > 0.0) mesh.positions[v] += (t / len) * sums[v];
+    });
+  }
 }
 
 double rms_movement(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Adjacency& adj) {
@@ -78,17 +82,24 @@ double rms_movement(const std::vector<Vec3>& from, const std::vector<Vec3>& to, 
 }
 
 // The last step overshot the discrepancy target: go back along it to the point whose RMS
-// movement from the input is the target (bisection on the blend of the step's two ends).
+// movement from `input` is the target. Along the step p(t) = before + t (after - before), the
+// mean squared movement over the free vertices is a t^2 + b t + c; its root in (0, 1] is t.
 void land_on_target(const std::vector<Vec3>& input, const std::vector<Vec3>& before, double target, const Adjacency& adj,
                     std::vector<Vec3>& positions) {
-  const std::vector<Vec3> after = positions;
-  double lo = 0.0, hi = 1.0;
-  for (int k = 0; k < 30; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    for (std::size_t v = 0; v < positions.size(); ++v) positions[v] = before[v] + mid * (after[v] - before[v]);
-    (rms_movement(input, positions, adj) < target ? lo : hi) = mid;
+  double a = 0.0, b = 0.0, c = 0.0;
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < positions.size(); ++v) {
+    if (adj.fixed[v]) continue;
+    const Vec3 offset = before[v] - input[v], step = positions[v] - before[v];
+    a += step.squaredNorm();
+    b += 2.0 * offset.dot(step);
+    c += offset.squaredNorm();
+    ++count;
   }
-  for (std::size_t v = 0; v < positions.size(); ++v) positions[v] = before[v] + hi * (after[v] - before[v]);
+  if (count == 0 || !(a > 0.0)) return;
+  c -= target * target * static_cast<double>(count);  // c < 0: `before` was still short of the target
+  const double t = std::clamp((-b + std::sqrt(std::max(b * b - 4.0 * a * c, 0.0))) / (2.0 * a), 0.0, 1.0);
+  for (std::size_t v = 0; v < positions.size(); ++v) positions[v] = before[v] + t * (positions[v] - before[v]);
 }
 
 // MAD of values about their median, scaled to a Gaussian's sigma.
@@ -141,11 +152,10 @@ std::vector<double> second_differences(const Adjacency& adj, const std::vector<d
 
 // The two noise estimates of estimate_normal_noise: from r = L x along the normal (inflated by
 // curvature) and from L r (inflated near creases).
-std::pair<double, double> first_and_second_difference_noise(const TriMesh& mesh, const Adjacency& adj) {
-  FaceGeometry g;
-  compute_face_geometry(mesh, 1, g);
+std::pair<double, double> first_and_second_difference_noise(const TriMesh& mesh, const Adjacency& adj,
+                                                             const FaceGeometry& g, int threads) {
   std::vector<Vec3> normals;
-  vertex_normals(mesh, adj, g, 1, normals);
+  vertex_normals(mesh, adj, g, threads, normals);
   const std::size_t n = mesh.vertex_count();
   std::vector<double> r(n, 0.0), first;
   std::vector<uint8_t> usable(n, 0);
@@ -163,12 +173,20 @@ std::pair<double, double> first_and_second_difference_noise(const TriMesh& mesh,
   return {robust_sigma(first), robust_sigma(second)};
 }
 
+// estimate_normal_noise with the mesh's face geometry already at hand.
+double noise_from_geometry(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g, bool use_second_difference,
+                           int threads) {
+  const auto [first, second] = first_and_second_difference_noise(mesh, adj, g, threads);
+  if (!use_second_difference) return first;
+  return std::min(first, second);  // each errs only upwards (curvature, creases): take the lower
+}
+
 }  // namespace
 
 double estimate_normal_noise(const TriMesh& mesh, const Adjacency& adj, bool use_second_difference) {
-  const auto [first, second] = first_and_second_difference_noise(mesh, adj);
-  if (!use_second_difference) return first;
-  return std::min(first, second);  // each errs only upwards (curvature, creases): take the lower
+  FaceGeometry g;
+  compute_face_geometry(mesh, 1, g);
+  return noise_from_geometry(mesh, adj, g, use_second_difference, 1);
 }
 
 namespace {
@@ -264,7 +282,8 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   const Adjacency& adj = setup.adj;
   // The floor (a millionth of the face spacing) keeps the rules below defined on a noise-free
   // mesh, whose estimate can be exactly 0; it moves nothing visible.
-  const double noise = std::max(estimate_normal_noise(input, adj, o.use_second_difference_noise), kNoiseFloor * setup.unit);
+  const double noise =
+      std::max(noise_from_geometry(input, adj, setup.geometry, o.use_second_difference_noise, threads), kNoiseFloor * setup.unit);
   const double target = o.discrepancy * noise;
   const double input_volume = signed_volume(input);
 

@@ -28,10 +28,6 @@ std::pair<double, double> one_sided(const std::vector<Vec3>& points, const TriMe
   return {points.empty() ? 0.0 : sum / static_cast<double>(points.size()), max};
 }
 
-bool is_closed(const Adjacency& adj) {
-  return std::all_of(adj.edge_face_count.begin(), adj.edge_face_count.end(), [](uint32_t c) { return c == 2; });
-}
-
 // Dihedral errors: interior edges of G (two faces), split by G's dihedral angle at 30 degrees.
 void dihedral_errors(const TriMesh& result, const TriMesh& truth, const Adjacency& adj, QualityFigures& q) {
   const std::vector<Vec3> nr = face_normals(result), ng = face_normals(truth);

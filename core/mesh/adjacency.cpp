@@ -76,4 +76,8 @@ Adjacency build_adjacency(const TriMesh& mesh) {
   return adj;
 }
 
+bool is_closed(const Adjacency& adj) {
+  return std::all_of(adj.edge_face_count.begin(), adj.edge_face_count.end(), [](uint32_t c) { return c == 2; });
+}
+
 }  // namespace md

@@ -26,4 +26,8 @@ struct Adjacency {
 // Requires indices in range (validate_mesh). Self-edges of faces with repeated indices are skipped.
 Adjacency build_adjacency(const TriMesh& mesh);
 
+// True when every edge has exactly two faces (no boundary, nothing non-manifold): the mesh
+// encloses a volume.
+bool is_closed(const Adjacency& adj);
+
 }  // namespace md

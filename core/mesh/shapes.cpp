@@ -102,4 +102,25 @@ TriMesh add_noise(const TriMesh& mesh, double sigma_rel, uint32_t seed) {
   return out;
 }
 
+TriMesh add_normal_noise(const TriMesh& mesh, double sigma_rel, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gauss;
+  const std::vector<Vec3> normals = vertex_normals_by_index(mesh);
+  const double step = sigma_rel * mean_edge_length(mesh);
+  TriMesh out = mesh;
+  for (std::size_t v = 0; v < out.vertex_count(); ++v) out.positions[v] += step * gauss(rng) * normals[v];
+  return out;
+}
+
+TriMesh add_spikes(const TriMesh& mesh, double fraction, double amplitude_rel, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uniform;
+  const std::vector<Vec3> normals = vertex_normals_by_index(mesh);
+  const double step = amplitude_rel * mean_edge_length(mesh);
+  TriMesh out = mesh;
+  for (std::size_t v = 0; v < out.vertex_count(); ++v)
+    if (uniform(rng) < fraction) out.positions[v] += (uniform(rng) < 0.5 ? -step : step) * normals[v];
+  return out;
+}
+
 }  // namespace md::shapes

@@ -23,4 +23,11 @@ TriMesh torus(double R, double r, int u, int v);
 // corpus noise model of METRICS.md), from a fixed seed.
 TriMesh add_noise(const TriMesh& mesh, double sigma_rel, uint32_t seed);
 
+// Every vertex moved by sigma_rel * mean edge * N(0,1) along its own (area-weighted) normal.
+TriMesh add_normal_noise(const TriMesh& mesh, double sigma_rel, uint32_t seed);
+
+// Impulse noise: each vertex, with probability `fraction`, pushed by amplitude_rel * mean edge
+// along +- its normal (either sign equally likely).
+TriMesh add_spikes(const TriMesh& mesh, double fraction, double amplitude_rel, uint32_t seed);
+
 }  // namespace md::shapes
