@@ -17,8 +17,9 @@ set_target_properties(io PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
 
 find_package(benchmark REQUIRED)
 add_executable(speed speed.cpp)
-target_link_libraries(speed PRIVATE meshdenoise_core benchmark::benchmark)
-target_compile_definitions(speed PRIVATE MESHDENOISE_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+target_link_libraries(speed PRIVATE meshdenoise_io benchmark::benchmark)
+target_compile_definitions(speed PRIVATE MESHDENOISE_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  MESHDENOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 set_target_properties(speed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
 # The bounded load test: starts its own server, checks every answer and result, prints figures.

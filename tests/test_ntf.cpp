@@ -184,6 +184,34 @@ TEST(Ntf, OneAndTwoThreadsAreBitIdentical) {
 
 // The optimised iterations (closed-form eigenvalues, E3 only at creases) against the
 // straightforward ones (full iterative decomposition): the issue allows 1e-9 of the diagonal.
+// The optimised field skips the eigenvalues where invariant bounds prove a vertex is surface:
+// those bounds must never claim a vertex the full decomposition classes otherwise, at any
+// crease angle, on meshes from clean to very noisy; and the screen must do its job.
+TEST(Ntf, SurfaceScreenAgreesWithTheFullDecomposition) {
+  const std::vector<TriMesh> meshes = {test::grid_cube(10), test::add_noise(test::grid_cube(10), 0.05, 3),
+                                       test::add_noise(test::subdivided_octahedron(4), 0.2, 4),
+                                       test::add_noise(test::torus(1.0, 0.4, 40, 24), 0.5, 5)};
+  std::size_t surface = 0, total = 0;
+  for (const TriMesh& mesh : meshes) {
+    const Adjacency adj = build_adjacency(mesh);
+    for (double angle : {2.0, 10.0, 30.0, 60.0}) {
+      TensorField full, fast;
+      full.resize(mesh.vertex_count(), mesh.face_count());
+      fast.resize_for_iterations(mesh.vertex_count(), mesh.face_count());
+      compute_tensor_field(mesh, adj, crease_epsilon(angle), 1, full);
+      compute_tensor_field_for_iterations(mesh, adj, crease_epsilon(angle), 1, fast);
+      EXPECT_EQ(fast.classes, full.classes) << "crease angle " << angle;
+      for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+        surface += full.classes[v] == FeatureClass::kSurface;
+        if (full.classes[v] == FeatureClass::kCrease) continue;  // rebuilt by 3.3 in both, tested below
+        EXPECT_LE((fast.sym_tensors[v].full() - full.tensors[v]).norm(), 1e-15) << "vertex " << v;
+      }
+      total += mesh.vertex_count();
+    }
+  }
+  EXPECT_GT(surface, total / 4);  // the meshes do exercise the screen
+}
+
 TEST(Ntf, OptimisedAndStraightforwardVersionsAgree) {
   const std::vector<TriMesh> meshes = {test::add_noise(test::grid_cube(12), 0.2, 5),
                                        test::add_noise(test::subdivided_octahedron(4), 0.3, 6),

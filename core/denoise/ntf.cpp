@@ -28,22 +28,22 @@ double seconds_since(Clock::time_point start) {
 template <typename T>
 struct Workspace {
   TensorField field;
-  std::vector<T> smoothed;          // A^{t+1} during tensor smoothing (Jacobi double buffer)
-  std::vector<double> rho;          // ρ_ij = l_ij l⊥_ij per directed edge; 0 = invalid edge (§7)
+  UnfilledVector<T> smoothed;       // A^{t+1} during tensor smoothing (Jacobi double buffer)
+  UnfilledVector<double> rho;       // ρ_ij = l_ij l⊥_ij per directed edge; 0 = invalid edge (§7)
   std::vector<Vec3> displacement;   // ΔV_i
 
-  std::vector<T>& tensors();        // the field's A_i in storage T
+  UnfilledVector<T>& tensors();     // the field's A_i in storage T
 };
 template <>
-std::vector<Mat3>& Workspace<Mat3>::tensors() { return field.tensors; }
+UnfilledVector<Mat3>& Workspace<Mat3>::tensors() { return field.tensors; }
 template <>
-std::vector<SymTensor>& Workspace<SymTensor>::tensors() { return field.sym_tensors; }
+UnfilledVector<SymTensor>& Workspace<SymTensor>::tensors() { return field.sym_tensors; }
 
 // l, l⊥, ρ per directed edge (Eq. 16 text), from the current positions and normals at i.
 // kOneRoot: the optimised version's ρ = sqrt(l² l⊥²), one square root instead of two.
 template <bool kOneRoot>
 void compute_edge_rho(const TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& normals, int threads,
-                      std::vector<double>& rho) {
+                      UnfilledVector<double>& rho) {
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t i) {
     const Vec3& p = mesh.positions[i];
     const Vec3& n = normals[i];
@@ -67,14 +67,18 @@ void compute_edge_rho(const TriMesh& mesh, const Adjacency& adj, const std::vect
 }
 
 // One Jacobi pass of Eq. 17-18 from `current` into `next`; crease and invalid vertices keep A.
+// Their A is the same in both buffers after the first pass, so only that one copies it
+// (`copy_kept`): later passes write the smoothed vertices alone.
 template <typename T>
 void smooth_tensors_once(const TriMesh& mesh, const Adjacency& adj, const std::vector<FeatureClass>& classes,
-                         const std::vector<double>& rho, int threads, const std::vector<T>& current,
-                         std::vector<T>& next) {
+                         const UnfilledVector<double>& rho, int threads, bool copy_kept, const UnfilledVector<T>& current,
+                         UnfilledVector<T>& next) {
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t i) {
     const T& a_i = current[i];
-    next[i] = a_i;
-    if (classes[i] == FeatureClass::kCrease || classes[i] == FeatureClass::kNone) return;
+    if (classes[i] == FeatureClass::kCrease || classes[i] == FeatureClass::kNone) {
+      if (copy_kept) next[i] = a_i;
+      return;
+    }
     T pull;
     set_zero(pull);
     double weight_sum = 0.0;
@@ -94,11 +98,12 @@ void smooth_tensors_once(const TriMesh& mesh, const Adjacency& adj, const std::v
         weight_sum += w;
       }
     }
-    if (weight_sum <= 0.0) return;
-    if constexpr (std::is_same_v<T, Mat3>) {
-      next[i] += pull / weight_sum;  // Eq. 17
+    if (weight_sum <= 0.0) {
+      next[i] = a_i;
+    } else if constexpr (std::is_same_v<T, Mat3>) {
+      next[i] = a_i + pull / weight_sum;  // Eq. 17
     } else {
-      next[i] = pull / weight_sum;   // Eq. 17 rearranged: A_i + sum w (A_j - A_i) / W = sum w A_j / W
+      next[i] = pull / weight_sum;  // Eq. 17 rearranged: A_i + sum w (A_j - A_i) / W = sum w A_j / W
     }
   });
 }
@@ -107,7 +112,7 @@ void smooth_tensors_once(const TriMesh& mesh, const Adjacency& adj, const std::v
 template <typename T>
 void smooth_tensors(const TriMesh& mesh, const Adjacency& adj, int passes, int threads, Workspace<T>& ws) {
   for (int t = 0; t < passes; ++t) {
-    smooth_tensors_once(mesh, adj, ws.field.classes, ws.rho, threads, ws.tensors(), ws.smoothed);
+    smooth_tensors_once(mesh, adj, ws.field.classes, ws.rho, threads, t == 0, ws.tensors(), ws.smoothed);
     ws.tensors().swap(ws.smoothed);
   }
 }
@@ -116,7 +121,7 @@ void smooth_tensors(const TriMesh& mesh, const Adjacency& adj, int passes, int t
 template <typename T>
 void compute_displacements(const TriMesh& mesh, const Adjacency& adj, Workspace<T>& ws, int threads,
                            std::vector<Vec3>& displacement) {
-  const std::vector<T>& a = ws.tensors();
+  const UnfilledVector<T>& a = ws.tensors();
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t i) {
     displacement[i].setZero();
     if (adj.fixed[i] || ws.field.classes[i] == FeatureClass::kNone) return;
@@ -173,8 +178,10 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
   const double stop_distance = options.stop_tolerance * mean_edge_length(input);
 
   DenoiseResult result;
-  result.mesh = input;
-  TriMesh& mesh = result.mesh;
+  TriMesh& mesh = result.mesh;  // the copy the iterations move
+  mesh.triangles = input.triangles;
+  mesh.positions.resize(input.vertex_count());  // unwritten (Vec3's constructor leaves them): copied in parallel
+  parallel_for(input.vertex_count(), threads, [&](std::size_t i) { mesh.positions[i] = input.positions[i]; });
   Workspace<T> ws;
   if constexpr (kOptimised) {
     ws.field.resize_for_iterations(mesh.vertex_count(), mesh.face_count());

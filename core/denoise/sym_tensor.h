@@ -11,8 +11,10 @@ namespace md {
 
 using Mat3 = Eigen::Matrix3d;
 
+// An aggregate without member initialisers: SymTensor{} is zero, and a default-initialised one
+// (in an UnfilledVector) is left unwritten until a loop fills it.
 struct SymTensor {
-  double xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;
+  double xx, yy, zz, xy, xz, yz;
 
   static SymTensor from(const Mat3& m) { return {m(0, 0), m(1, 1), m(2, 2), m(0, 1), m(0, 2), m(1, 2)}; }
   Mat3 full() const {

@@ -50,7 +50,7 @@ namespace {
 // Unit face normals, and (when `double_areas` is not null) |e1 x e2|, twice the face's area:
 // the numerator of the Max weight at each of its corners.
 void compute_face_normals(const TriMesh& mesh, int threads, std::vector<Vec3>& normals,
-                          std::vector<double>* double_areas = nullptr) {
+                          UnfilledVector<double>* double_areas = nullptr) {
   parallel_for(mesh.face_count(), threads, [&](std::size_t f) {
     const Triangle& t = mesh.triangles[f];
     const Vec3& a = mesh.positions[t[0]];
@@ -65,7 +65,7 @@ void compute_face_normals(const TriMesh& mesh, int threads, std::vector<Vec3>& n
 // face's |e1 x e2| computed once per face instead of once per corner.
 bool accumulate_tensor_fast(const TriMesh& mesh, const Adjacency& adj, const TensorField& field, std::size_t v,
                             SymTensor& tensor, Vec3& normal) {
-  tensor = SymTensor{};
+  SymTensor sum{};  // a local, so that it stays in registers (tensor may alias what the loop reads)
   Vec3 normal_sum = Vec3::Zero();
   double weight_sum = 0.0;
   const Vec3& p = mesh.positions[v];
@@ -75,21 +75,25 @@ bool accumulate_tensor_fast(const TriMesh& mesh, const Adjacency& adj, const Ten
     if (area2 == 0.0) continue;  // degenerate: zero normal (§7)
     const Vec3& n = field.face_normals[f];
     const Triangle& t = mesh.triangles[f];
-    const int c = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
-    const double denom = (mesh.positions[t[(c + 1) % 3]] - p).squaredNorm() * (mesh.positions[t[(c + 2) % 3]] - p).squaredNorm();
+    // The face's other two corners, without a branch on which corner v is (the product below
+    // does not depend on their order).
+    const uint32_t a = t[0] == v ? t[1] : t[0];
+    const uint32_t b = t[2] == v ? t[1] : t[2];
+    const double denom = (mesh.positions[a] - p).squaredNorm() * (mesh.positions[b] - p).squaredNorm();
     if (denom <= 0.0) continue;
     const double w = area2 / denom;  // Max 1999: sin(theta)/(|e1||e2|)
     const Vec3 wn = w * n;
-    tensor += SymTensor{wn[0] * n[0], wn[1] * n[1], wn[2] * n[2], wn[0] * n[1], wn[0] * n[2], wn[1] * n[2]};
+    sum += SymTensor{wn[0] * n[0], wn[1] * n[1], wn[2] * n[2], wn[0] * n[1], wn[0] * n[2], wn[1] * n[2]};
     normal_sum += wn;
     weight_sum += w;
   }
   const double len = normal_sum.norm();
   if (!(weight_sum > 0.0) || !(len > 0.0) || !std::isfinite(weight_sum)) {
+    tensor = SymTensor{};
     normal.setZero();
     return false;
   }
-  tensor = tensor / weight_sum;  // trace 1 (§2, not in paper)
+  tensor = sum / weight_sum;  // trace 1 (§2, not in paper)
   normal = normal_sum / len;
   return true;
 }
@@ -171,11 +175,17 @@ Vec3 eigenvector_of(const Mat3& a, double lambda) {
 // false when E3 cannot be had this way (then the caller decomposes A in full).
 bool analyse_tensor_fast(double epsilon, const Vec3& normal, Mat3& tensor, Vec3& sigma, FeatureClass& cls) {
   // Eq. 10 without the eigenvalues where they cannot but give "surface" (most vertices once the
-  // noise is down): with trace 1 and I2 = s1 s2 + s1 s3 + s2 s3 >= s1 (s2 + s3), s1 >= 1/3 gives
-  // s2 <= 3 I2 and s1 >= 1 - 3 I2, so S_su >= 1 - 6 I2 while eps S_cr and eps S_co <= 3 eps I2.
+  // noise is down). With u = s2 + s3: S_su = s1 - s2 >= s1 - u, eps S_cr <= eps u and
+  // eps S_co <= eps u / 2, so s1 >= (1 + eps) u is enough. Two lower bounds on s1 and upper
+  // bounds on u from the invariant I2 = s1 s2 + s1 s3 + s2 s3 >= s1 u: (a) with trace 1,
+  // s1 >= 1/3, so u <= 3 I2 and s1 >= 1 - 3 I2, i.e. I2 <= 1 / (6 + 3 eps); (b) the Rayleigh
+  // quotient r = N^T A N of the vertex normal, s1 >= r, u <= I2 / r, so r^2 >= (1 + eps) I2
+  // (tight when N is near E1, as it is on the surface). The margins cover round-off.
   const double i2 = tensor(0, 0) * tensor(1, 1) - tensor(0, 1) * tensor(0, 1) + tensor(0, 0) * tensor(2, 2) -
                     tensor(0, 2) * tensor(0, 2) + tensor(1, 1) * tensor(2, 2) - tensor(1, 2) * tensor(1, 2);
-  if (i2 <= (1.0 - 1e-9) / (6.0 + 3.0 * epsilon)) {  // the margin covers round-off in I2
+  const double rayleigh = normal.dot(tensor * normal);
+  if (i2 <= (1.0 - 1e-9) / (6.0 + 3.0 * epsilon) ||
+      rayleigh * rayleigh * (1.0 - 1e-9) >= (1.0 + epsilon) * i2 + 1e-15) {
     sigma.setZero();  // not computed: the iterations need no eigenvalues at surface vertices
     cls = FeatureClass::kSurface;
     return true;

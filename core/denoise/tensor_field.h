@@ -9,16 +9,17 @@
 #include "denoise/sym_tensor.h"
 #include "mesh/adjacency.h"
 #include "mesh/tri_mesh.h"
+#include "util/first_touch.h"
 
 namespace md {
 
 // Flat per-element arrays, sized once and reused by every iteration (no allocation in the loop).
 struct TensorField {
   std::vector<Vec3> face_normals;      // N^f_k, (0,0,0) for a degenerate face
-  std::vector<double> face_double_areas;  // |e1 x e2| per face (the optimised iterations only)
+  UnfilledVector<double> face_double_areas;  // |e1 x e2| per face (the optimised iterations only)
   std::vector<Vec3> vertex_normals;    // N^v_i (Max-weighted), (0,0,0) for an invalid vertex
-  std::vector<Mat3> tensors;           // A_i (Eq. 7, normalised, reconfigured by 3.3); 0 if invalid
-  std::vector<SymTensor> sym_tensors;  // the same A_i, six entries each (the optimised iterations)
+  UnfilledVector<Mat3> tensors;        // A_i (Eq. 7, normalised, reconfigured by 3.3); 0 if invalid
+  UnfilledVector<SymTensor> sym_tensors;  // the same A_i, six entries each (the optimised iterations)
   std::vector<Vec3> eigenvalues;       // sigma1 >= sigma2 >= sigma3 >= 0 (Eq. 8)
   std::vector<Mat3> frames;            // columns E1 E2 E3 after reconfiguration (3.3)
   std::vector<FeatureClass> classes;   // Eq. 10; kNone for an invalid vertex
