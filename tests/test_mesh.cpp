@@ -37,6 +37,25 @@ TEST(Adjacency, OpenAndNonManifoldEdgesFixTheirVertices) {
   for (uint32_t v = 0; v < 5; ++v) EXPECT_EQ(adj.fixed[v], 1);
 }
 
+// The neighbour and edge passes run in parallel above 2048 vertices: the same arrays for any
+// thread count, on a mesh with repeated-index faces and an open, non-manifold part.
+TEST(Adjacency, SameForOneAndTwoThreads) {
+  TriMesh m = test::grid_cube(30);  // 5402 vertices
+  const uint32_t n = static_cast<uint32_t>(m.positions.size());
+  m.triangles.push_back({0, 0, 1});
+  m.triangles.push_back({0, 1, n - 1});
+  const Adjacency one = build_adjacency(m, 1), two = build_adjacency(m, 2);
+  ASSERT_GT(one.vertex_count(), 2048u);
+  EXPECT_EQ(one.face_offsets, two.face_offsets);
+  EXPECT_EQ(one.face_ids, two.face_ids);
+  EXPECT_EQ(one.neighbor_offsets, two.neighbor_offsets);
+  EXPECT_EQ(one.neighbors, two.neighbors);
+  EXPECT_EQ(one.edge_face_count, two.edge_face_count);
+  EXPECT_EQ(one.fixed, two.fixed);
+  EXPECT_EQ(one.fixed[0], 1);  // edge 0-1 now has three faces
+  EXPECT_EQ(one.fixed[n / 2], 0);
+}
+
 TEST(Validate, RefusesNanOutOfRangeAndEmptyWithMessages) {
   TriMesh m = test::subdivided_octahedron(0);
   m.positions[3].y() = NAN;

@@ -102,7 +102,7 @@ void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::
 
 FilterSetup prepare_filter(const TriMesh& mesh, int threads) {
   FilterSetup s;
-  s.adj = build_adjacency(mesh);
+  s.adj = build_adjacency(mesh, threads);
   s.ring = build_face_ring(mesh, s.adj);
   compute_face_geometry(mesh, threads, s.geometry);
   s.unit = mean_adjacent_centroid_distance(mesh, s.ring, s.geometry);

@@ -174,7 +174,7 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
   const auto start = Clock::now();
   const int threads = control.threads;
   const double epsilon = crease_epsilon(options.crease_angle_deg);
-  const Adjacency adj = build_adjacency(input);
+  const Adjacency adj = build_adjacency(input, threads);
   const double stop_distance = options.stop_tolerance * mean_edge_length(input);
 
   DenoiseResult result;

@@ -29,7 +29,7 @@ StatusOr<DenoiseResult> umbrella_method(const TriMesh& input, const std::vector<
                                         const RunControl& control) {
   MD_RETURN_IF_ERROR(validate_mesh(input));
   const auto start = Clock::now();
-  const Adjacency adj = build_adjacency(input);
+  const Adjacency adj = build_adjacency(input, control.threads);
   TriMesh mesh = input;
   std::vector<Vec3> next(mesh.vertex_count()), before;
   std::vector<double> convergence;
@@ -94,7 +94,7 @@ StatusOr<DenoiseResult> denoise_amcf(const TriMesh& input, const AmcfOptions& o,
   if (!(o.crease_angle_deg > 0 && o.crease_angle_deg < 180) || !(o.step > 0) || o.iterations < 0)
     return Unprocessable("amcf: crease_angle in (0, 180), step > 0, iterations >= 0");
   const auto start = Clock::now();
-  const Adjacency adj = build_adjacency(input);
+  const Adjacency adj = build_adjacency(input, control.threads);
   TriMesh mesh = input;
   const double k = o.step * std::pow(mean_edge_length(input), 2);
   const double sin_half_phi = std::sin(0.5 * o.crease_angle_deg * M_PI / 180.0);

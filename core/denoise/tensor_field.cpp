@@ -272,7 +272,7 @@ VertexSaliency compute_saliency(const TriMesh& mesh, const Adjacency& adj, doubl
 
 VertexSaliency compute_saliency(const TriMesh& mesh, double crease_angle_deg, int threads) {
   std::vector<Vec3> face_normals;
-  return compute_saliency(mesh, build_adjacency(mesh), crease_epsilon(crease_angle_deg), threads, face_normals);
+  return compute_saliency(mesh, build_adjacency(mesh, threads), crease_epsilon(crease_angle_deg), threads, face_normals);
 }
 
 }  // namespace md

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "util/parallel.h"
+
 namespace md {
 
 namespace {
@@ -20,39 +22,36 @@ void build_vertex_faces(const TriMesh& mesh, Adjacency& adj) {
 }
 
 // Vertex -> neighbours: each face corner offers its two other vertices; a per-vertex sort and
-// unique over that small span removes the duplicates, then the spans are compacted in place.
-void build_vertex_neighbors(const TriMesh& mesh, Adjacency& adj) {
+// unique over that small span removes the duplicates (count), then the spans are copied to
+// their offsets (fill). Both passes are per-vertex gathers, run on `threads`.
+void build_vertex_neighbors(const TriMesh& mesh, int threads, Adjacency& adj) {
   const std::size_t n = mesh.vertex_count();
   std::vector<uint32_t> candidates(2 * adj.face_ids.size());
-  for (std::size_t v = 0; v < n; ++v) {
-    uint32_t out = 2 * adj.face_offsets[v];
+  std::vector<uint32_t> unique_count(n);
+  parallel_for(n, threads, [&](std::size_t v) {
+    const auto begin = candidates.begin() + 2 * adj.face_offsets[v];
+    auto out = begin;
     for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s) {
       for (uint32_t u : mesh.triangles[adj.face_ids[s]])
-        if (u != v) candidates[out++] = u;
+        if (u != v) *out++ = u;  // not v itself: faces with repeated indices
     }
-    std::sort(candidates.begin() + 2 * adj.face_offsets[v], candidates.begin() + out);
-  }
+    std::sort(begin, out);
+    unique_count[v] = static_cast<uint32_t>(std::unique(begin, out) - begin);
+  });
   adj.neighbor_offsets.assign(n + 1, 0);
-  adj.neighbors.clear();
-  adj.neighbors.reserve(adj.face_ids.size() + n);
-  for (std::size_t v = 0; v < n; ++v) {
-    const uint32_t begin = 2 * adj.face_offsets[v];
-    const uint32_t end = 2 * adj.face_offsets[v + 1];
-    for (uint32_t s = begin; s < end; ++s) {
-      if (candidates[s] == v) continue;  // faces with repeated indices
-      if (adj.neighbors.size() > adj.neighbor_offsets[v] && adj.neighbors.back() == candidates[s]) continue;
-      adj.neighbors.push_back(candidates[s]);
-    }
-    adj.neighbor_offsets[v + 1] = static_cast<uint32_t>(adj.neighbors.size());
-  }
+  for (std::size_t v = 0; v < n; ++v) adj.neighbor_offsets[v + 1] = adj.neighbor_offsets[v] + unique_count[v];
+  adj.neighbors.resize(adj.neighbor_offsets[n]);
+  parallel_for(n, threads, [&](std::size_t v) {
+    std::copy_n(candidates.begin() + 2 * adj.face_offsets[v], unique_count[v], adj.neighbors.begin() + adj.neighbor_offsets[v]);
+  });
 }
 
 // Faces per undirected edge: faces of v that contain neighbour u (a gather over v's faces).
-void count_edge_faces(const TriMesh& mesh, Adjacency& adj) {
-  const std::size_t n = mesh.vertex_count();
-  adj.edge_face_count.assign(adj.neighbors.size(), 0);
-  adj.fixed.assign(n, 0);
-  for (std::size_t v = 0; v < n; ++v) {
+void count_edge_faces(const TriMesh& mesh, int threads, Adjacency& adj) {
+  adj.edge_face_count.resize(adj.neighbors.size());
+  adj.fixed.resize(mesh.vertex_count());
+  parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
+    adj.fixed[v] = 0;
     for (uint32_t s = adj.neighbor_offsets[v]; s < adj.neighbor_offsets[v + 1]; ++s) {
       const uint32_t u = adj.neighbors[s];
       uint32_t count = 0;
@@ -63,16 +62,16 @@ void count_edge_faces(const TriMesh& mesh, Adjacency& adj) {
       adj.edge_face_count[s] = count;
       if (count != 2) adj.fixed[v] = 1;
     }
-  }
+  });
 }
 
 }  // namespace
 
-Adjacency build_adjacency(const TriMesh& mesh) {
+Adjacency build_adjacency(const TriMesh& mesh, int threads) {
   Adjacency adj;
   build_vertex_faces(mesh, adj);
-  build_vertex_neighbors(mesh, adj);
-  count_edge_faces(mesh, adj);
+  build_vertex_neighbors(mesh, threads, adj);
+  count_edge_faces(mesh, threads, adj);
   return adj;
 }
 

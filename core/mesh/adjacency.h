@@ -24,7 +24,8 @@ struct Adjacency {
 };
 
 // Requires indices in range (validate_mesh). Self-edges of faces with repeated indices are skipped.
-Adjacency build_adjacency(const TriMesh& mesh);
+// `threads` as in parallel_for (0 = all); the result does not depend on it.
+Adjacency build_adjacency(const TriMesh& mesh, int threads = 1);
 
 // True when every edge has exactly two faces (no boundary, nothing non-manifold): the mesh
 // encloses a volume.
