@@ -1,7 +1,8 @@
 // bench/speed: every method on generated noisy cubes of about 13k, 200k, 1M and 3.7M
-// triangles, at 1 thread and at all threads (Google Benchmark). Counters: seconds per
-// iteration of the method, triangle-iterations per second, peak resident memory of the run.
-// Filter with --benchmark_filter (e.g. 'ntf/' or '/1000' for the 1M mesh).
+// triangles (ntf also on the corpus FanDisk), at 1 thread and at all threads (Google
+// Benchmark). Counters: seconds per iteration of the method, triangle-iterations per second,
+// peak resident memory of the run. Filter with --benchmark_filter (e.g. 'ntf/' or '/1000' for
+// the 1M mesh). Ends with Markdown tables, the last one the scan-scale targets.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
