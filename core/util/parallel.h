@@ -1,5 +1,6 @@
 // parallel_for over an index range. Loops written with it are gathers: iteration i reads
-// whatever it likes and writes only element i, so results do not depend on the thread count.
+// whatever it likes and writes only element i, so results depend neither on the thread count
+// nor on how the range is split among the threads.
 #pragma once
 
 #include <cstddef>
@@ -19,7 +20,9 @@ void parallel_for(std::size_t count, int threads, Body&& body) {
   const int team = threads > 0 ? threads : omp_get_max_threads();
   if (team > 1 && count >= kMinParallel) {
     const long long n = static_cast<long long>(count);
-#pragma omp parallel for schedule(static) num_threads(team)
+    // Guided, not static: on a shared machine one core is often slower for a while, and equal
+    // halves leave the other waiting at the barrier (3.7M ntf: 16.2 -> 14.4 s in a slow spell).
+#pragma omp parallel for schedule(guided, 256) num_threads(team)
     for (long long i = 0; i < n; ++i) body(static_cast<std::size_t>(i));
     return;
   }
