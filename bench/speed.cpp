@@ -70,9 +70,7 @@ void run_method(benchmark::State& state, md::Method method) {
   std::string why;
   const md::TriMesh* mesh_or_null = mesh_of(kilo, why);
   if (!mesh_or_null) {
-    state.SkipWithError(why.c_str());
-    for (auto _ : state) {
-    }
+    state.SkipWithError(why.c_str());  // the loop below is then never entered
     return;
   }
   const md::TriMesh& mesh = *mesh_or_null;
@@ -201,11 +199,13 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
     const Target targets[] = {{"FanDisk (corpus, sigma 0.2)", "ntf/fandisk", 0.060, false},
                               {"1M-triangle noisy cube", "ntf/1000k", 3.0, true},
                               {"3.7M-triangle noisy cube (Bimba scale)", "ntf/3700k", 10.0, true}};
+    const int all = md::resolved_thread_count(0);  // 2 on the machine the targets are set for
     std::printf("\nScan-scale targets (ntf, default parameters; fastest single run of each case):\n\n"
-                "| mesh | triangles | 2 threads | target | 1 thread | 2 threads / 1 thread |\n|---|---|---|---|---|---|\n");
+                "| mesh | triangles | %d threads | target | 1 thread | %d threads / 1 thread |\n|---|---|---|---|---|---|\n",
+                all, all);
     for (const Target& t : targets) {
       const Run* one = find(t.case_name, 1);
-      const Run* two = find(t.case_name, 2);
+      const Run* two = find(t.case_name, all);
       if (!one || !two) {
         std::printf("| %s | - | not run | <= %g s | not run | - |\n", t.mesh, t.seconds);
         continue;

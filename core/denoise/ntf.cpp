@@ -67,16 +67,14 @@ void compute_edge_rho(const TriMesh& mesh, const Adjacency& adj, const std::vect
 }
 
 // One Jacobi pass of Eq. 17-18 from `current` into `next`; crease and invalid vertices keep A.
-// Their A is the same in both buffers after the first pass, so only that one copies it
-// (`copy_kept`): later passes write the smoothed vertices alone.
 template <typename T>
 void smooth_tensors_once(const TriMesh& mesh, const Adjacency& adj, const std::vector<FeatureClass>& classes,
-                         const UnfilledVector<double>& rho, int threads, bool copy_kept, const UnfilledVector<T>& current,
+                         const UnfilledVector<double>& rho, int threads, const UnfilledVector<T>& current,
                          UnfilledVector<T>& next) {
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t i) {
     const T& a_i = current[i];
     if (classes[i] == FeatureClass::kCrease || classes[i] == FeatureClass::kNone) {
-      if (copy_kept) next[i] = a_i;
+      next[i] = a_i;
       return;
     }
     T pull;
@@ -112,7 +110,7 @@ void smooth_tensors_once(const TriMesh& mesh, const Adjacency& adj, const std::v
 template <typename T>
 void smooth_tensors(const TriMesh& mesh, const Adjacency& adj, int passes, int threads, Workspace<T>& ws) {
   for (int t = 0; t < passes; ++t) {
-    smooth_tensors_once(mesh, adj, ws.field.classes, ws.rho, threads, t == 0, ws.tensors(), ws.smoothed);
+    smooth_tensors_once(mesh, adj, ws.field.classes, ws.rho, threads, ws.tensors(), ws.smoothed);
     ws.tensors().swap(ws.smoothed);
   }
 }
