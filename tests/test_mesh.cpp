@@ -6,6 +6,7 @@
 #include "helpers.h"
 #include "mesh/adjacency.h"
 #include "mesh/weld.h"
+#include "util/parallel.h"
 
 namespace md {
 namespace {
@@ -54,6 +55,18 @@ TEST(Adjacency, SameForOneAndTwoThreads) {
   EXPECT_EQ(one.fixed, two.fixed);
   EXPECT_EQ(one.fixed[0], 1);  // edge 0-1 now has three faces
   EXPECT_EQ(one.fixed[n / 2], 0);
+}
+
+TEST(Parallel, SumIsTheSameToTheLastBitForAnyThreadCount) {
+  // Terms of mixed magnitude, so that a different summation order would change the last bits.
+  const std::size_t count = 100003;  // 98 blocks, the last one partial
+  const auto term = [](std::size_t i) { return 1.0 / (1.0 + static_cast<double>(i % 977)) + 1e6 * (i % 3 == 0); };
+  const double one = parallel_sum(count, 1, term), two = parallel_sum(count, 2, term);
+  EXPECT_EQ(one, two);
+  double expected = 0.0;
+  for (std::size_t i = 0; i < count; ++i) expected += term(i);
+  EXPECT_NEAR(one, expected, 1e-9 * expected);
+  EXPECT_EQ(parallel_sum(0, 2, term), 0.0);
 }
 
 TEST(Validate, RefusesNanOutOfRangeAndEmptyWithMessages) {

@@ -156,9 +156,10 @@ void compute_displacements(const TriMesh& mesh, const Adjacency& adj, Workspace<
 
 // Applies ΔV (Jacobi) and returns c_n, the mean displacement (Fig. 12).
 double apply_displacements(TriMesh& mesh, const std::vector<Vec3>& displacement, int threads) {
-  parallel_for(mesh.vertex_count(), threads, [&](std::size_t i) { mesh.positions[i] += displacement[i]; });
-  double sum = 0.0;  // serial sum: the same order for every thread count
-  for (const Vec3& d : displacement) sum += d.norm();
+  const double sum = parallel_sum(mesh.vertex_count(), threads, [&](std::size_t i) {
+    mesh.positions[i] += displacement[i];
+    return displacement[i].norm();
+  });
   return mesh.vertex_count() > 0 ? sum / static_cast<double>(mesh.vertex_count()) : 0.0;
 }
 

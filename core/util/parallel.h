@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -11,14 +12,13 @@
 
 namespace md {
 
-// Runs body(i) for i in [0, count) on `threads` threads (0 = all available). Small ranges run
-// serially: starting a team costs more than a few thousand cheap iterations.
+// Runs body(i) for i in [0, count) on `threads` threads (0 = all available). Ranges shorter than
+// `min_parallel` run serially: starting a team costs more than a few thousand cheap iterations.
 template <typename Body>
-void parallel_for(std::size_t count, int threads, Body&& body) {
+void parallel_for(std::size_t count, int threads, Body&& body, std::size_t min_parallel = 2048) {
 #ifdef _OPENMP
-  constexpr std::size_t kMinParallel = 2048;
   const int team = threads > 0 ? threads : omp_get_max_threads();
-  if (team > 1 && count >= kMinParallel) {
+  if (team > 1 && count >= min_parallel) {
     const long long n = static_cast<long long>(count);
     // Guided, not static: on a shared machine one core is often slower for a while, and equal
     // halves leave the other waiting at the barrier (3.7M ntf: 16.2 -> 14.4 s in a slow spell).
@@ -28,8 +28,27 @@ void parallel_for(std::size_t count, int threads, Body&& body) {
   }
 #else
   (void)threads;
+  (void)min_parallel;
 #endif
   for (std::size_t i = 0; i < count; ++i) body(i);
+}
+
+// Sum of term(i) for i in [0, count), the same to the last bit for any thread count: fixed
+// blocks of kBlock terms are summed in order, in parallel, and the block sums then in order.
+template <typename Term>
+double parallel_sum(std::size_t count, int threads, Term&& term) {
+  constexpr std::size_t kBlock = 1024;
+  std::vector<double> block_sums((count + kBlock - 1) / kBlock);
+  const auto sum_block = [&](std::size_t b) {
+    double sum = 0.0;
+    const std::size_t end = count < (b + 1) * kBlock ? count : (b + 1) * kBlock;
+    for (std::size_t i = b * kBlock; i < end; ++i) sum += term(i);
+    block_sums[b] = sum;
+  };
+  parallel_for(block_sums.size(), threads, sum_block, 2);
+  double total = 0.0;
+  for (const double s : block_sums) total += s;
+  return total;
 }
 
 // Number of threads parallel_for will use for a given request.
