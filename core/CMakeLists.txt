@@ -19,9 +19,10 @@ target_include_directories(meshdenoise_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshdenoise_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # The denoisers' loops are the service's hot path: -O3 and no errno from sqrt (so it is one
 # instruction, not a call guarded by a branch) took the 1M-triangle ntf run from 3.18 to 2.95 s
-# (2 threads, alternating runs). Neither changes a result: no fast-math, and without -march
-# there is no FMA to contract into (outputs bit-identical, checked by hash).
-target_compile_options(meshdenoise_core PRIVATE $<$<CONFIG:Release>:-O3> -fno-math-errno)
+# (2 threads, alternating runs). Neither changes a result: no fast-math (outputs bit-identical,
+# checked by hash). -ffp-contract=off keeps them so when built with FMA (-march=native, or
+# CXXFLAGS): a fused a*b+c rounds once, and the output would depend on the build machine.
+target_compile_options(meshdenoise_core PRIVATE $<$<CONFIG:Release>:-O3> -fno-math-errno -ffp-contract=off)
 
 # meshdenoise_io: file formats and the per-file pipeline. glTF through our own tinygltf build
 # (no Draco inside tinygltf, no image decoding, no file system access: see ECOSYSTEM.md),
