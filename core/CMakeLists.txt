@@ -34,6 +34,7 @@ add_library(meshdenoise_io STATIC
   io/gltf_accessor.cpp
   io/gltf_reader.cpp
   io/gltf_writer.cpp
+  io/gltf_prune.cpp
   io/draco_codec.cpp
   io/draco_header.cpp
   io/drc_io.cpp

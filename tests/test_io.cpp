@@ -214,6 +214,51 @@ TEST(Draco, DrcAndDracoGlbKeepUvsOfASplitCube) {
   }
 }
 
+nlohmann::json glb_json(const std::string& glb) {
+  auto text = json_text(glb, true);
+  EXPECT_TRUE(text.ok()) << text.status().message();
+  return nlohmann::json::parse(text.value());
+}
+
+// Denoises a .glb as read and returns the .glb written.
+std::string rewrite_glb(const std::string& glb) {
+  auto doc = read_mesh(glb, MeshFormat::kGlb);
+  EXPECT_TRUE(doc.ok()) << doc.status().message();
+  WriteOptions w;
+  w.format = MeshFormat::kGlb;
+  auto bytes = write_mesh(doc.value(), denoise(doc.value()).outputs, w);
+  EXPECT_TRUE(bytes.ok()) << bytes.status().message();
+  return bytes.value();
+}
+
+TEST(Gltf, RewritingAGlbDropsTheDataItReplacedUnlessAnUnknownExtensionMayReferToIt) {
+  const TriMesh mesh = test::add_noise(test::subdivided_octahedron(4), 0.2, 3);  // 1026 vertices
+  WriteOptions w;
+  w.format = MeshFormat::kGlb;
+  const MeshDocument doc = document_of(mesh);
+  const std::string first = write_mesh(doc, denoise(doc).outputs, w).value();
+  // A second run replaces POSITION and every saliency attribute: the first run's vertex block
+  // (40 bytes a vertex) is no longer referred to and must not be carried along.
+  const std::string second = rewrite_glb(first);
+  EXPECT_LE(second.size(), first.size() + 256);
+  const nlohmann::json j = glb_json(second);
+  std::vector<bool> referenced(j["bufferViews"].size(), false);
+  for (const auto& a : j["accessors"]) referenced.at(a["bufferView"].get<std::size_t>()) = true;
+  EXPECT_TRUE(std::all_of(referenced.begin(), referenced.end(), [](bool r) { return r; }));
+  std::size_t view_bytes = 0;
+  for (const auto& v : j["bufferViews"]) view_bytes += v["byteLength"].get<std::size_t>() + 3;
+  EXPECT_LE(j["buffers"][0]["byteLength"].get<std::size_t>(), view_bytes);
+
+  // The same input with an extension we do not know (it might refer to a view by index):
+  // nothing is dropped.
+  nlohmann::json marked = glb_json(first);
+  marked["extensionsUsed"] = {"EXT_made_up"};
+  const std::string first_marked = replace_json(first, true, json_text(first, true).value(), marked);
+  const std::string second_marked = rewrite_glb(first_marked);
+  EXPECT_GE(second_marked.size(), first.size() + 40 * mesh.vertex_count());
+  EXPECT_EQ(glb_json(second_marked)["bufferViews"].size(), glb_json(first)["bufferViews"].size() + 1);
+}
+
 TEST(Gltf, RequiredExtensionsWeCannotHonourAreRefusedByName) {
   const std::string gltf = R"({"asset":{"version":"2.0"},"extensionsUsed":["EXT_meshopt_compression"],
     "extensionsRequired":["EXT_meshopt_compression"],"meshes":[]})";

@@ -33,6 +33,7 @@ for f in "${inputs[@]}"; do
   "$bin" -q --iterations 10 "$f" "$tmp/$n.gltf"
   "$bin" -q --iterations 10 --draco "$f" "$tmp/${n}_draco.glb"
   "$bin" -q --iterations 10 "$f" "$tmp/$n.drc"
+  "$bin" -q --iterations 5 "$tmp/$n.glb" "$tmp/${n}_again.glb"  # replaced data dropped, references renumbered
 done
 if node "$src/tests/tools/validate_gltf.mjs" "$tmp"/*.glb "$tmp"/*.gltf > "$tmp/report.txt"; then
   pass=$((pass + $(wc -l < "$tmp/report.txt")))
@@ -53,6 +54,6 @@ for d in "$tmp"/*.drc "$tmp"/*_draco.glb; do
     echo "FAIL: draco3d could not read the saliency attributes of $d: $out"; fail=$((fail + 1))
   fi
 done
-echo "validated $n inputs x 4 outputs"
+echo "validated $n inputs x 5 outputs"
 echo "validate: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

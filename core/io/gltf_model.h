@@ -56,6 +56,11 @@ std::string replace_json(std::string_view bytes, bool binary, std::string_view o
 StatusOr<MeshDocument> read_gltf(std::string_view bytes, bool binary, const ReadLimits& limits);
 StatusOr<std::string> write_gltf(const GltfState& state, const std::vector<TriMesh>& parts,
                                  const std::vector<PartOutput>& outputs, const WriteOptions& options);
+// Drops the accessors nothing refers to, then the bufferViews nothing refers to, and packs each
+// buffer to the views it keeps (indices renumbered, each view's offset kept modulo 4). Returns
+// false, changing nothing, when the model has an extension we do not know, which might refer
+// to an accessor or view by index (gltf_prune.cpp).
+bool drop_unreferenced_data(tinygltf::Model& model);
 // A one-mesh scene around `mesh`, for writing OFF/PLY/OBJ/DRC input as glTF.
 GltfState make_single_mesh_state(std::vector<RawAttribute> attributes, bool had_normals);
 // .drc reading and writing (drc_io.cpp).

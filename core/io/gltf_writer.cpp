@@ -283,6 +283,7 @@ StatusOr<std::string> write_gltf(const GltfState& state, const std::vector<TriMe
   set_extension_listed(model.extensionsUsed, kDraco, any_draco);
   set_extension_listed(model.extensionsRequired, kDraco, any_draco);
 
+  drop_unreferenced_data(model);  // the replaced POSITION/NORMAL/index data, unless an extension may hold it
   drop_unwritable_bounds(model);
   const bool binary = options.format == MeshFormat::kGlb;
   if (binary) model.buffers[0].uri.clear();  // buffer 0 becomes the GLB BIN chunk
