@@ -169,27 +169,25 @@ Vec3 eigenvector_of(const Mat3& a, double lambda) {
   return len > 0.0 ? Vec3(c[best] / len) : Vec3::Zero();
 }
 
-// What the iterations need of Eq. 8-10 and 3.3 at one valid vertex, without the full frame:
-// surface and corner vertices keep A (3.3), so only their eigenvalues (for the class) are
-// needed, and those come in closed form; a crease vertex also needs E3 to rebuild A. Returns
-// false when E3 cannot be had this way (then the caller decomposes A in full).
+// Eq. 10 without the eigenvalues where they cannot but give "surface" (most vertices once the
+// noise is down). With u = s2 + s3: S_su = s1 - s2 >= s1 - u, eps S_cr <= eps u and
+// eps S_co <= eps u / 2, so s1 >= (1 + eps) u is enough. Two lower bounds on s1 and upper
+// bounds on u from the invariant I2 = s1 s2 + s1 s3 + s2 s3 >= s1 u: (a) with trace 1,
+// s1 >= 1/3, so u <= 3 I2 and s1 >= 1 - 3 I2, i.e. I2 <= 1 / (6 + 3 eps); (b) the Rayleigh
+// quotient r = N^T A N of the vertex normal, s1 >= r, u <= I2 / r, so r^2 >= (1 + eps) I2
+// (tight when N is near E1, as it is on the surface). The margins cover round-off.
+bool provably_surface(double epsilon, const Vec3& normal, const SymTensor& a) {
+  const double i2 = a.xx * a.yy - a.xy * a.xy + a.xx * a.zz - a.xz * a.xz + a.yy * a.zz - a.yz * a.yz;
+  const double rayleigh = normal.dot(a * normal);
+  return i2 <= (1.0 - 1e-9) / (6.0 + 3.0 * epsilon) ||
+         rayleigh * rayleigh * (1.0 - 1e-9) >= (1.0 + epsilon) * i2 + 1e-15;
+}
+
+// What the iterations need of Eq. 8-10 and 3.3 at a valid vertex that provably_surface does not
+// settle: surface and corner vertices keep A (3.3), so only their eigenvalues (for the class)
+// are needed, and those come in closed form; a crease vertex also needs E3 to rebuild A.
+// Returns false when E3 cannot be had this way (then the caller decomposes A in full).
 bool analyse_tensor_fast(double epsilon, const Vec3& normal, Mat3& tensor, Vec3& sigma, FeatureClass& cls) {
-  // Eq. 10 without the eigenvalues where they cannot but give "surface" (most vertices once the
-  // noise is down). With u = s2 + s3: S_su = s1 - s2 >= s1 - u, eps S_cr <= eps u and
-  // eps S_co <= eps u / 2, so s1 >= (1 + eps) u is enough. Two lower bounds on s1 and upper
-  // bounds on u from the invariant I2 = s1 s2 + s1 s3 + s2 s3 >= s1 u: (a) with trace 1,
-  // s1 >= 1/3, so u <= 3 I2 and s1 >= 1 - 3 I2, i.e. I2 <= 1 / (6 + 3 eps); (b) the Rayleigh
-  // quotient r = N^T A N of the vertex normal, s1 >= r, u <= I2 / r, so r^2 >= (1 + eps) I2
-  // (tight when N is near E1, as it is on the surface). The margins cover round-off.
-  const double i2 = tensor(0, 0) * tensor(1, 1) - tensor(0, 1) * tensor(0, 1) + tensor(0, 0) * tensor(2, 2) -
-                    tensor(0, 2) * tensor(0, 2) + tensor(1, 1) * tensor(2, 2) - tensor(1, 2) * tensor(1, 2);
-  const double rayleigh = normal.dot(tensor * normal);
-  if (i2 <= (1.0 - 1e-9) / (6.0 + 3.0 * epsilon) ||
-      rayleigh * rayleigh * (1.0 - 1e-9) >= (1.0 + epsilon) * i2 + 1e-15) {
-    sigma.setZero();  // not computed: the iterations need no eigenvalues at surface vertices
-    cls = FeatureClass::kSurface;
-    return true;
-  }
   Eigen::SelfAdjointEigenSolver<Mat3> solver;
   solver.computeDirect(tensor, Eigen::EigenvaluesOnly);
   const Vec3& ascending = solver.eigenvalues();
@@ -216,6 +214,10 @@ void compute_tensor_field_for_iterations(const TriMesh& mesh, const Adjacency& a
     if (!accumulate_tensor_fast(mesh, adj, field, v, sym, field.vertex_normals[v])) {
       sym = SymTensor{};
       field.classes[v] = FeatureClass::kNone;
+      return;
+    }
+    if (provably_surface(epsilon, field.vertex_normals[v], sym)) {
+      field.classes[v] = FeatureClass::kSurface;  // A kept (3.3), no eigenvalues needed
       return;
     }
     Mat3 tensor = sym.full();
