@@ -38,6 +38,7 @@ bool all_extensions_known(const Objects& objects) {
   return true;
 }
 
+// Listed in extensionsUsed or not (an input may forget to list one), wherever it sits.
 bool only_known_extensions(const tinygltf::Model& model) {
   for (const std::string& name : model.extensionsUsed)
     if (!holds_no_hidden_reference(name)) return false;
@@ -47,16 +48,9 @@ bool only_known_extensions(const tinygltf::Model& model) {
   return all_extensions_known(model.nodes) && all_extensions_known(model.accessors) &&
          all_extensions_known(model.bufferViews) && all_extensions_known(model.buffers) &&
          all_extensions_known(model.images) && all_extensions_known(model.skins) &&
-         all_extensions_known(model.animations);
-}
-
-// Old index -> new index (-1: dropped), keeping the order of what stays.
-std::vector<int> renumbering(const std::vector<bool>& used) {
-  std::vector<int> map(used.size(), -1);
-  int next = 0;
-  for (std::size_t i = 0; i < used.size(); ++i)
-    if (used[i]) map[i] = next++;
-  return map;
+         all_extensions_known(model.animations) && all_extensions_known(model.materials) &&
+         all_extensions_known(model.textures) && all_extensions_known(model.samplers) &&
+         all_extensions_known(model.scenes) && all_extensions_known(model.cameras);
 }
 
 // Calls f(index&) for every accessor reference in the model.
@@ -117,25 +111,25 @@ void for_each_view_ref(tinygltf::Model& model, F&& f) {
 
 bool in_range(int index, std::size_t size) { return index >= 0 && static_cast<std::size_t>(index) < size; }
 
-// Drops unreferenced accessors; returns which bufferViews the kept ones, images and Draco use.
-std::vector<bool> drop_unused_accessors(tinygltf::Model& model) {
-  std::vector<bool> used_accessors(model.accessors.size(), false);
-  for_each_accessor_ref(model, [&](int& a) {
-    if (in_range(a, used_accessors.size())) used_accessors[a] = true;
+// Drops the items of `items` (model.accessors or model.bufferViews) that no reference visited
+// by for_each_ref(model, f) names, keeping the order of the rest, and renumbers the references.
+template <typename T, typename ForEachRef>
+void drop_unreferenced(tinygltf::Model& model, std::vector<T>& items, ForEachRef&& for_each_ref) {
+  std::vector<bool> used(items.size(), false);
+  for_each_ref(model, [&](int& i) {
+    if (in_range(i, used.size())) used[i] = true;
   });
-  const std::vector<int> accessor_map = renumbering(used_accessors);
-  std::vector<tinygltf::Accessor> kept;
-  for (std::size_t i = 0; i < model.accessors.size(); ++i)
-    if (used_accessors[i]) kept.push_back(std::move(model.accessors[i]));
-  model.accessors = std::move(kept);
-  for_each_accessor_ref(model, [&](int& a) {
-    if (in_range(a, accessor_map.size())) a = accessor_map[a];
+  std::vector<int> new_index(items.size(), -1);
+  std::vector<T> kept;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (!used[i]) continue;
+    new_index[i] = static_cast<int>(kept.size());
+    kept.push_back(std::move(items[i]));
+  }
+  items = std::move(kept);
+  for_each_ref(model, [&](int& i) {
+    if (in_range(i, new_index.size())) i = new_index[i];
   });
-  std::vector<bool> used_views(model.bufferViews.size(), false);
-  for_each_view_ref(model, [&](int& v) {
-    if (in_range(v, used_views.size())) used_views[v] = true;
-  });
-  return used_views;
 }
 
 // Moves the views of buffer `b` to its front, in place (no second copy of a scan's buffer), and
@@ -170,15 +164,9 @@ void pack_buffer(tinygltf::Model& model, int b) {
 
 bool drop_unreferenced_data(tinygltf::Model& model) {
   if (!only_known_extensions(model)) return false;
-  const std::vector<bool> used_views = drop_unused_accessors(model);
-  const std::vector<int> view_map = renumbering(used_views);
-  std::vector<tinygltf::BufferView> kept;
-  for (std::size_t i = 0; i < model.bufferViews.size(); ++i)
-    if (used_views[i]) kept.push_back(std::move(model.bufferViews[i]));
-  model.bufferViews = std::move(kept);
-  for_each_view_ref(model, [&](int& v) {
-    if (in_range(v, view_map.size())) v = view_map[v];
-  });
+  // Accessors first: the views only they used become unreferenced with them.
+  drop_unreferenced(model, model.accessors, [](tinygltf::Model& m, auto&& f) { for_each_accessor_ref(m, f); });
+  drop_unreferenced(model, model.bufferViews, [](tinygltf::Model& m, auto&& f) { for_each_view_ref(m, f); });
   for (std::size_t b = 0; b < model.buffers.size(); ++b) pack_buffer(model, static_cast<int>(b));
   return true;
 }
