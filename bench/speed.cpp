@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "bench_common.h"
 #include "denoise/methods.h"
@@ -79,6 +80,9 @@ void run_method(benchmark::State& state, md::Method method) {
   md::RunControl control;
   control.threads = threads;
   const int iterations = md::main_iterations(options);
+  static int previous_threads = 1;  // of the run before this one
+  if (threads == 1 && previous_threads > 1) std::this_thread::sleep_for(std::chrono::seconds(1));  // workers asleep
+  previous_threads = md::resolved_thread_count(threads);
   double peak = 0, best = INFINITY;
   md::StageSeconds stages;  // summed over the runs
   int outer_iterations = 0;
@@ -112,25 +116,47 @@ void run_method(benchmark::State& state, md::Method method) {
   state.counters["peak_MB"] = peak;
 }
 
-// Every 1-thread run comes before the first multi-threaded one: after a parallel region,
-// OpenMP's idle workers spin for a while, and a 1-thread run next to a spinning worker is
-// measured up to 1.6x too slow (seen here). The table is sorted back by method and size.
-// ntf at the sizes the scan-scale targets name (FanDisk, 1M, 3.7M) runs three times, and the
-// tables keep the fastest: on a shared machine a single run can land in a slow spell.
-void register_all() {
+// The cases the scan-scale targets name: ntf on the FanDisk, 1M and 3.7M.
+bool is_target_case(md::Method method, int kilo) { return method == md::Method::kNtf && (kilo == kFanDisk || kilo >= 1000); }
+
+// Every 1-thread run of the grid comes before the first multi-threaded one: after a parallel
+// region, OpenMP's idle workers spin for a while, and a 1-thread run next to a spinning worker
+// is measured up to 1.6x too slow (seen here). The table is sorted back by method and size.
+void register_grid() {
   const int all = md::resolved_thread_count(0);
   for (int threads : {1, all}) {
     if (threads == all && all == 1) continue;
     for (md::Method method : md::all_methods()) {
       std::vector<std::pair<std::string, int>> sizes;
-      if (method == md::Method::kNtf) sizes.emplace_back("fandisk", kFanDisk);
       for (const auto& [kilo, n] : kGrid) sizes.emplace_back(std::to_string(kilo) + "k", kilo);
       for (const auto& [label, kilo] : sizes) {
+        if (is_target_case(method, kilo)) continue;  // in the rounds below
         auto* b = benchmark::RegisterBenchmark((std::string(md::method_name(method)) + "/" + label).c_str(),
                                                [method](benchmark::State& s) { run_method(s, method); });
         b->Args({kilo, threads})->ArgNames({"ktri", "threads"})->Unit(benchmark::kSecond)->UseRealTime();
-        b->Iterations(kilo >= 1000 ? 1 : (kilo >= 200 ? 2 : (kilo == kFanDisk ? 20 : 10)));
-        if (method == md::Method::kNtf && (kilo == kFanDisk || kilo >= 1000)) b->Repetitions(3);
+        b->Iterations(kilo >= 1000 ? 1 : (kilo >= 200 ? 2 : 10));
+      }
+    }
+  }
+}
+
+// The target cases in three rounds, each case at 1 thread and then at all threads, so that the
+// two runs of a pair land in the same spell of the shared machine and their ratio is the
+// 2-thread speed-up, not the difference between two spells (run 1-thread-first like the grid,
+// a pair was ~7 minutes apart, and the ratio moved 1.4-2.1x between whole runs). run_method
+// pauses before a 1-thread run that follows a multi-threaded one (see above). The tables keep
+// the fastest of the three runs of each case.
+void register_target_rounds() {
+  const int all = md::resolved_thread_count(0);
+  const std::pair<const char*, int> cases[] = {{"fandisk", kFanDisk}, {"1000k", 1000}, {"3700k", 3700}};
+  for (int round = 0; round < 3; ++round) {
+    for (const auto& [label, kilo] : cases) {
+      for (int threads : {1, all}) {
+        if (threads == all && all == 1) continue;
+        auto* b = benchmark::RegisterBenchmark((std::string("ntf/") + label).c_str(),
+                                               [](benchmark::State& s) { run_method(s, md::Method::kNtf); });
+        b->Args({kilo, threads})->ArgNames({"ktri", "threads"})->Unit(benchmark::kSecond)->UseRealTime();
+        b->Iterations(kilo == kFanDisk ? 20 : 1);
       }
     }
   }
@@ -200,9 +226,10 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
                               {"1M-triangle noisy cube", "ntf/1000k", 3.0, true},
                               {"3.7M-triangle noisy cube (Bimba scale)", "ntf/3700k", 10.0, true}};
     const int all = md::resolved_thread_count(0);  // 2 on the machine the targets are set for
-    std::printf("\nScan-scale targets (ntf, default parameters; fastest single run of each case):\n\n"
+    std::printf("\nScan-scale targets (ntf, default parameters; three rounds of each case at 1 thread, then at %d; "
+                "fastest single run of each):\n\n"
                 "| mesh | triangles | %d threads | target | 1 thread | %d threads / 1 thread |\n|---|---|---|---|---|---|\n",
-                all, all);
+                all, all, all);
     for (const Target& t : targets) {
       const Run* one = find(t.case_name, 1);
       const Run* two = find(t.case_name, all);
@@ -267,7 +294,8 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
 int main(int argc, char** argv) {
   md::reexec_with_huge_pages(argv);
   std::printf("bench/speed: %s\n", md::bench::machine_line(0).c_str());
-  register_all();
+  register_grid();
+  register_target_rounds();
   benchmark::Initialize(&argc, argv);
   MarkdownReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
