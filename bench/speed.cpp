@@ -127,11 +127,10 @@ void register_grid() {
   for (int threads : {1, all}) {
     if (threads == all && all == 1) continue;
     for (md::Method method : md::all_methods()) {
-      std::vector<std::pair<std::string, int>> sizes;
-      for (const auto& [kilo, n] : kGrid) sizes.emplace_back(std::to_string(kilo) + "k", kilo);
-      for (const auto& [label, kilo] : sizes) {
+      for (const auto& [kilo, grid] : kGrid) {
         if (is_target_case(method, kilo)) continue;  // in the rounds below
-        auto* b = benchmark::RegisterBenchmark((std::string(md::method_name(method)) + "/" + label).c_str(),
+        const std::string name = std::string(md::method_name(method)) + "/" + std::to_string(kilo) + "k";
+        auto* b = benchmark::RegisterBenchmark(name.c_str(),
                                                [method](benchmark::State& s) { run_method(s, method); });
         b->Args({kilo, threads})->ArgNames({"ktri", "threads"})->Unit(benchmark::kSecond)->UseRealTime();
         b->Iterations(kilo >= 1000 ? 1 : (kilo >= 200 ? 2 : 10));

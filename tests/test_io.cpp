@@ -220,14 +220,26 @@ nlohmann::json glb_json(const std::string& glb) {
   return nlohmann::json::parse(text.value());
 }
 
-// Denoises a .glb as read and returns the .glb written.
-std::string rewrite_glb(const std::string& glb) {
+// Denoises a .glb as read and writes it again; checks that what was written reads back as the
+// same triangles and the positions just computed (so that the renumbered references hold).
+std::string rewrite_glb(const std::string& glb, const TriMesh& mesh) {
   auto doc = read_mesh(glb, MeshFormat::kGlb);
   EXPECT_TRUE(doc.ok()) << doc.status().message();
   WriteOptions w;
   w.format = MeshFormat::kGlb;
-  auto bytes = write_mesh(doc.value(), denoise(doc.value()).outputs, w);
+  const DocumentResult result = denoise(doc.value());
+  auto bytes = write_mesh(doc.value(), result.outputs, w);
   EXPECT_TRUE(bytes.ok()) << bytes.status().message();
+  auto back = read_mesh(bytes.value(), MeshFormat::kGlb);
+  EXPECT_TRUE(back.ok()) << back.status().message();
+  if (!back.ok() || back.value().parts.size() != 1) return bytes.value();
+  const TriMesh& read = back.value().parts[0];
+  EXPECT_EQ(read.triangles, mesh.triangles);
+  EXPECT_EQ(read.vertex_count(), mesh.vertex_count());
+  for (std::size_t i = 0; i < read.vertex_count() && i < mesh.vertex_count(); ++i)  // float32 storage
+    EXPECT_NEAR((read.positions[i] - result.outputs[0].positions[i]).norm(), 0.0, 1e-6) << "vertex " << i;
+  const RawAttribute* cls = find_attribute(back.value(), 0, "_FEATURE_CLASS");
+  EXPECT_TRUE(cls && cls->count == mesh.vertex_count() && cls->bytes[7] == static_cast<uint8_t>(result.outputs[0].saliency.classes[7]));
   return bytes.value();
 }
 
@@ -239,7 +251,7 @@ TEST(Gltf, RewritingAGlbDropsTheDataItReplacedUnlessAnUnknownExtensionMayReferTo
   const std::string first = write_mesh(doc, denoise(doc).outputs, w).value();
   // A second run replaces POSITION and every saliency attribute: the first run's vertex block
   // (40 bytes a vertex) is no longer referred to and must not be carried along.
-  const std::string second = rewrite_glb(first);
+  const std::string second = rewrite_glb(first, mesh);
   EXPECT_LE(second.size(), first.size() + 256);
   const nlohmann::json j = glb_json(second);
   std::vector<bool> referenced(j["bufferViews"].size(), false);
@@ -254,7 +266,7 @@ TEST(Gltf, RewritingAGlbDropsTheDataItReplacedUnlessAnUnknownExtensionMayReferTo
   nlohmann::json marked = glb_json(first);
   marked["extensionsUsed"] = {"EXT_made_up"};
   const std::string first_marked = replace_json(first, true, json_text(first, true).value(), marked);
-  const std::string second_marked = rewrite_glb(first_marked);
+  const std::string second_marked = rewrite_glb(first_marked, mesh);
   EXPECT_GE(second_marked.size(), first.size() + 40 * mesh.vertex_count());
   EXPECT_EQ(glb_json(second_marked)["bufferViews"].size(), glb_json(first)["bufferViews"].size() + 1);
 }

@@ -88,7 +88,7 @@ void set_draco_view(tinygltf::Primitive& prim, int view) {
 }
 
 // Calls f(index&) for every bufferView reference of the (kept) accessors, images and Draco
-// primitives; Draco's index is copied out and written back.
+// primitives; Draco's index is copied out, and written back when f changed it.
 template <typename F>
 void for_each_view_ref(tinygltf::Model& model, F&& f) {
   for (tinygltf::Accessor& a : model.accessors) {
@@ -103,8 +103,9 @@ void for_each_view_ref(tinygltf::Model& model, F&& f) {
     for (tinygltf::Primitive& prim : mesh.primitives) {
       int view = draco_view(prim);
       if (view < 0) continue;
+      const int before = view;
       f(view);
-      set_draco_view(prim, view);
+      if (view != before) set_draco_view(prim, view);
     }
   }
 }

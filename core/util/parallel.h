@@ -35,6 +35,7 @@ void parallel_for(std::size_t count, int threads, Body&& body, std::size_t min_p
 
 // Sum of term(i) for i in [0, count), the same to the last bit for any thread count: fixed
 // blocks of kBlock terms are summed in order, in parallel, and the block sums then in order.
+// term(i) is called once for each i and, like a parallel_for body, may write element i.
 template <typename Term>
 double parallel_sum(std::size_t count, int threads, Term&& term) {
   constexpr std::size_t kBlock = 1024;
