@@ -22,8 +22,22 @@ TEST(Adjacency, OctahedronDegreesAndSortedUniqueNeighbours) {
     for (uint32_t s = adj.neighbor_offsets[v] + 1; s < adj.neighbor_offsets[v + 1]; ++s)
       EXPECT_LT(adj.neighbors[s - 1], adj.neighbors[s]);
     EXPECT_EQ(adj.fixed[v], 0);
+    for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s)
+      EXPECT_EQ(m.triangles[adj.face_ids[s]][adj.face_corners[s]], v);
   }
   for (uint32_t c : adj.edge_face_count) EXPECT_EQ(c, 2u);
+}
+
+// A face with a repeated index is listed once per corner the vertex holds, each slot naming its corner.
+TEST(Adjacency, RepeatedIndexFaceHasASlotPerCorner) {
+  TriMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}};
+  m.triangles = {{1, 0, 0}};
+  const Adjacency adj = build_adjacency(m);
+  ASSERT_EQ(adj.face_offsets[1] - adj.face_offsets[0], 2u);
+  EXPECT_EQ(adj.face_corners[adj.face_offsets[0]], 1);
+  EXPECT_EQ(adj.face_corners[adj.face_offsets[0] + 1], 2);
+  EXPECT_EQ(adj.face_corners[adj.face_offsets[1]], 0);
 }
 
 TEST(Adjacency, OpenAndNonManifoldEdgesFixTheirVertices) {
@@ -49,6 +63,7 @@ TEST(Adjacency, SameForOneAndTwoThreads) {
   ASSERT_GT(one.vertex_count(), 2048u);
   EXPECT_EQ(one.face_offsets, two.face_offsets);
   EXPECT_EQ(one.face_ids, two.face_ids);
+  EXPECT_EQ(one.face_corners, two.face_corners);
   EXPECT_EQ(one.neighbor_offsets, two.neighbor_offsets);
   EXPECT_EQ(one.neighbors, two.neighbors);
   EXPECT_EQ(one.edge_face_count, two.edge_face_count);

@@ -30,9 +30,11 @@ struct Workspace {
   TensorField field;
   UnfilledVector<T> smoothed;       // A^{t+1} during tensor smoothing (Jacobi double buffer)
   UnfilledVector<double> rho;       // ρ_ij = l_ij l⊥_ij per directed edge; 0 = invalid edge (§7)
-  std::vector<Vec3> displacement;   // ΔV_i
 
   UnfilledVector<T>& tensors();     // the field's A_i in storage T
+  // ΔV_i, in the memory of the vertex normals: nothing reads N_i after ρ until the next
+  // iteration's tensor stage writes it again (one array of |V| vectors less at the peak).
+  std::vector<Vec3>& displacement() { return field.vertex_normals; }
 };
 template <>
 UnfilledVector<Mat3>& Workspace<Mat3>::tensors() { return field.tensors; }
@@ -173,7 +175,8 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
   const auto start = Clock::now();
   const int threads = control.threads;
   const double epsilon = crease_epsilon(options.crease_angle_deg);
-  const Adjacency adj = build_adjacency(input, threads);
+  Adjacency adj = build_adjacency(input, threads);
+  std::vector<uint32_t>().swap(adj.edge_face_count);  // 4 bytes per directed edge that ntf never reads (it reads `fixed`)
   const double stop_distance = options.stop_tolerance * mean_edge_length(input);
 
   DenoiseResult result;
@@ -189,7 +192,6 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
   }
   ws.smoothed.resize(mesh.vertex_count());
   ws.rho.resize(adj.neighbors.size());
-  ws.displacement.resize(mesh.vertex_count());
   result.convergence.reserve(static_cast<std::size_t>(options.iterations));
 
   for (int n = 0; n < options.iterations; ++n) {
@@ -208,8 +210,8 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
     smooth_tensors(mesh, adj, options.tensor_iterations, threads, ws);
     result.seconds.smoothing += seconds_since(t0);
     t0 = Clock::now();
-    compute_displacements(mesh, adj, ws, threads, ws.displacement);
-    const double c_n = apply_displacements(mesh, ws.displacement, threads);
+    compute_displacements(mesh, adj, ws, threads, ws.displacement());
+    const double c_n = apply_displacements(mesh, ws.displacement(), threads);
     result.seconds.update += seconds_since(t0);
     result.convergence.push_back(c_n);
     result.iterations_run = n + 1;

@@ -19,7 +19,7 @@ void TensorField::resize(std::size_t vertices, std::size_t faces) {
 
 void TensorField::resize_for_iterations(std::size_t vertices, std::size_t faces) {
   face_normals.resize(faces);
-  face_double_areas.resize(faces);
+  corner_weights.resize(3 * faces);
   vertex_normals.resize(vertices);
   sym_tensors.resize(vertices);
   classes.resize(vertices);
@@ -47,41 +47,55 @@ FeatureClass classify_eigenvalues(const Vec3& sigma, double epsilon) {
 
 namespace {
 
-// Unit face normals, and (when `double_areas` is not null) |e1 x e2|, twice the face's area:
-// the numerator of the Max weight at each of its corners.
-void compute_face_normals(const TriMesh& mesh, int threads, std::vector<Vec3>& normals,
-                          UnfilledVector<double>* double_areas = nullptr) {
+Vec3 unit_or_zero(const Vec3& cross, double length) {
+  return length > 0.0 ? Vec3(cross / length) : Vec3::Zero();  // degenerate face: no normal (§7)
+}
+
+// Unit face normals.
+void compute_face_normals(const TriMesh& mesh, int threads, std::vector<Vec3>& normals) {
   parallel_for(mesh.face_count(), threads, [&](std::size_t f) {
     const Triangle& t = mesh.triangles[f];
     const Vec3& a = mesh.positions[t[0]];
     const Vec3 c = (mesh.positions[t[1]] - a).cross(mesh.positions[t[2]] - a);
-    const double len = c.norm();
-    normals[f] = len > 0.0 ? Vec3(c / len) : Vec3::Zero();  // degenerate: no normal (§7)
-    if (double_areas) (*double_areas)[f] = len;
+    normals[f] = unit_or_zero(c, c.norm());
+  });
+}
+
+// Unit face normals and, per corner, the Max 1999 weight sin(theta) / (|e1| |e2|) =
+// |e1 x e2| / (|e1|^2 |e2|^2), computed once per face instead of at each of its three vertices
+// (which then need neither the corner's positions nor a division); 0 where the corner adds
+// nothing (degenerate face or zero-length edge, §7).
+void compute_face_normals_and_corner_weights(const TriMesh& mesh, int threads, std::vector<Vec3>& normals,
+                                             UnfilledVector<double>& corner_weights) {
+  parallel_for(mesh.face_count(), threads, [&](std::size_t f) {
+    const Triangle& t = mesh.triangles[f];
+    const Vec3& p0 = mesh.positions[t[0]];
+    const Vec3 e01 = mesh.positions[t[1]] - p0, e02 = mesh.positions[t[2]] - p0;
+    const Vec3 c = e01.cross(e02);
+    const double double_area = c.norm();
+    normals[f] = unit_or_zero(c, double_area);
+    const double l01 = e01.squaredNorm(), l02 = e02.squaredNorm();
+    const double l12 = (mesh.positions[t[2]] - mesh.positions[t[1]]).squaredNorm();
+    const double denominators[3] = {l01 * l02, l01 * l12, l02 * l12};  // corner k: its two edges
+    for (int k = 0; k < 3; ++k) {
+      const bool adds = double_area > 0.0 && denominators[k] > 0.0;
+      corner_weights[3 * f + k] = adds ? double_area / denominators[k] : 0.0;
+    }
   });
 }
 
 // accumulate_tensor for the optimised iterations: the same sums into six entries, with the
-// face's |e1 x e2| computed once per face instead of once per corner.
-bool accumulate_tensor_fast(const TriMesh& mesh, const Adjacency& adj, const TensorField& field, std::size_t v,
-                            SymTensor& tensor, Vec3& normal) {
+// weights of compute_face_normals_and_corner_weights.
+bool accumulate_tensor_fast(const Adjacency& adj, const TensorField& field, std::size_t v, SymTensor& tensor,
+                            Vec3& normal) {
   SymTensor sum{};  // a local, so that it stays in registers (tensor may alias what the loop reads)
   Vec3 normal_sum = Vec3::Zero();
   double weight_sum = 0.0;
-  const Vec3& p = mesh.positions[v];
   for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s) {
     const uint32_t f = adj.face_ids[s];
-    const double area2 = field.face_double_areas[f];
-    if (area2 == 0.0) continue;  // degenerate: zero normal (§7)
+    const double w = field.corner_weights[3 * std::size_t{f} + adj.face_corners[s]];
+    if (w == 0.0) continue;  // adds nothing (a weight that underflows to 0 would add zeros)
     const Vec3& n = field.face_normals[f];
-    const Triangle& t = mesh.triangles[f];
-    // The face's other two corners, without a branch on which corner v is (the product below
-    // does not depend on their order).
-    const uint32_t a = t[0] == v ? t[1] : t[0];
-    const uint32_t b = t[2] == v ? t[1] : t[2];
-    const double denom = (mesh.positions[a] - p).squaredNorm() * (mesh.positions[b] - p).squaredNorm();
-    if (denom <= 0.0) continue;
-    const double w = area2 / denom;  // Max 1999: sin(theta)/(|e1||e2|)
     const Vec3 wn = w * n;
     sum += SymTensor{wn[0] * n[0], wn[1] * n[1], wn[2] * n[2], wn[0] * n[1], wn[0] * n[2], wn[1] * n[2]};
     normal_sum += wn;
@@ -111,7 +125,7 @@ bool accumulate_tensor(const TriMesh& mesh, const Adjacency& adj, const std::vec
     const Vec3& n = face_normals[f];
     if (n.isZero(0.0)) continue;
     const Triangle& t = mesh.triangles[f];
-    const int c = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+    const int c = adj.face_corners[s];
     const Vec3 e1 = mesh.positions[t[(c + 1) % 3]] - p;
     const Vec3 e2 = mesh.positions[t[(c + 2) % 3]] - p;
     const double denom = e1.squaredNorm() * e2.squaredNorm();
@@ -208,10 +222,10 @@ bool analyse_tensor_fast(double epsilon, const Vec3& normal, Mat3& tensor, Vec3&
 
 void compute_tensor_field_for_iterations(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
                                          TensorField& field) {
-  compute_face_normals(mesh, threads, field.face_normals, &field.face_double_areas);
+  compute_face_normals_and_corner_weights(mesh, threads, field.face_normals, field.corner_weights);
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
     SymTensor& sym = field.sym_tensors[v];
-    if (!accumulate_tensor_fast(mesh, adj, field, v, sym, field.vertex_normals[v])) {
+    if (!accumulate_tensor_fast(adj, field, v, sym, field.vertex_normals[v])) {
       sym = SymTensor{};
       field.classes[v] = FeatureClass::kNone;
       return;

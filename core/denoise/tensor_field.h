@@ -16,7 +16,7 @@ namespace md {
 // Flat per-element arrays, sized once and reused by every iteration (no allocation in the loop).
 struct TensorField {
   std::vector<Vec3> face_normals;      // N^f_k, (0,0,0) for a degenerate face
-  UnfilledVector<double> face_double_areas;  // |e1 x e2| per face (the optimised iterations only)
+  UnfilledVector<double> corner_weights;  // Max weight of face f at its corner k in slot 3f + k, 0 = none (optimised only)
   std::vector<Vec3> vertex_normals;    // N^v_i (Max-weighted), (0,0,0) for an invalid vertex
   UnfilledVector<Mat3> tensors;        // A_i (Eq. 7, normalised, reconfigured by 3.3); 0 if invalid
   UnfilledVector<SymTensor> sym_tensors;  // the same A_i, six entries each (the optimised iterations)
@@ -24,7 +24,7 @@ struct TensorField {
   std::vector<Mat3> frames;            // columns E1 E2 E3 after reconfiguration (3.3)
   std::vector<FeatureClass> classes;   // Eq. 10; kNone for an invalid vertex
 
-  void resize(std::size_t vertices, std::size_t faces);                 // straightforward: not sym_tensors, face_double_areas
+  void resize(std::size_t vertices, std::size_t faces);                 // straightforward: not sym_tensors, corner_weights
   void resize_for_iterations(std::size_t vertices, std::size_t faces);  // optimised: no tensors, eigenvalues, frames
 };
 

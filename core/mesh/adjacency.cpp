@@ -8,7 +8,7 @@ namespace md {
 
 namespace {
 
-// Vertex -> faces, count then fill.
+// Vertex -> faces and the corner v is in each, count then fill.
 void build_vertex_faces(const TriMesh& mesh, Adjacency& adj) {
   const std::size_t n = mesh.vertex_count();
   adj.face_offsets.assign(n + 1, 0);
@@ -16,9 +16,15 @@ void build_vertex_faces(const TriMesh& mesh, Adjacency& adj) {
     for (uint32_t v : t) ++adj.face_offsets[v + 1];
   for (std::size_t v = 0; v < n; ++v) adj.face_offsets[v + 1] += adj.face_offsets[v];
   adj.face_ids.resize(adj.face_offsets[n]);
+  adj.face_corners.resize(adj.face_offsets[n]);
   std::vector<uint32_t> cursor(adj.face_offsets.begin(), adj.face_offsets.end() - 1);
-  for (std::size_t f = 0; f < mesh.face_count(); ++f)
-    for (uint32_t v : mesh.triangles[f]) adj.face_ids[cursor[v]++] = static_cast<uint32_t>(f);
+  for (std::size_t f = 0; f < mesh.face_count(); ++f) {
+    for (uint8_t corner = 0; corner < 3; ++corner) {
+      const uint32_t slot = cursor[mesh.triangles[f][corner]]++;
+      adj.face_ids[slot] = static_cast<uint32_t>(f);
+      adj.face_corners[slot] = corner;
+    }
+  }
 }
 
 // Vertex -> neighbours: each face corner offers its two other vertices; a per-vertex sort and

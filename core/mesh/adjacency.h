@@ -12,6 +12,9 @@ struct Adjacency {
   // Vertex -> incident faces: faces of v are face_ids[face_offsets[v] .. face_offsets[v+1]).
   std::vector<uint32_t> face_offsets;
   std::vector<uint32_t> face_ids;
+  // Per face slot: which corner (0, 1 or 2) of triangles[face_ids[s]] v is, so that a per-corner
+  // loop need not search the triangle for v (a face with a repeated index has a slot per corner).
+  std::vector<uint8_t> face_corners;
   // Vertex -> neighbour vertices K_V(v), no duplicates, ascending; one slot per directed edge.
   std::vector<uint32_t> neighbor_offsets;
   std::vector<uint32_t> neighbors;
