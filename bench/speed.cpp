@@ -264,9 +264,10 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
       auto value = [&](const char* name) { return r.counters.at(name).value; };
       const double v = value("vertices"), f = value("triangles"), e = 3.0 * f;  // directed edges of a closed mesh
       const double csr_v = 4.0 * v, csr_e = 4.0 * e;                           // offsets, neighbour ids
-      // tensors: positions 24 V and triangles 12 F read, face normals and |e1 x e2| written then read
-      // (2 x 32 F), vertex->face CSR (4 V + 12 F), six-entry tensors 48 V, normals 24 V, classes V written.
-      const double tensors = 24 * v + 12 * f + 64 * f + 4 * v + 12 * f + 48 * v + 24 * v + v;
+      // tensors: positions 24 V and triangles 12 F read, face normals and three corner weights
+      // written then read (2 x 48 F), vertex->face CSR with corners (4 V + 15 F), six-entry tensors
+      // 48 V, normals 24 V, classes V written.
+      const double tensors = 24 * v + 12 * f + 96 * f + 4 * v + 15 * f + 48 * v + 24 * v + v;
       // edges: neighbour CSR, positions, normals read; rho 8 E written.
       const double edges = csr_v + csr_e + 24 * v + 24 * v + 8 * e;
       // smoothing, per pass: tensors 48 V read and 48 V written, positions, classes, CSR, rho.
