@@ -10,6 +10,8 @@ add_library(meshdenoise_service STATIC
   metrics.cpp
   api.cpp
   config.cpp
+  http_framing.cpp
+  connection_front.cpp
   log.cpp
 )
 target_include_directories(meshdenoise_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

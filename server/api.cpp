@@ -2,12 +2,14 @@
 
 #include "io/file_bytes.h"
 
+#include <thread>
+
 namespace mds {
 
 ApiResponse problem_response(const Problem& p, const std::string& instance) {
   ApiResponse r;
   r.status = p.status;
-  r.body = p.to_json(instance).dump();
+  r.body = to_wire(p.to_json(instance));
   r.content_type = "application/problem+json";
   return r;
 }
@@ -37,7 +39,7 @@ const char* kVersion = "0.1.0";
 ApiResponse json_response(int status, const nlohmann::json& j) {
   ApiResponse r;
   r.status = status;
-  r.body = j.dump();
+  r.body = to_wire(j);
   return r;
 }
 
@@ -49,12 +51,17 @@ bool constant_time_equal(const std::string& a, const std::string& b) {
 }
 
 std::string sse_event(const char* event, uint64_t id, const nlohmann::json& data) {
-  return std::string("event: ") + event + "\nid: " + std::to_string(id) + "\ndata: " + data.dump() + "\n\n";
+  return std::string("event: ") + event + "\nid: " + std::to_string(id) + "\ndata: " + to_wire(data) + "\n\n";
 }
 
 JobState state_of(const Job& job) {
   std::lock_guard<std::mutex> lock(job.mutex);
   return job.state;
+}
+
+uint64_t version_of(const Job& job) {
+  std::lock_guard<std::mutex> lock(job.mutex);
+  return job.version;
 }
 
 ApiResponse no_such_job(const ApiRequest& r) {
@@ -169,7 +176,8 @@ ApiResponse Api::get_job(const ApiRequest& r) {
 ApiResponse Api::job_events(const ApiRequest& r) {
   auto job = store_.find(r.id);
   if (!job) return no_such_job(r);
-  if (sse_clients_.load() >= config_.max_sse_clients) {
+  if (sse_clients_.fetch_add(1) >= config_.max_sse_clients) {
+    --sse_clients_;
     ApiResponse refusal = problem_response(make_problem(503, "too many event streams; poll GET /v1/jobs/{id} instead"));
     refusal.headers.emplace_back("Retry-After", "5");
     return refusal;
@@ -177,21 +185,34 @@ ApiResponse Api::job_events(const ApiRequest& r) {
   ApiResponse res;
   res.content_type = "text/event-stream";
   res.headers.emplace_back("Cache-Control", "no-store");
-  res.stream = [this, job](const StreamWriter& write) {
-    ++sse_clients_;
+  // Counted from the check above until the stream's last copy is gone.
+  res.stream = [this, job, counted = std::shared_ptr<void>(nullptr, [this](void*) { --sse_clients_; })](
+                   const StreamWriter& write) {
     uint64_t seen = ~uint64_t{0};
+    auto last_write = std::chrono::steady_clock::now() - std::chrono::seconds(1);
     for (;;) {
-      const uint64_t version = queue_.wait_for_change(*job, seen, std::chrono::seconds(15));
-      if (version == seen) {  // nothing new for 15 s: a comment keeps proxies from closing the stream
+      if (closing_) {
+        write(sse_event("shutdown", seen == ~uint64_t{0} ? 0 : seen, job_to_json(*job, queue_.position(*job))));
+        break;
+      }
+      // Short waits, so that a shutdown is seen within a quarter second.
+      const uint64_t version = queue_.wait_for_change(*job, seen, std::chrono::milliseconds(250));
+      if (version == seen) {  // nothing new: every 15 s a comment keeps proxies from closing the stream
+        if (std::chrono::steady_clock::now() - last_write < std::chrono::seconds(15)) continue;
         if (!write(": keep-alive\n\n")) break;
+        last_write = std::chrono::steady_clock::now();
         continue;
       }
-      seen = version;
+      // At most ten events a second: a client far away (or slow to read) is not sent one per
+      // iteration; each event carries the job as it is when sent.
+      const auto since = std::chrono::steady_clock::now() - last_write;
+      if (since < std::chrono::milliseconds(100)) std::this_thread::sleep_for(std::chrono::milliseconds(100) - since);
+      seen = version_of(*job);
+      last_write = std::chrono::steady_clock::now();
       const nlohmann::json body = job_to_json(*job, queue_.position(*job));
       const JobState state = state_of(*job);
-      if (!write(sse_event(is_terminal(state) ? state_name(state) : "progress", version, body)) || is_terminal(state)) break;
+      if (!write(sse_event(is_terminal(state) ? state_name(state) : "progress", seen, body)) || is_terminal(state)) break;
     }
-    --sse_clients_;
   };
   return res;
 }
@@ -204,12 +225,11 @@ ApiResponse Api::job_result(const ApiRequest& r) {
     return problem_response(make_problem(409, std::string("the job is ") + state_name(state) +
                                                   "; the result is available once it has succeeded"), r.path);
   ApiResponse res;
-  if (!md::read_file_bytes(store_.result_path(*job).string(), res.body))
-    return problem_response(make_problem(404, "the result has expired or was deleted"), r.path);
+  res.source = store_.open_result(*job);
+  if (!res.source) return problem_response(make_problem(404, "the result has expired or was deleted"), r.path);
   res.content_type = md::content_type(job->params.output);
   res.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + job->id + "_denoised." +
                                                       md::format_name(job->params.output) + "\"");
-  metrics_.bytes_out += res.body.size();
   return res;
 }
 
@@ -228,18 +248,17 @@ ApiResponse Api::delete_job(const ApiRequest& r) {
 }
 
 ApiResponse Api::denoise_sync(const ApiRequest& r) {
-  Accepted a = accept_upload(r, config_.sync_max_vertices);
+  const std::size_t limit = std::min(config_.max_vertices, config_.sync_max_vertices);
+  Accepted a = accept_upload(r, limit);
   if (!a.job) {
     if (a.refusal->status == 413)
-      a.refusal->body = make_problem(413, "POST /v1/denoise takes meshes up to " + std::to_string(config_.sync_max_vertices) +
-                                              " vertices; use POST /v1/jobs for larger ones").to_json().dump();
+      a.refusal->body = to_wire(make_problem(413, "POST /v1/denoise takes meshes up to " + std::to_string(limit) +
+                                                      " vertices; use POST /v1/jobs for larger ones").to_json());
     return *a.refusal;
   }
-  uint64_t seen = ~uint64_t{0};
-  for (;;) {
-    seen = queue_.wait_for_change(*a.job, seen, std::chrono::seconds(1));
-    std::lock_guard<std::mutex> lock(a.job->mutex);
-    if (is_terminal(a.job->state)) break;
+  if (std::optional<ApiResponse> abandoned = wait_for_sync_job(r, a.job)) {
+    store_.remove(a.job->id);
+    return *abandoned;
   }
   ApiRequest result_request = r;
   result_request.id = a.job->id;
@@ -251,6 +270,34 @@ ApiResponse Api::denoise_sync(const ApiRequest& r) {
   }
   store_.remove(a.job->id);
   return res;
+}
+
+// Waits for a POST /v1/denoise job to end. Cancels it, with the answer to give, when its client
+// has gone (nobody would read the result) or when the server shuts down before it started.
+std::optional<ApiResponse> Api::wait_for_sync_job(const ApiRequest& r, const std::shared_ptr<Job>& job) {
+  uint64_t seen = ~uint64_t{0};
+  for (;;) {
+    seen = queue_.wait_for_change(*job, seen, std::chrono::milliseconds(250));
+    const JobState state = state_of(*job);
+    if (is_terminal(state)) return std::nullopt;
+    if (r.client_gone && r.client_gone()) {
+      queue_.cancel(job);
+      return problem_response(make_problem(499, "the client closed the connection"));
+    }
+    if (queue_.draining() && state == JobState::kQueued) {
+      queue_.cancel(job);
+      ApiResponse refusal = problem_response(make_problem(503, "the server is shutting down; retry on another instance"));
+      refusal.headers.emplace_back("Retry-After", "5");
+      return refusal;
+    }
+  }
+}
+
+void Api::close_streams(std::chrono::steady_clock::time_point deadline) {
+  closing_ = true;
+  queue_.notify_change();
+  while (sse_clients_.load() > 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
 }
 
 ApiResponse Api::info(const ApiRequest&) {
@@ -271,6 +318,7 @@ ApiResponse Api::healthz(const ApiRequest&) { return json_response(200, {{"statu
 ApiResponse Api::readyz(const ApiRequest&) {
   if (queue_.draining()) return json_response(503, {{"status", "draining"}});
   if (queue_.full()) return json_response(503, {{"status", "queue full"}});
+  if (!store_.writable()) return json_response(503, {{"status", "store not writable"}});
   return json_response(200, {{"status", "ready"}});
 }
 

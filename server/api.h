@@ -23,6 +23,7 @@ struct ApiRequest {
   std::string body_type;                           // its content type
   std::string filename;                            // multipart file name, if any
   bool multipart = false;
+  std::function<bool()> client_gone;               // true once the client has closed (may be empty)
 
   std::string header(const std::string& lower_name) const;
 };
@@ -36,6 +37,7 @@ struct ApiResponse {
   std::string body;
   std::vector<std::pair<std::string, std::string>> headers;
   std::function<void(const StreamWriter&)> stream;  // set for Server-Sent Events
+  std::shared_ptr<const ByteSource> source;         // set for a result sent from the store in pieces
 };
 
 ApiResponse problem_response(const Problem& p, const std::string& instance = "");
@@ -62,6 +64,10 @@ class Api {
   // With an API key configured: true when the request carries it (constant-time comparison).
   bool authorized(const ApiRequest& r) const;
 
+  // Shutdown: every event stream sends a final "shutdown" event and ends; waits for them
+  // until `deadline` (a client that does not read may keep its stream past it).
+  void close_streams(std::chrono::steady_clock::time_point deadline);
+
  private:
   struct Accepted {
     std::shared_ptr<Job> job;
@@ -69,12 +75,14 @@ class Api {
   };
   Accepted accept_upload(const ApiRequest& r, std::size_t max_vertices);
   ApiResponse job_response(const Job& job, int status);
+  std::optional<ApiResponse> wait_for_sync_job(const ApiRequest& r, const std::shared_ptr<Job>& job);
 
   const ServerConfig& config_;
   JobStore& store_;
   JobQueue& queue_;
   Metrics& metrics_;
   std::atomic<std::size_t> sse_clients_{0};
+  std::atomic<bool> closing_{false};
 };
 
 }  // namespace mds

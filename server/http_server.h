@@ -1,8 +1,11 @@
-// The HTTP layer: the only code that knows cpp-httplib. It reads bodies with our own limit
-// (Content-Length, chunked and compressed bodies alike), checks the API key, logs one line per
-// request and hands plain ApiRequests to the Api.
+// The HTTP layer: the only code that knows cpp-httplib. Connections are held and request heads
+// checked by the front (connection_front.h, http_framing.h); cpp-httplib parses the checked
+// request and routes it. This layer reads bodies with our own limit (Content-Length, chunked and
+// compressed bodies alike), checks the API key, logs one line per request and hands plain
+// ApiRequests to the Api.
 #pragma once
 
+#include <chrono>
 #include <memory>
 
 #include "api.h"
@@ -18,7 +21,8 @@ class HttpServer {
   bool bind();      // binds host:port; false (logged) on failure
   int port() const; // the bound port (useful with --port 0)
   void listen();    // serves until stop()
-  void stop();
+  // Stops accepting, closes idle connections, and gives requests in progress until `deadline`.
+  void stop(std::chrono::steady_clock::time_point deadline);
   static std::string route_list();  // "METHOD /openapi/path" per line, every registered route
 
  private:

@@ -77,6 +77,8 @@ std::optional<Problem> parse_params(const std::multimap<std::string, std::string
                            input_format == md::MeshFormat::kDrc;
   out.output = gltf_family ? input_format : md::MeshFormat::kGlb;
   for (const auto& [key, value] : fields) {
+    if (fields.count(key) > 1)  // which one was meant? Refused rather than guessed
+      return make_problem(400, "parameter " + key.substr(0, 40) + " is given more than once");
     if (key == "format" || key == "file") continue;  // the upload's own format; the multipart part
     if (key == "crease_angle" || key == "iterations" || key == "tensor_iterations") {
       double v = 0;

@@ -67,6 +67,11 @@ struct Job {
   std::size_t result_bytes = 0;
   uint64_t version = 0;           // bumped on every change (SSE waits on it)
 
+  // The store's: serialises writing this job's files with removing them, so that a record
+  // saved by the worker can never come back after a DELETE has answered 204.
+  mutable std::mutex io_mutex;
+  bool deleted = false;  // under io_mutex
+
   // The parsed input, kept between upload and run so the worker does not parse it again.
   std::shared_ptr<const md::MeshDocument> document;
 };

@@ -112,7 +112,9 @@ void JobQueue::worker_loop() {
     std::shared_ptr<Job> job;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      work_ready_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      // Draining: queued jobs stay queued on disk for the next start instead of being begun
+      // and then cut off at the end of the grace period.
+      work_ready_.wait(lock, [&] { return stopping_ || (!queue_.empty() && !draining_); });
       if (stopping_) return;
       job = queue_.front();
       queue_.pop_front();

@@ -3,6 +3,7 @@
 #include "io/file_bytes.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -61,6 +62,30 @@ bool write_atomic(const fs::path& path, std::string_view bytes, StoreError* erro
 }
 
 bool read_whole(const fs::path& path, std::string& out) { return md::read_file_bytes(path.string(), out); }
+
+class FileSource final : public ByteSource {
+ public:
+  FileSource(int fd, std::size_t size) : fd_(fd), size_(size) {}
+  ~FileSource() override { ::close(fd_); }
+  std::size_t size() const override { return size_; }
+  bool read(std::size_t offset, std::size_t n, std::string& out) const override {
+    const std::size_t start = out.size();
+    out.resize(start + n);
+    std::size_t done = 0;
+    while (done < n) {
+      const ssize_t got = ::pread(fd_, out.data() + start + done, n - done, static_cast<off_t>(offset + done));
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) break;
+      done += static_cast<std::size_t>(got);
+    }
+    out.resize(start + done);
+    return done == n;
+  }
+
+ private:
+  int fd_;
+  std::size_t size_;
+};
 
 nlohmann::json record_of(const Job& job) {
   std::lock_guard<std::mutex> lock(job.mutex);
@@ -195,11 +220,20 @@ std::shared_ptr<Job> JobStore::find(const std::string& id) const {
 }
 
 bool JobStore::save(const Job& job, StoreError* error) {
-  return write_atomic(job_dir(job.id) / "job.json", record_of(job).dump(), error);
+  std::lock_guard<std::mutex> io(job.io_mutex);
+  if (job.deleted) return true;
+  return write_atomic(job_dir(job.id) / "job.json", to_wire(record_of(job)), error);
 }
 
 bool JobStore::save_result(Job& job, const std::string& bytes, StoreError& error) {
-  if (!write_atomic(result_path(job), bytes, &error)) return false;
+  {
+    std::lock_guard<std::mutex> io(job.io_mutex);
+    if (job.deleted) {
+      error.message = "the job was deleted";
+      return false;
+    }
+    if (!write_atomic(result_path(job), bytes, &error)) return false;
+  }
   std::lock_guard<std::mutex> lock(job.mutex);
   job.result_bytes = bytes.size();
   return true;
@@ -207,6 +241,28 @@ bool JobStore::save_result(Job& job, const std::string& bytes, StoreError& error
 
 fs::path JobStore::result_path(const Job& job) const {
   return job_dir(job.id) / (std::string("result.") + md::format_name(job.params.output));
+}
+
+std::shared_ptr<const ByteSource> JobStore::open_result(const Job& job) const {
+  const int fd = ::open(result_path(job).c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return nullptr;
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    ::close(fd);
+    return nullptr;
+  }
+  return std::make_shared<FileSource>(fd, static_cast<std::size_t>(st.st_size));
+}
+
+bool JobStore::writable() const {
+  std::lock_guard<std::mutex> lock(probe_mutex_);
+  const auto now = std::chrono::steady_clock::now();
+  if (now - probed_at_ < std::chrono::seconds(1)) return probe_ok_;
+  probed_at_ = now;
+  const fs::path probe = options_.data_dir / ".ready-probe";
+  probe_ok_ = write_atomic(probe, std::string(4096, '\0'), nullptr);  // a page, as a record or an upload needs
+  ::unlink(probe.c_str());
+  return probe_ok_;
 }
 
 md::StatusOr<std::string> JobStore::read_input(const Job& job) const {
@@ -217,11 +273,16 @@ md::StatusOr<std::string> JobStore::read_input(const Job& job) const {
 }
 
 void JobStore::remove(const std::string& id) {
-  if (!is_valid_job_id(id)) return;
+  std::shared_ptr<Job> job;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    jobs_.erase(id);
+    auto it = jobs_.find(id);
+    if (it == jobs_.end()) return;
+    job = it->second;
+    jobs_.erase(it);
   }
+  std::lock_guard<std::mutex> io(job->io_mutex);
+  job->deleted = true;
   std::error_code ec;
   fs::remove_all(job_dir(id), ec);
 }

@@ -28,6 +28,15 @@ struct StoreError {
   std::string message;
 };
 
+// Bytes read in pieces, so that a large result is sent without being held in memory.
+class ByteSource {
+ public:
+  virtual ~ByteSource() = default;
+  virtual std::size_t size() const = 0;
+  // Appends up to `n` bytes from `offset` to `out`; false on a read error.
+  virtual bool read(std::size_t offset, std::size_t n, std::string& out) const = 0;
+};
+
 class JobStore {
  public:
   explicit JobStore(StoreOptions options);
@@ -44,24 +53,33 @@ class JobStore {
 
   std::shared_ptr<Job> find(const std::string& id) const;  // null for unknown or malformed ids
 
-  // Persists the job's record (after a state change). Returns false on an I/O failure.
+  // Persists the job's record (after a state change). Returns false on an I/O failure. A job
+  // removed meanwhile is not written again.
   bool save(const Job& job, StoreError* error = nullptr);
   bool save_result(Job& job, const std::string& bytes, StoreError& error);
-  std::filesystem::path result_path(const Job& job) const;
+  // The result, open: it stays readable to the end even if the job is removed meanwhile.
+  // Null when there is none (not finished, expired or deleted).
+  std::shared_ptr<const ByteSource> open_result(const Job& job) const;
   md::StatusOr<std::string> read_input(const Job& job) const;
+  // Whether a write to the data folder succeeds now (a small probe file, at most once a second).
+  bool writable() const;
 
-  void remove(const std::string& id);             // the job and its files
+  void remove(const std::string& id);             // the job and its files, for good
   std::size_t expire(Clock::time_point now);      // removes finished jobs past the retention
   std::map<JobState, std::size_t> count_by_state() const;
   std::size_t size() const;
 
  private:
   std::filesystem::path job_dir(const std::string& id) const;
+  std::filesystem::path result_path(const Job& job) const;
   std::shared_ptr<Job> load(const std::filesystem::path& dir);
 
   StoreOptions options_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Job>> jobs_;
+  mutable std::mutex probe_mutex_;
+  mutable std::chrono::steady_clock::time_point probed_at_{};
+  mutable bool probe_ok_ = true;
 };
 
 // 32 lowercase hex digits from 128 bits of the OS random source.

@@ -1,16 +1,35 @@
 #include "log.h"
 
+#include "problem.h"
+
 #include <spdlog/sinks/stdout_sinks.h>
 
 #include <atomic>
+#include <cstdio>
 
 namespace mds {
 
 namespace {
 std::atomic<bool> g_json{false};
 
+// A text line shows a client's bytes with control bytes escaped: a decoded "%0a" in a path
+// must not start a forged log line.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (unsigned char c : text) {
+    if (c >= 0x20 && c != 0x7f && c != '\\') {
+      out += static_cast<char>(c);
+      continue;
+    }
+    char escaped[8];
+    std::snprintf(escaped, sizeof escaped, "\\x%02x", c);
+    out += escaped;
+  }
+  return out;
+}
+
 std::string message(const std::string& text) {
-  return g_json ? "\"msg\":" + nlohmann::json(text).dump() : text;
+  return g_json ? "\"msg\":" + to_wire(nlohmann::json(text)) : printable(text);
 }
 }  // namespace
 
@@ -30,11 +49,11 @@ void log_error(const std::string& text) { spdlog::error("{}", message(text)); }
 
 void log_request(const nlohmann::json& f) {
   if (g_json) {
-    spdlog::info("\"http\":{}", f.dump());
+    spdlog::info("\"http\":{}", to_wire(f));
     return;
   }
-  spdlog::info("{} {} {} {} {}B {}", f.value("request_id", ""), f.value("method", ""), f.value("path", ""),
-               f.value("status", 0), f.value("bytes", 0), f.value("remote", ""));
+  spdlog::info("{} {} {} {} {}B {}", f.value("request_id", ""), printable(f.value("method", "")),
+               printable(f.value("path", "")), f.value("status", 0), f.value("bytes", 0), f.value("remote", ""));
 }
 
 }  // namespace mds

@@ -77,8 +77,12 @@ int main(int argc, char** argv) {
     int sig = 0;
     sigwait(&signals, &sig);
     mds::log_info("signal " + std::to_string(sig) + ": draining (grace " + std::to_string(config->shutdown_grace_seconds) + " s)");
+    // Running jobs get the grace to finish (queued ones stay queued for the next start); then
+    // every event stream sends its final event, and requests still in progress get a second.
     queue.drain(std::chrono::seconds(config->shutdown_grace_seconds));
-    http.stop();
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    api.close_streams(deadline);
+    http.stop(deadline);
   });
   http.listen();  // returns after http.stop()
   {

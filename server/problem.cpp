@@ -10,16 +10,22 @@ const char* title_for(int status) {
     case 401: return "Missing or wrong API key";
     case 404: return "Not found";
     case 405: return "Method not allowed";
+    case 408: return "Request timeout";
     case 409: return "Not finished";
     case 411: return "Length required";
     case 413: return "Content too large";
+    case 414: return "URI too long";
     case 415: return "Unsupported media type";
     case 422: return "Unprocessable content";
     case 429: return "Too many requests";
+    case 431: return "Request header fields too large";
     case 499: return "Cancelled";
+    case 500: return "Internal error";
+    case 501: return "Not implemented";
     case 503: return "Service unavailable";
+    case 505: return "HTTP version not supported";
     case 507: return "Insufficient storage";
-    default: return "Internal error";
+    default: return status >= 500 ? "Server error" : "Bad request";
   }
 }
 
@@ -49,6 +55,8 @@ Problem problem_from_status(const md::Status& s) {
     default: return make_problem(500, s.message());
   }
 }
+
+std::string to_wire(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
 
 Problem problem_from_json(const nlohmann::json& j) {
   Problem p = make_problem(j.value("status", 500), j.value("detail", std::string()));

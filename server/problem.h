@@ -22,4 +22,9 @@ Problem make_problem(int status, std::string detail);
 Problem problem_from_status(const md::Status& status);
 Problem problem_from_json(const nlohmann::json& j);
 
+// JSON text for the wire and the logs. Strings a client sent may hold any bytes; invalid UTF-8
+// is replaced by U+FFFD instead of throwing (nlohmann's default), so no request can make a
+// handler or a log line throw.
+std::string to_wire(const nlohmann::json& j);
+
 }  // namespace mds

@@ -43,7 +43,10 @@ std::string noisy_octahedron_file(MeshFormat format, int levels = 3, uint32_t se
 // requests with lying or huge lengths, bodies cut off, answers that come before the body.
 class RawConnection {
  public:
-  explicit RawConnection(int port);
+  // `source`: the local address to connect from (another loopback address, 127.0.0.2, is
+  // another client to the server's per-address limits).
+  explicit RawConnection(int port, const char* source = nullptr);
+  bool connected() const { return fd_ >= 0; }
   ~RawConnection();
   bool send(const std::string& bytes);  // false when the server closed or reset the connection
   struct Response {
@@ -53,6 +56,7 @@ class RawConnection {
   // Reads one answer: status line, headers, and a body of its Content-Length.
   Response read_response(int timeout_ms = 5000);
   bool closed_by_server(int timeout_ms = 2000);  // true when the server closes within the timeout
+  const std::string& received() const { return buffer_; }  // read and not yet taken by read_response
   void close();
 
  private:
@@ -63,6 +67,7 @@ class RawConnection {
 
 // Open file descriptors and threads of process `pid`, from /proc.
 int open_fd_count(pid_t pid);
+long rss_kib(pid_t pid);  // resident memory (VmRSS)
 int thread_count(pid_t pid);
 std::filesystem::path make_temp_dir(const std::string& name);
 

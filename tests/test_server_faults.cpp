@@ -181,6 +181,10 @@ TEST_F(ServerFaults, AReadOnlyDataDirectoryGives503AndKeepsServingResults) {
   EXPECT_EQ(res->status, 503) << res->body;
   EXPECT_EQ(res->get_header_value("Content-Type"), "application/problem+json");
   EXPECT_NE(res->body.find("cannot store the upload"), std::string::npos) << res->body;
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // the store's write probe is cached for a second
+  auto ready = client_->Get("/readyz");
+  ASSERT_TRUE(ready);
+  EXPECT_EQ(ready->status, 503) << "a server whose store cannot write must not take traffic";
   EXPECT_EQ(client_->Get(("/v1/jobs/" + first + "/result").c_str())->status, 200);
   EXPECT_EQ(client_->Get("/healthz")->status, 200);
 }

@@ -68,8 +68,8 @@ TEST(JobQueue, ACoreThatThrowsOrRunsOutOfMemoryFailsOnlyItsJob) {
   EXPECT_EQ(wait_terminal(queue, *odd), JobState::kFailed);
   EXPECT_EQ(odd->error->status, 500);
   EXPECT_EQ(wait_terminal(queue, *fine), JobState::kSucceeded);
-  EXPECT_TRUE(std::filesystem::exists(store.result_path(*fine)));
-  EXPECT_FALSE(std::filesystem::exists(store.result_path(*oom)));
+  EXPECT_NE(store.open_result(*fine), nullptr);
+  EXPECT_EQ(store.open_result(*oom), nullptr);
   // The failures are recorded on disk too: a restart serves them as failed.
   JobStore reopened({dir, std::chrono::seconds(3600)});
   ASSERT_TRUE(reopened.open().ok());
