@@ -1,7 +1,8 @@
 # meshdenoise-server image. Built from the same scripts CI runs (scripts/setup.sh, build.sh),
 # so a green CI run has exercised every build step here.
 #   docker build -f docker/Dockerfile -t meshdenoise .
-#   docker run -p 8080:8080 -v meshdenoise-data:/var/lib/meshdenoise meshdenoise
+#   docker run -p 8080:8080 -e MESHDENOISE_API_KEY=... -v meshdenoise-data:/var/lib/meshdenoise meshdenoise
+# The server binds 0.0.0.0 in the container and so refuses to start without an API key.
 FROM debian:bookworm-slim AS build
 WORKDIR /src
 COPY scripts/ scripts/
@@ -22,7 +23,8 @@ ENV MESHDENOISE_HOST=0.0.0.0 \
     MESHDENOISE_DATA_DIR=/var/lib/meshdenoise/data
 VOLUME ["/var/lib/meshdenoise"]
 EXPOSE 8080
+# Shell form, so the probe follows MESHDENOISE_PORT as the container is run.
 HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 \
-  CMD curl -fsS http://127.0.0.1:8080/healthz || exit 1
+  CMD curl -fsS "http://127.0.0.1:${MESHDENOISE_PORT}/healthz" || exit 1
 STOPSIGNAL SIGTERM
 ENTRYPOINT ["/usr/local/bin/meshdenoise-server"]

@@ -10,7 +10,19 @@ info:
 
     Errors are RFC 9457 problem documents (`application/problem+json`). When the server runs with
     an API key, every route but `/healthz`, `/readyz` and `/metrics` requires it, as
-    `Authorization: Bearer KEY` or `X-API-Key: KEY`.
+    `Authorization: Bearer KEY` or `X-API-Key: KEY`; a request to an unknown path without the key
+    gets 401, not 404.
+
+    Any route may also answer, before routing, with a problem and `Connection: close`: 400 for a
+    request head or body framing that breaks RFC 9112 (Content-Length with Transfer-Encoding,
+    differing or non-digit Content-Lengths, a Transfer-Encoding other than `chunked`, a bad chunk
+    size, HTTP/1.1 without Host, bare LF or control bytes in the head), 408 for a head not
+    received within the header timeout, 414 for a request line over 8 KiB, 415 for a
+    Content-Encoding other than identity, gzip or deflate, 431 for a header line over 8 KiB, more
+    than 100 headers or 64 KiB of head, 501 for an unknown method, 505 for HTTP other than 1.0/1.1,
+    and 503 with `Retry-After` past the connection limits (in all, and per client address) or
+    when every thread for long requests (uploads, downloads, event streams) is busy. A parameter
+    given twice, or several `file` parts, is 400.
   license:
     name: Proprietary
 servers:
@@ -89,8 +101,10 @@ paths:
       summary: Server-Sent Events with the job resource on every change, until a terminal state.
       description: |
         Each event is `event: progress` (or the terminal state's name: `succeeded`, `failed`,
-        `cancelled`), `id:` a change counter, and `data:` the Job JSON. The stream ends after the
-        terminal event. A comment line is sent every 15 s of silence.
+        `cancelled`), `id:` a change counter, and `data:` the Job JSON; at most ten events a
+        second, each with the job as it is when sent. The stream ends after the terminal event,
+        or with `event: shutdown` (the Job JSON as it stands) when the server shuts down; the
+        job itself is not lost (reconnect, or poll). A comment line is sent every 15 s of silence.
       responses:
         '200':
           description: The event stream.
@@ -171,7 +185,7 @@ paths:
   /readyz:
     get:
       operationId: readyz
-      summary: Readiness; 503 while draining or with a full queue.
+      summary: Readiness; 503 while draining, with a full queue, or while the job store cannot write.
       security: [{}]
       responses:
         '200':

@@ -339,5 +339,111 @@ TEST_F(Hostile, EventStreamsCannotTakeEveryThreadAndEndAtShutdown) {
   EXPECT_EQ(final_events, 48);
 }
 
+TEST_F(Hostile, A204ForDeleteIsFinalEvenAgainstAConcurrentDeleteAndARestart) {
+  ASSERT_NO_FATAL_FAILURE(start({"--workers", "1"}));
+  const std::string blocker = submit("?iterations=1000", 6);  // keeps the worker busy: the others stay queued
+  std::vector<std::string> deleted;
+  int with_204 = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const std::string id = submit("?iterations=1000");
+    std::atomic<int> no_content{0};
+    auto del = [&] {
+      httplib::Client c("127.0.0.1", server_->port());
+      auto res = c.Delete(("/v1/jobs/" + id).c_str());
+      if (res && res->status == 204) ++no_content;
+      if (!res || (res->status != 202 && res->status != 204 && res->status != 404)) ADD_FAILURE() << "DELETE answered " << (res ? res->status : 0);
+    };
+    std::thread a(del), b(del);
+    a.join();
+    b.join();
+    if (no_content == 0) del();  // both saw it queued: a DELETE of the cancelled job removes it
+    with_204 += no_content > 0;
+    EXPECT_EQ(client_->Get(("/v1/jobs/" + id).c_str())->status, 404) << "after a 204, job " << id << " is still there";
+    EXPECT_FALSE(fs::exists(data_ / "jobs" / id)) << "its folder survived the 204";
+    deleted.push_back(id);
+  }
+  client_->Delete(("/v1/jobs/" + blocker).c_str());
+  // A restart reads the store again: nothing deleted comes back.
+  ASSERT_EQ(server_->stop(SIGTERM, 30), 0);
+  server_ = std::make_unique<test::ServerProcess>(data_, std::vector<std::string>{});
+  ASSERT_TRUE(server_->running());
+  client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+  int came_back = 0;
+  for (const std::string& id : deleted) came_back += client_->Get(("/v1/jobs/" + id).c_str())->status != 404;
+  std::printf("%zu jobs deleted under concurrent DELETEs, %d came back after a restart\n", deleted.size(), came_back);
+  EXPECT_EQ(came_back, 0);
+  EXPECT_EQ(with_204, 40) << "every trial ends with a 204";
+}
+
+TEST_F(Hostile, ResultsAreStreamedFromDiskInBoundedMemory) {
+  ASSERT_NO_FATAL_FAILURE(start());
+  const std::string id = submit("?method=laplacian&iterations=1", 8);  // 524,288 triangles
+  for (int i = 0; i < 600 && state_of(id) != "succeeded"; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_EQ(state_of(id), "succeeded");
+  auto whole = client_->Get(("/v1/jobs/" + id + "/result").c_str());
+  ASSERT_TRUE(whole && whole->status == 200);
+  const std::size_t size = whole->body.size();
+  const pid_t pid = server_->pid();
+  const long before = test::rss_kib(pid);
+  std::atomic<long> peak{before};
+  std::atomic<bool> done{false};
+  std::thread sampler([&] {
+    while (!done) {
+      peak = std::max(peak.load(), test::rss_kib(pid));
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+  std::vector<std::thread> downloads;
+  std::atomic<int> identical{0};
+  for (int i = 0; i < 6; ++i)
+    downloads.emplace_back([&] {
+      test::RawConnection c(server_->port());
+      c.send("GET /v1/jobs/" + id + "/result HTTP/1.1\r\nHost: t\r\n\r\n");
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));  // slow readers: the server must not buffer for them
+      identical += c.read_response(30000).body == whole->body;
+    });
+  for (auto& t : downloads) t.join();
+  done = true;
+  sampler.join();
+  std::printf("6 concurrent downloads of a %zu-byte result: RSS %ld -> peak %ld KiB\n", size, before, peak.load());
+  EXPECT_EQ(identical.load(), 6);
+  EXPECT_GT(size, 8u << 20);
+  EXPECT_LT((peak.load() - before) * 1024, static_cast<long>(size)) << "six downloads held more than one result in memory";
+}
+
+TEST_F(Hostile, SyncRequestsAreCancelledWhenTheirClientLeavesAndRefusedAtShutdown) {
+  ASSERT_NO_FATAL_FAILURE(start({"--workers", "1", "--shutdown-grace", "1"}));
+  const std::string mesh = test::noisy_octahedron_file(MeshFormat::kGlb, 5);
+  auto sync_request = [&](int iterations) {
+    return "POST /v1/denoise?iterations=" + std::to_string(iterations) +
+           " HTTP/1.1\r\nHost: t\r\nContent-Type: model/gltf-binary\r\nContent-Length: " + std::to_string(mesh.size()) +
+           "\r\n\r\n" + mesh;
+  };
+  {  // a client that leaves: its job is cancelled and removed, the worker is free again
+    test::RawConnection gone(server_->port());
+    gone.send(sync_request(1000));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  auto metrics = [&] { return client_->Get("/metrics")->body; };
+  for (int i = 0; i < 40 && metrics().find("meshdenoise_jobs{state=\"running\"} 1") != std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_NE(metrics().find("meshdenoise_jobs{state=\"running\"} 0"), std::string::npos) << "the abandoned job still runs";
+  // One running, one queued behind it; SIGTERM: the queued one gets 503, the process exits in time.
+  test::RawConnection running(server_->port()), queued(server_->port());
+  running.send(sync_request(1000));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  queued.send(sync_request(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto t = SteadyClock::now();
+  kill(server_->pid(), SIGTERM);
+  const auto refused = queued.read_response(5000);
+  EXPECT_EQ(refused.status, 503) << refused.head << refused.body;
+  EXPECT_NE(refused.head.find("Retry-After"), std::string::npos);
+  EXPECT_EQ(server_->stop(SIGTERM, 10), 0);
+  std::printf("SIGTERM with a running and a queued sync request: 503 for the queued one, exit after %.2f s (grace 1 s)\n",
+              seconds_since(t));
+  EXPECT_LT(seconds_since(t), 2.5);
+}
+
 }  // namespace
 }  // namespace md

@@ -1,5 +1,7 @@
 # kubectl apply -f docker/k8s/meshdenoise.yaml
-# One replica per volume: the job store is a local folder (ReadWriteOnce).
+# One replica per volume: the job store is a local folder (ReadWriteOnce). Put an Ingress (nginx,
+# with the settings of docker/nginx.conf: request buffering, header and body timeouts,
+# limit-connections) in front; the server refuses to start on 0.0.0.0 without the API key below.
 apiVersion: v1
 kind: Secret
 metadata:
@@ -45,6 +47,8 @@ spec:
             - {name: MESHDENOISE_WORKERS, value: "2"}
             - {name: MESHDENOISE_THREADS_PER_JOB, value: "1"}
             - {name: MESHDENOISE_SHUTDOWN_GRACE, value: "30"}
+            # behind an Ingress every connection comes from it: its own limits apply per client
+            - {name: MESHDENOISE_MAX_CONNECTIONS_PER_CLIENT, value: "0"}
             - name: MESHDENOISE_API_KEY
               valueFrom: {secretKeyRef: {name: meshdenoise, key: api-key}}
           resources:
