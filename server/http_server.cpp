@@ -235,13 +235,16 @@ void apply(const ApiResponse& from, httplib::Response& to, Metrics& metrics, std
       return true;
     });
   } else if (from.source) {
-    to.set_content_provider(from.source->size(), from.content_type,
-                            [source = from.source, hold, &metrics](size_t offset, size_t length, httplib::DataSink& sink) {
-                              std::string chunk;
-                              if (!source->read(offset, std::min<std::size_t>(length, 256u << 10), chunk)) return false;
-                              metrics.bytes_out += chunk.size();
-                              return sink.write(chunk.data(), chunk.size());
-                            });
+    // One buffer per download, reused for every piece.
+    auto chunk = std::make_shared<std::string>();
+    to.set_content_provider(
+        from.source->size(), from.content_type,
+        [source = from.source, hold, chunk, &metrics](size_t offset, size_t length, httplib::DataSink& sink) {
+          chunk->clear();
+          if (!source->read(offset, std::min<std::size_t>(length, 256u << 10), *chunk)) return false;
+          metrics.bytes_out += chunk->size();
+          return sink.write(chunk->data(), chunk->size());
+        });
   } else if (!from.content_type.empty()) {
     to.set_content(from.body, from.content_type);
   }

@@ -174,20 +174,18 @@ int open_fd_count(pid_t pid) {
   return n;
 }
 
-long rss_kib(pid_t pid) {
+namespace {
+// The number after `field` (e.g. "Threads:") in /proc/PID/status, or -1.
+long status_field(pid_t pid, const std::string& field) {
   std::istringstream status(read_file("/proc/" + std::to_string(pid) + "/status"));
   std::string line;
   while (std::getline(status, line))
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+    if (line.rfind(field, 0) == 0) return std::stol(line.substr(field.size()));
   return -1;
 }
+}  // namespace
 
-int thread_count(pid_t pid) {
-  std::istringstream status(read_file("/proc/" + std::to_string(pid) + "/status"));
-  std::string line;
-  while (std::getline(status, line))
-    if (line.rfind("Threads:", 0) == 0) return std::stoi(line.substr(8));
-  return -1;
-}
+long rss_kib(pid_t pid) { return status_field(pid, "VmRSS:"); }
+int thread_count(pid_t pid) { return static_cast<int>(status_field(pid, "Threads:")); }
 
 }  // namespace md::test

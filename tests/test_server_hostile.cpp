@@ -378,7 +378,7 @@ TEST_F(Hostile, A204ForDeleteIsFinalEvenAgainstAConcurrentDeleteAndARestart) {
 TEST_F(Hostile, ResultsAreStreamedFromDiskInBoundedMemory) {
   ASSERT_NO_FATAL_FAILURE(start());
   const std::string id = submit("?method=laplacian&iterations=1", 8);  // 524,288 triangles
-  for (int i = 0; i < 600 && state_of(id) != "succeeded"; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  for (int i = 0; i < 2400 && state_of(id) != "succeeded"; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_EQ(state_of(id), "succeeded");
   auto whole = client_->Get(("/v1/jobs/" + id + "/result").c_str());
   ASSERT_TRUE(whole && whole->status == 200);

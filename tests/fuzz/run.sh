@@ -5,13 +5,13 @@
 # (libFuzzer's fork mode goes on past a crash); every crashing input is left in
 # build-fuzz/crashes/<target>/ (copy it to tests/fuzz/corpus/<target>/ once fixed, so the normal
 # test suite replays it from then on).
-#   tests/fuzz/run.sh [SECONDS] [TARGET...]     targets: glb gltf drc off ply obj request
+#   tests/fuzz/run.sh [SECONDS] [TARGET...]     targets: glb gltf drc off ply obj request http
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 SECONDS_EACH=${1:-600}
 shift || true
 TARGETS=("$@")
-[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(glb gltf drc off ply obj request)
+[ ${#TARGETS[@]} -gt 0 ] || TARGETS=(glb gltf drc off ply obj request http)
 
 bash scripts/setup.sh --fuzz >/dev/null
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
@@ -19,14 +19,14 @@ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=
 cmake --build build-fuzz -j"$(nproc)" --target $(printf 'fuzz_%s ' "${TARGETS[@]}") >/dev/null || exit 1
 
 SHARED=../shared/data
-declare -A EXTENSIONS=([glb]=glb [gltf]=gltf [drc]=drc [off]=off [ply]=ply [obj]=obj [request]=off)
+declare -A EXTENSIONS=([glb]=glb [gltf]=gltf [drc]=drc [off]=off [ply]=ply [obj]=obj [request]=off [http]=none)
 status=0
 printf '| target | seconds | executions | exec/s | corpus | crashes |\n|---|---|---|---|---|---|\n' > build-fuzz/summary.md
 for t in "${TARGETS[@]}"; do
   corpus=build-fuzz/corpus/$t crashes=build-fuzz/crashes/$t
   mkdir -p "$corpus" "$crashes"
   cp -n tests/fuzz/corpus/$t/* "$corpus"/ 2>/dev/null
-  if [ -d "$SHARED" ] && [ "$t" != request ]; then
+  if [ -d "$SHARED" ] && [ "$t" != request ] && [ "$t" != http ]; then
     find "$SHARED" -name "*.${EXTENSIONS[$t]}" -size -1M -exec cp -n {} "$corpus"/ \; 2>/dev/null
   elif [ ! -d "$SHARED" ]; then
     echo "note: $SHARED is absent; $t starts from tests/fuzz/corpus only"
