@@ -1,7 +1,5 @@
 #include "api.h"
 
-#include "io/file_bytes.h"
-
 #include <thread>
 
 namespace mds {

@@ -62,6 +62,15 @@ void send_best_effort(int fd, const std::string& bytes) {
   }
 }
 
+// The answer is out: send FIN, then read and drop what the client still sends for a while,
+// so that it reads the answer instead of a reset.
+void start_linger(Connection& c) {
+  ::shutdown(c.fd, SHUT_WR);
+  c.lingering = true;
+  c.buffer.clear();
+  c.deadline = std::chrono::steady_clock::now() + kLingerTime;
+}
+
 }  // namespace
 
 ConnectionFront::ConnectionFront(FrontOptions options, Serve serve, OnRefusal on_refusal)
@@ -161,11 +170,15 @@ void ConnectionFront::take_incoming() {
 
 void ConnectionFront::refuse(Connection& c, int status, const std::string& detail) {
   send_best_effort(c.fd, refusal_bytes(status, detail));
-  ::shutdown(c.fd, SHUT_WR);
-  c.lingering = true;
-  c.buffer.clear();
-  c.deadline = Clock::now() + kLingerTime;
+  start_linger(c);
   on_refusal_({c.remote_ip, status, detail});
+}
+
+std::unique_ptr<Connection> ConnectionFront::take_waiting(int fd) {
+  epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, fd, nullptr);
+  auto owned = std::move(waiting_[fd]);
+  waiting_.erase(fd);
+  return owned;
 }
 
 void ConnectionFront::hand_to_worker(std::unique_ptr<Connection> c) {
@@ -209,19 +222,10 @@ void ConnectionFront::on_readable(Connection& c) {
     if (parsed == HeadParse::kRefused) {
       refuse(c, refusal.status, refusal.detail);
     } else if (parsed == HeadParse::kComplete) {
-      epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, fd, nullptr);
-      auto owned = std::move(waiting_[fd]);
-      waiting_.erase(fd);
-      hand_to_worker(std::move(owned));
-      return;
+      return hand_to_worker(take_waiting(fd));
     }
   }
-  if (eof) {
-    epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, fd, nullptr);
-    auto owned = std::move(waiting_[fd]);
-    waiting_.erase(fd);
-    close_connection(std::move(owned));
-  }
+  if (eof) close_connection(take_waiting(fd));
 }
 
 void ConnectionFront::expire(Clock::time_point now) {
@@ -235,10 +239,7 @@ void ConnectionFront::expire(Clock::time_point now) {
                          std::to_string(options_.header_timeout.count() / 1000) + " s");
       continue;
     }
-    epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, fd, nullptr);
-    auto owned = std::move(waiting_[fd]);
-    waiting_.erase(fd);
-    close_connection(std::move(owned));
+    close_connection(take_waiting(fd));
   }
 }
 
@@ -284,10 +285,7 @@ void ConnectionFront::serve_until_idle(std::unique_ptr<Connection> c) {
     const AfterRequest after = serve_(*c);
     if (after == AfterRequest::kClose) return close_connection(std::move(c));
     if (after == AfterRequest::kLingerClose || stopping_) {
-      ::shutdown(c->fd, SHUT_WR);
-      c->lingering = true;
-      c->buffer.clear();
-      c->deadline = Clock::now() + kLingerTime;
+      start_linger(*c);
       return give_back(std::move(c));
     }
     HeadRefusal refusal;

@@ -87,6 +87,7 @@ class ConnectionFront {
   void expire(Clock::time_point now);
   void refuse(Connection& c, int status, const std::string& detail);  // answer, then linger
   void close_connection(std::unique_ptr<Connection> c);
+  std::unique_ptr<Connection> take_waiting(int fd);  // out of the poller's set
   void hand_to_worker(std::unique_ptr<Connection> c);
   void give_back(std::unique_ptr<Connection> c);  // from a worker to the poller
   void serve_until_idle(std::unique_ptr<Connection> c);

@@ -91,13 +91,17 @@ TEST_F(Hostile, EveryByteInEveryPartOfARequestIsRefusedOrServedNeverFatal) {
     ASSERT_NO_FATAL_FAILURE(start(args));
     const std::string auth = args.size() > 1 ? "Authorization: Bearer k\r\n" : "";
     EXPECT_EQ(every_byte_everywhere(server_->port(), auth), 0);
-    if (!auth.empty()) EXPECT_EQ(every_byte_everywhere(server_->port(), ""), 0) << "without the key";
+    if (!auth.empty()) {
+      EXPECT_EQ(every_byte_everywhere(server_->port(), ""), 0) << "without the key";
+    }
     EXPECT_TRUE(server_->running());
     EXPECT_EQ(status_of("GET /healthz HTTP/1.1\r\nHost: t\r\n\r\n"), 200) << "the server died";
     // The cases of the report, exactly.
     EXPECT_EQ(status_of("GET /%ff HTTP/1.1\r\nHost: t\r\n" + auth + "\r\n"), 404);
     EXPECT_EQ(status_of("GET /v1/jobs/%ff%fe%fd HTTP/1.1\r\nHost: t\r\n" + auth + "\r\n"), 404);
-    if (!auth.empty()) EXPECT_EQ(status_of("POST /%ff HTTP/1.1\r\nHost: t\r\nContent-Length: 3\r\n\r\nabc"), 401);
+    if (!auth.empty()) {
+      EXPECT_EQ(status_of("POST /%ff HTTP/1.1\r\nHost: t\r\nContent-Length: 3\r\n\r\nabc"), 401);
+    }
     TearDown();
   }
 }
@@ -286,8 +290,11 @@ TEST_F(Hostile, ConnectionLimitsRefuseFastPerClientAndInAll) {
   EXPECT_LT(healthz_seconds(), 1.0) << "another address is still served";
   for (int i = 0; i < 20; ++i) held.push_back(std::make_unique<test::RawConnection>(server_->port(), "127.0.0.3"));
   for (int i = 0; i < 20; ++i) held.push_back(std::make_unique<test::RawConnection>(server_->port(), "127.0.0.4"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  EXPECT_EQ(status_of("GET /healthz HTTP/1.1\r\nHost: t\r\n\r\n"), 503) << "past the limit in all";
+  // The server accepts them one by one: within a few seconds a further connection is past the limit.
+  int past_limit = 0;
+  for (const auto t = SteadyClock::now(); past_limit != 503 && seconds_since(t) < 5;)
+    past_limit = status_of("GET /healthz HTTP/1.1\r\nHost: t\r\n\r\n");
+  EXPECT_EQ(past_limit, 503) << "past the limit in all";
   held.clear();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_LT(healthz_seconds(), 1.0);
@@ -413,32 +420,46 @@ TEST_F(Hostile, ResultsAreStreamedFromDiskInBoundedMemory) {
 
 TEST_F(Hostile, SyncRequestsAreCancelledWhenTheirClientLeavesAndRefusedAtShutdown) {
   ASSERT_NO_FATAL_FAILURE(start({"--workers", "1", "--shutdown-grace", "1"}));
-  const std::string mesh = test::noisy_octahedron_file(MeshFormat::kGlb, 5);
+  const std::string mesh = test::noisy_octahedron_file(MeshFormat::kGlb, 6);  // 1000 iterations: many seconds
   auto sync_request = [&](int iterations) {
     return "POST /v1/denoise?iterations=" + std::to_string(iterations) +
            " HTTP/1.1\r\nHost: t\r\nContent-Type: model/gltf-binary\r\nContent-Length: " + std::to_string(mesh.size()) +
            "\r\n\r\n" + mesh;
   };
-  {  // a client that leaves: its job is cancelled and removed, the worker is free again
+  auto jobs_in = [&](const char* state) {
+    const std::string metrics = client_->Get("/metrics")->body;
+    const std::string key = std::string("meshdenoise_jobs{state=\"") + state + "\"} ";
+    const std::size_t at = metrics.find(key);
+    return at == std::string::npos ? -1 : std::atoi(metrics.c_str() + at + key.size());
+  };
+  auto wait_until = [&](auto done, double seconds) {
+    const auto t = SteadyClock::now();
+    while (!done() && seconds_since(t) < seconds) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return seconds_since(t);
+  };
+  {  // a client that leaves while its job runs: the job is cancelled and removed, the worker is free
     test::RawConnection gone(server_->port());
     gone.send(sync_request(1000));
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    ASSERT_LT(wait_until([&] { return jobs_in("running") == 1; }, 10), 10) << "the job never started";
   }
-  auto metrics = [&] { return client_->Get("/metrics")->body; };
-  for (int i = 0; i < 40 && metrics().find("meshdenoise_jobs{state=\"running\"} 1") != std::string::npos; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_NE(metrics().find("meshdenoise_jobs{state=\"running\"} 0"), std::string::npos) << "the abandoned job still runs";
-  // One running, one queued behind it; SIGTERM: the queued one gets 503, the process exits in time.
+  const double cancelled_after = wait_until([&] { return jobs_in("running") == 0; }, 10);
+  std::printf("a sync client that left: its running job stopped %.2f s later\n", cancelled_after);
+  EXPECT_LT(cancelled_after, 2.0);
+  for (const char* state : {"queued", "running", "succeeded", "failed", "cancelled"})
+    EXPECT_EQ(jobs_in(state), 0) << state << ": the abandoned job was not removed";
+  // One running, one queued behind it; SIGTERM: the queued one gets 503, the running one an
+  // answer too, and the process exits within the grace plus one second.
   test::RawConnection running(server_->port()), queued(server_->port());
   running.send(sync_request(1000));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_LT(wait_until([&] { return jobs_in("running") == 1; }, 10), 10);
   queued.send(sync_request(10));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_LT(wait_until([&] { return jobs_in("queued") == 1; }, 10), 10);
   const auto t = SteadyClock::now();
   kill(server_->pid(), SIGTERM);
   const auto refused = queued.read_response(5000);
   EXPECT_EQ(refused.status, 503) << refused.head << refused.body;
   EXPECT_NE(refused.head.find("Retry-After"), std::string::npos);
+  EXPECT_NE(running.read_response(5000).status, 0) << "the running sync request got no answer";
   EXPECT_EQ(server_->stop(SIGTERM, 10), 0);
   std::printf("SIGTERM with a running and a queued sync request: 503 for the queued one, exit after %.2f s (grace 1 s)\n",
               seconds_since(t));
