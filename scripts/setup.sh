@@ -20,6 +20,8 @@ PACKAGES=(
 )
 
 if [ "${1:-}" = "--fuzz" ]; then PACKAGES+=(clang-14 libclang-rt-14-dev libomp-14-dev); fi
+# The tests start their own nginx (the reverse proxy of docker/nginx.conf) on a free port.
+if [ "${1:-}" = "--test" ]; then PACKAGES+=(nginx); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
