@@ -46,4 +46,6 @@ if(TARGET meshdenoise-server)
 endif()
 if(TARGET meshdenoise-server AND NOT MESHDENOISE_SANITIZE)  # sanitizer runtimes are not image packages
   add_test(NAME docker_image COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_test.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
+  # Builds the image for real (about 6 minutes on a fresh machine, less with the engine's cache).
+  set_tests_properties(docker_image PROPERTIES TIMEOUT 1500 SKIP_RETURN_CODE 77)
 endif()

@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
-# The image is checked through what it is made of (building and running it for real, with a
-# Docker engine started here, is not done yet: see the README's container paragraph): the build
-# stage runs the same scripts as CI (asserted below), and the runtime stage's package list
-# provides every shared library the built binaries load. Usage: docker_test.sh BIN_DIR SOURCE_DIR
+# The container image, checked twice. First by what it is made of: the build stage runs the same
+# scripts as CI, the runtime stage's packages provide every shared library the built binaries
+# load, the health check follows the configured port, and no example serves without a key.
+# Then for real: it installs Debian's docker.io and debootstrap, starts a private Docker engine
+# (its own socket; no bridge or iptables), makes the debian:bookworm-slim base from the
+# machine's own Debian mirror (no registry is reachable), builds docker/Dockerfile, and runs the
+# image: refused without an API key, healthy on a non-default port, non-root, a job through
+# it, SIGTERM, and the volume across a restart. Everything it started is stopped at the end.
+# When the engine cannot start here it says so and exits 77 (skipped).
+# Usage: docker_test.sh BIN_DIR SOURCE_DIR
 set -euo pipefail
 bin="$1" src="$2"
 df="$src/docker/Dockerfile"
@@ -18,7 +24,7 @@ check "binds all interfaces in the container" 'grep -q "MESHDENOISE_HOST=0.0.0.0
 check "health check follows the configured port" 'grep -A1 "^HEALTHCHECK" "$df" | grep -q "\${MESHDENOISE_PORT}"'
 check "compose requires an API key" 'grep -q "MESHDENOISE_API_KEY: \"\${MESHDENOISE_API_KEY:?" "$src/docker/compose.yaml"'
 check "no example serves without a key" '! grep -rq "allow-unauthenticated\|ALLOW_UNAUTHENTICATED" "$src/docker"'
-# What the image runs: the server refuses 0.0.0.0 without a key, and starts with one.
+# What the image runs: the server refuses 0.0.0.0 without a key, and says how to set one.
 refusal=$(MESHDENOISE_HOST=0.0.0.0 timeout 5 "$bin/meshdenoise-server" --port 0 --data-dir "$(mktemp -d)" 2>&1 || true)
 check "refuses 0.0.0.0 without an API key" '! grep -q listening <<< "$refusal"'
 check "the refusal says how to set a key" 'grep -q "MESHDENOISE_API_KEY" <<< "$refusal"'
@@ -35,5 +41,85 @@ for b in meshdenoise meshdenoise-server; do
     check "$b needs $pkg (for $(basename "$lib")), which the runtime stage installs" 'grep -qx "$pkg" <<< "$provided"'
   done
 done
+echo "docker (static): $pass passed, $fail failed"
+[ "$fail" -eq 0 ] || exit 1
+
+# --- For real -------------------------------------------------------------------------------
+need=()
+command -v /usr/sbin/dockerd >/dev/null || need+=(docker.io)
+command -v debootstrap >/dev/null || need+=(debootstrap)
+if [ ${#need[@]} -gt 0 ]; then
+  apt-get update -q >/dev/null && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${need[@]}" >/dev/null
+fi
+work=$(mktemp -d /tmp/meshdenoise_docker_XXXXXX)
+sock="unix://$work/docker.sock"
+docker() { /usr/bin/docker -H "$sock" "$@"; }  # Debian's client (another may come first on PATH)
+container="meshdenoise-test-$$" volume="meshdenoise-test-$$"
+cleanup() {
+  docker rm -f "$container" >/dev/null 2>&1 || true
+  docker volume rm -f "$volume" >/dev/null 2>&1 || true
+  if [ -f "$work/dockerd.pid" ]; then kill "$(cat "$work/dockerd.pid")" 2>/dev/null || true; fi
+  for _ in $(seq 50); do [ -f "$work/dockerd.pid" ] || break; sleep 0.2; done
+  rm -rf "$work"
+}
+trap cleanup EXIT
+# The image store lives outside the run's folder, so a machine that ran this before reuses
+# the base image and the build cache.
+/usr/sbin/dockerd -H "$sock" --exec-root "$work/exec" --pidfile "$work/dockerd.pid" \
+  --data-root /var/lib/meshdenoise-docker-test --iptables=false --bridge=none --storage-driver=overlay2 \
+  >"$work/dockerd.log" 2>&1 &
+for _ in $(seq 100); do docker info >/dev/null 2>&1 && break; sleep 0.2; done
+if ! docker info >/dev/null 2>&1; then
+  echo "docker: SKIPPED the real image test: the Docker engine cannot start on this machine:"
+  tail -5 "$work/dockerd.log"
+  exit 77
+fi
+
+if ! docker image inspect debian:bookworm-slim >/dev/null 2>&1; then
+  mirror=$(grep -rhoE 'https?://[^ ]+/debian/?' /etc/apt/sources.list /etc/apt/sources.list.d/ 2>/dev/null | head -1)
+  echo "docker: making debian:bookworm-slim with debootstrap from ${mirror:-the default mirror}"
+  rootfs="$work/rootfs"
+  debootstrap --variant=minbase bookworm "$rootfs" "${mirror:-http://deb.debian.org/debian}" >"$work/debootstrap.log" 2>&1 \
+    || { tail -20 "$work/debootstrap.log"; exit 1; }
+  cp -r /etc/apt/sources.list.d "$rootfs/etc/apt/" 2>/dev/null || true
+  cp /etc/apt/sources.list "$rootfs/etc/apt/" 2>/dev/null || true
+  cp /etc/apt/apt.conf.d/* "$rootfs/etc/apt/apt.conf.d/" 2>/dev/null || true
+  tar -C "$rootfs" -c . | docker import - debian:bookworm-slim >/dev/null
+  rm -rf "$rootfs"
+fi
+started=$(date +%s)
+docker build -q --network host -f "$df" -t meshdenoise-test "$src" >"$work/build.log" 2>&1 || { tail -30 "$work/build.log"; exit 1; }
+echo "docker: image built in $(( $(date +%s) - started )) s, $(docker image inspect -f '{{.Size}}' meshdenoise-test) bytes"
+
+# A port nothing listens on (bash's /dev/tcp connects where something does).
+port=18089
+while (exec 3<>"/dev/tcp/127.0.0.1/$port") 2>/dev/null; do port=$((port + 1)); done
+url="http://127.0.0.1:$port"
+# Without a key the container refuses to start, and says how to set one.
+nokey=$(docker run --rm --network host -e MESHDENOISE_PORT="$port" meshdenoise-test 2>&1 || true)
+check "the image refuses to start without an API key" 'grep -q "without an API key" <<< "$nokey"'
+docker run -d --name "$container" --network host -e MESHDENOISE_PORT="$port" -e MESHDENOISE_API_KEY=k \
+  -e MESHDENOISE_SHUTDOWN_GRACE=5 -v "$volume:/var/lib/meshdenoise" meshdenoise-test >/dev/null
+health() { docker inspect -f '{{.State.Health.Status}}' "$container"; }
+for _ in $(seq 60); do [ "$(health)" = healthy ] && break; sleep 0.5; done
+check "healthy on port $port (not 8080)" '[ "$(health)" = healthy ]'
+check "runs as uid 10001" '[ "$(docker exec "$container" id -u)" = 10001 ]'
+job=$(curl -s -H 'Authorization: Bearer k' -H 'Content-Type: model/x-off' --data-binary @"$src/examples/noisy_octahedron.off" "$url/v1/jobs")
+id=$(grep -oE '"id":"[0-9a-f]{32}"' <<< "$job" | cut -d'"' -f4 || true)
+check "a job is accepted through the container" '[ -n "$id" ]'
+state() { curl -s -H 'Authorization: Bearer k' "$url/v1/jobs/$id" | grep -oE '"state":"[a-z]+"' | cut -d'"' -f4; }
+for _ in $(seq 120); do [ "$(state)" = succeeded ] && break; sleep 0.25; done
+check "the job succeeds" '[ "$(state)" = succeeded ]'
+curl -s -H 'Authorization: Bearer k' -o "$work/before.glb" "$url/v1/jobs/$id/result"
+check "its result is a glb" '[ "$(head -c 4 "$work/before.glb")" = glTF ]'
+t0=$(date +%s.%N)
+docker stop -t 20 "$container" >/dev/null
+stop_seconds=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+check "SIGTERM: exit code 0" '[ "$(docker inspect -f "{{.State.ExitCode}}" "$container")" = 0 ]'
+check "SIGTERM: stopped within the grace (${stop_seconds} s)" 'awk -v s="$stop_seconds" "BEGIN { exit !(s < 6) }"'
+docker start "$container" >/dev/null
+for _ in $(seq 60); do curl -fs "$url/healthz" >/dev/null 2>&1 && break; sleep 0.25; done
+curl -s -H 'Authorization: Bearer k' -o "$work/after.glb" "$url/v1/jobs/$id/result"
+check "the volume keeps the result across a restart, byte for byte" 'cmp -s "$work/before.glb" "$work/after.glb"'
 echo "docker: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -49,6 +49,29 @@ class Hostile : public test::ServerFixture {
   }
 };
 
+// Under AddressSanitizer (the suite's second pass) freed memory waits in the sanitizer's
+// quarantine, up to 256 MB by design, and counts in the process's RSS. The memory tests measure
+// the server's own use, so they start it with the quarantine off; a build without the sanitizer
+// ignores the variable.
+class ServerWithoutQuarantine {
+ public:
+  ServerWithoutQuarantine() {
+    const char* old = std::getenv("ASAN_OPTIONS");
+    had_ = old != nullptr;
+    saved_ = had_ ? old : "";
+    const std::string mine = "quarantine_size_mb=0:thread_local_quarantine_size_kb=0";
+    setenv("ASAN_OPTIONS", (saved_.empty() ? mine : saved_ + ":" + mine).c_str(), 1);
+  }
+  ~ServerWithoutQuarantine() {
+    if (had_) setenv("ASAN_OPTIONS", saved_.c_str(), 1);
+    else unsetenv("ASAN_OPTIONS");
+  }
+
+ private:
+  bool had_ = false;
+  std::string saved_;
+};
+
 std::string percent(int byte) {
   char buf[4];
   std::snprintf(buf, sizeof buf, "%%%02X", byte);
@@ -217,7 +240,10 @@ int flood(int port, int count, std::size_t bytes) {
 }
 
 TEST_F(Hostile, HeaderFloodsAndHugeRequestLinesAreRefusedBeforeTheMemoryIsSpent) {
-  ASSERT_NO_FATAL_FAILURE(start());
+  {
+    ServerWithoutQuarantine environment;
+    ASSERT_NO_FATAL_FAILURE(start());
+  }
   const pid_t pid = server_->pid();
   EXPECT_LT(healthz_seconds(), 1.0);
   const long before = test::rss_kib(pid);
@@ -383,7 +409,10 @@ TEST_F(Hostile, A204ForDeleteIsFinalEvenAgainstAConcurrentDeleteAndARestart) {
 }
 
 TEST_F(Hostile, ResultsAreStreamedFromDiskInBoundedMemory) {
-  ASSERT_NO_FATAL_FAILURE(start());
+  {
+    ServerWithoutQuarantine environment;
+    ASSERT_NO_FATAL_FAILURE(start());
+  }
   const std::string id = submit("?method=laplacian&iterations=1", 8);  // 524,288 triangles
   for (int i = 0; i < 2400 && state_of(id) != "succeeded"; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_EQ(state_of(id), "succeeded");
