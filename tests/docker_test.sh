@@ -10,6 +10,7 @@
 # When the engine cannot start here it says so and exits 77 (skipped).
 # Usage: docker_test.sh BIN_DIR SOURCE_DIR
 set -euo pipefail
+trap 'echo "docker_test.sh: line $LINENO failed: $BASH_COMMAND"' ERR
 bin="$1" src="$2"
 df="$src/docker/Dockerfile"
 pass=0 fail=0
@@ -56,11 +57,19 @@ sock="unix://$work/docker.sock"
 docker() { /usr/bin/docker -H "$sock" "$@"; }  # Debian's client (another may come first on PATH)
 container="meshdenoise-test-$$" volume="meshdenoise-test-$$"
 cleanup() {
+  local status=$?
   docker rm -f "$container" >/dev/null 2>&1 || true
   docker volume rm -f "$volume" >/dev/null 2>&1 || true
-  if [ -f "$work/dockerd.pid" ]; then kill "$(cat "$work/dockerd.pid")" 2>/dev/null || true; fi
-  for _ in $(seq 50); do [ -f "$work/dockerd.pid" ] || break; sleep 0.2; done
-  rm -rf "$work"
+  local pid
+  pid=$(cat "$work/dockerd.pid" 2>/dev/null || true)
+  if [ -n "$pid" ]; then
+    kill "$pid" 2>/dev/null || true
+    for _ in $(seq 100); do [ -d "/proc/$pid" ] || break; sleep 0.2; done
+  fi
+  # What the engine mounted under its exec root (network namespaces) goes before the folder.
+  grep -o "$work[^ ]*" /proc/mounts 2>/dev/null | sort -r | xargs -r -n1 umount -l 2>/dev/null || true
+  rm -rf "$work" || true
+  exit "$status"
 }
 trap cleanup EXIT
 # The image store lives outside the run's folder, so a machine that ran this before reuses
@@ -76,7 +85,9 @@ if ! docker info >/dev/null 2>&1; then
 fi
 
 if ! docker image inspect debian:bookworm-slim >/dev/null 2>&1; then
-  mirror=$(grep -rhoE 'https?://[^ ]+/debian/?' /etc/apt/sources.list /etc/apt/sources.list.d/ 2>/dev/null | head -1)
+  # The Debian archive the machine's own apt uses (active lines only, not comments).
+  mirror=$(cat /etc/apt/sources.list /etc/apt/sources.list.d/*.sources /etc/apt/sources.list.d/*.list 2>/dev/null |
+    grep -E '^[[:space:]]*(URIs:|deb )' | grep -oE 'https?://[^ ]+/debian/?( |$)' | head -1 | tr -d ' ' || true)
   echo "docker: making debian:bookworm-slim with debootstrap from ${mirror:-the default mirror}"
   rootfs="$work/rootfs"
   debootstrap --variant=minbase bookworm "$rootfs" "${mirror:-http://deb.debian.org/debian}" >"$work/debootstrap.log" 2>&1 \
@@ -115,6 +126,7 @@ check "its result is a glb" '[ "$(head -c 4 "$work/before.glb")" = glTF ]'
 t0=$(date +%s.%N)
 docker stop -t 20 "$container" >/dev/null
 stop_seconds=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+echo "docker: docker stop (SIGTERM) took ${stop_seconds} s"
 check "SIGTERM: exit code 0" '[ "$(docker inspect -f "{{.State.ExitCode}}" "$container")" = 0 ]'
 check "SIGTERM: stopped within the grace (${stop_seconds} s)" 'awk -v s="$stop_seconds" "BEGIN { exit !(s < 6) }"'
 docker start "$container" >/dev/null
