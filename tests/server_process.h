@@ -35,6 +35,11 @@ class ServerProcess {
 
 std::filesystem::path bin_dir();
 
+using SteadyClock = std::chrono::steady_clock;
+inline double seconds_since(SteadyClock::time_point t) {
+  return std::chrono::duration<double>(SteadyClock::now() - t).count();
+}
+
 // A noisy subdivided octahedron as a file of `format`, written by our own writer (so no
 // ../shared is needed): levels 3 = 512 triangles, 4 = 2048, 5 = 8192, 6 = 32768.
 std::string noisy_octahedron_file(MeshFormat format, int levels = 3, uint32_t seed = 1);

@@ -23,9 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using SteadyClock = std::chrono::steady_clock;
-
-double seconds_since(SteadyClock::time_point t) { return std::chrono::duration<double>(SteadyClock::now() - t).count(); }
+using test::seconds_since;
+using test::SteadyClock;
 
 int free_port() {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);

@@ -19,9 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using SteadyClock = std::chrono::steady_clock;
-
-double seconds_since(SteadyClock::time_point t) { return std::chrono::duration<double>(SteadyClock::now() - t).count(); }
+using test::seconds_since;
+using test::SteadyClock;
 
 class Hostile : public test::ServerFixture {
  protected:
