@@ -238,6 +238,30 @@ int flood(int port, int count, std::size_t bytes) {
   return status;
 }
 
+struct FloodMemory {
+  long after_one = 0, peak = 0, after = 0;  // RSS in KiB
+};
+
+// One flood, then 8 at once, then a 200 MB request line; the RSS after each.
+FloodMemory flood_round(int port, pid_t pid) {
+  FloodMemory m;
+  EXPECT_EQ(flood(port, 10000, 8000), 431);
+  m.after_one = test::rss_kib(pid);
+  std::vector<std::thread> floods;
+  std::atomic<int> refused{0};
+  for (int i = 0; i < 8; ++i) floods.emplace_back([&] { refused += flood(port, 10000, 8000) == 431; });
+  for (int i = 0; i < 20; ++i, std::this_thread::sleep_for(std::chrono::milliseconds(50)))
+    m.peak = std::max(m.peak, test::rss_kib(pid));
+  for (auto& t : floods) t.join();
+  EXPECT_EQ(refused.load(), 8);
+  test::RawConnection line(port);
+  std::thread sender([&] { line.send("GET /" + std::string(200u << 20, 'a')); });
+  EXPECT_EQ(line.read_response(20000).status, 414);
+  sender.join();
+  m.after = test::rss_kib(pid);
+  return m;
+}
+
 TEST_F(Hostile, HeaderFloodsAndHugeRequestLinesAreRefusedBeforeTheMemoryIsSpent) {
   {
     ServerWithoutQuarantine environment;
@@ -245,27 +269,21 @@ TEST_F(Hostile, HeaderFloodsAndHugeRequestLinesAreRefusedBeforeTheMemoryIsSpent)
   }
   const pid_t pid = server_->pid();
   EXPECT_LT(healthz_seconds(), 1.0);
-  const long before = test::rss_kib(pid);
-  EXPECT_EQ(flood(server_->port(), 10000, 8000), 431);
-  const long after_one = test::rss_kib(pid);
-  std::vector<std::thread> floods;
-  std::atomic<int> refused{0};
-  for (int i = 0; i < 8; ++i)
-    floods.emplace_back([&] { refused += flood(server_->port(), 10000, 8000) == 431; });
-  long peak = 0;
-  for (int i = 0; i < 20; ++i, std::this_thread::sleep_for(std::chrono::milliseconds(50))) peak = std::max(peak, test::rss_kib(pid));
-  for (auto& t : floods) t.join();
-  EXPECT_EQ(refused.load(), 8);
-  test::RawConnection line(server_->port());
-  std::thread sender([&] { line.send("GET /" + std::string(200u << 20, 'a')); });
-  EXPECT_EQ(line.read_response(20000).status, 414);
-  sender.join();
-  const long after = test::rss_kib(pid);
-  std::printf("RSS: %ld KiB before, %ld after a 10,000-header flood, peak %ld during 8 at once, %ld after those and a 200 MB "
-              "request line\n", before, after_one, peak, after);
-  EXPECT_LT(after_one - before, 4096);
-  EXPECT_LT(peak - before, 8192);
-  EXPECT_LT(after - before, 4096);
+  // Each round sends 840 MB. The first one also pays for what any first use of 9 connection threads
+  // costs once (their stacks, and the sanitizer's per-thread caches in that build); the second,
+  // measured from where the first left off, must cost only its own few buffers and keep nothing.
+  const long start_rss = test::rss_kib(pid);
+  const FloodMemory first = flood_round(server_->port(), pid);
+  const long warm = test::rss_kib(pid);
+  const FloodMemory second = flood_round(server_->port(), pid);
+  std::printf("RSS: %ld KiB at start, peak %ld in a first round of floods (a 10,000-header flood, 8 at once, a 200 MB "
+              "request line), %ld after; in a second round %ld after one flood, peak %ld, %ld after\n",
+              start_rss, first.peak, warm, second.after_one, second.peak, second.after);
+  EXPECT_LT(first.peak - start_rss, 8192);
+  EXPECT_LT(warm - start_rss, 8192);
+  EXPECT_LT(second.after_one - warm, 4096);
+  EXPECT_LT(second.peak - warm, 8192);
+  EXPECT_LT(second.after - warm, 4096);
   EXPECT_LT(healthz_seconds(), 1.0);
 }
 
