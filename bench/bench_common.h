@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-#include "denoise/methods.h"
+#include "denoise/method_registry.h"
 #include "util/parallel.h"
 
 namespace md::bench {
@@ -27,16 +27,16 @@ inline std::string machine_line(int threads) {
 }
 
 // "a,b,c" -> methods; an unknown name is reported on stderr and gives nullopt.
-inline std::optional<std::vector<Method>> parse_methods(const std::string& comma_separated) {
-  std::vector<Method> methods;
+inline std::optional<std::vector<const MethodSpec*>> parse_methods(const std::string& comma_separated) {
+  std::vector<const MethodSpec*> methods;
   std::stringstream list(comma_separated);
   for (std::string name; std::getline(list, name, ',');) {
-    const auto m = method_from_name(name);
+    const MethodSpec* m = find_method(name);
     if (!m) {
       std::fprintf(stderr, "unknown method %s\n", name.c_str());
       return std::nullopt;
     }
-    methods.push_back(*m);
+    methods.push_back(m);
   }
   return methods;
 }

@@ -153,7 +153,7 @@ int main(int argc, char** argv) {
     const md::MeshDocument read = md::read_mesh(inputs.back(), md::MeshFormat::kGlb).value();  // as the server sees it
     md::RunControl one_thread;
     one_thread.threads = 1;
-    expected.push_back(md::denoise_document(read, md::NtfOptions{}, one_thread).value().outputs[0].positions);
+    expected.push_back(md::denoise_document(read, md::method_request("ntf").value(), one_thread).value().outputs[0].positions);
   }
 
   const auto data = md::test::make_temp_dir("load");

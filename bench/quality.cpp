@@ -9,9 +9,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "bench_common.h"
+#include "denoise/adaptive.h"
 #include "eval/metrics.h"
 #include "io/file_bytes.h"
 #include "io/mesh_io.h"
@@ -73,26 +75,38 @@ void print_summary(const std::map<std::string, std::vector<std::pair<std::string
                 s[3] / n, s[4] / n, s[5]);
 }
 
-// adaptive with one part off at a time, and with other discrepancy factors (README's ablation).
-void add_ablation_variants(std::vector<std::pair<std::string, md::MethodOptions>>& variants) {
-  md::MethodOptions base;
-  base.method = md::Method::kAdaptive;
+// A method to compare: one of the table, or a variant of one (its own MethodSpec), with values.
+struct Variant {
+  std::shared_ptr<const md::MethodSpec> method;
+  md::ParamValues values;
+};
+
+Variant table_method(const md::MethodSpec& m, md::ParamValues given = {}) {
+  return {std::shared_ptr<const md::MethodSpec>(&m, [](const md::MethodSpec*) {}), md::resolve_params(m, given).value()};
+}
+
+// adaptive with one part off at a time (switches of AdaptiveOptions the table does not offer,
+// at otherwise default options), and with other discrepancy factors (README's ablation).
+void add_ablation_variants(std::vector<std::pair<std::string, Variant>>& variants) {
+  const md::MethodSpec& adaptive = *md::find_method("adaptive");
   const std::pair<const char*, bool md::AdaptiveOptions::*> parts[] = {
       {"adaptive -stop", &md::AdaptiveOptions::use_discrepancy_stop},
       {"adaptive -second-difference", &md::AdaptiveOptions::use_second_difference_noise},
       {"adaptive -spikes", &md::AdaptiveOptions::use_spike_removal},
       {"adaptive -volume", &md::AdaptiveOptions::use_volume_correction}};
   for (const auto& [label, part] : parts) {
-    md::MethodOptions o = base;
-    o.adaptive.*part = false;
-    variants.emplace_back(label, o);
+    auto without = std::make_shared<md::MethodSpec>(adaptive);
+    without->run = [part = part](const md::TriMesh& mesh, const md::ParamValues&, const md::RunControl& control) {
+      md::AdaptiveOptions o;
+      o.*part = false;
+      return md::denoise_adaptive(mesh, o, control);
+    };
+    variants.emplace_back(label, Variant{without, md::default_params(adaptive)});
   }
   for (double tau : {1.0, 1.15, 1.5, 2.0}) {
-    md::MethodOptions o = base;
-    o.adaptive.discrepancy = tau;
     char label[48];
     std::snprintf(label, sizeof label, "adaptive tau=%.2f", tau);
-    variants.emplace_back(label, o);
+    variants.emplace_back(label, table_method(adaptive, {{"discrepancy", tau}}));
   }
 }
 
@@ -113,14 +127,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   const auto parsed = md::bench::parse_methods(methods_arg);
   if (!parsed) return 2;
-  std::vector<md::Method> methods = *parsed;
+  std::vector<const md::MethodSpec*> methods = *parsed;
   if (methods.empty()) methods = md::all_methods();
-  std::vector<std::pair<std::string, md::MethodOptions>> variants;
-  for (md::Method method : methods) {
-    md::MethodOptions options;
-    options.method = method;
-    variants.emplace_back(md::method_name(method), options);
-  }
+  std::vector<std::pair<std::string, Variant>> variants;
+  for (const md::MethodSpec* method : methods) variants.emplace_back(method->name, table_method(*method));
   if (ablation) add_ablation_variants(variants);
   const fs::path dir(corpus);
   if (!fs::exists(dir / "manifest.json")) return std::fprintf(stderr, "no manifest.json in %s\n", corpus.c_str()), 2;
@@ -141,12 +151,12 @@ int main(int argc, char** argv) {
     if (!noisy.ok() || !truth.ok()) return std::fprintf(stderr, "%s: cannot read the case\n", name.c_str()), 1;
     const md::TriMesh& gt = truth.value().parts[0];
     std::vector<std::pair<std::string, Row>> rows;
-    for (const auto& [label, options] : variants) {
-      auto result = md::denoise_document(noisy.value(), options, control);
+    for (const auto& [label, variant] : variants) {
+      auto result = md::denoise_document(noisy.value(), {variant.method.get(), variant.values}, control);
       if (!result.ok()) return std::fprintf(stderr, "%s %s: %s\n", name.c_str(), label.c_str(),
                                             result.status().message().c_str()), 1;
       const md::TriMesh out{result.value().outputs[0].positions, gt.triangles};
-      rows.push_back({label, {md::evaluate_quality(out, gt), result.value().summary.seconds.total}});
+      rows.push_back({label, {md::evaluate_quality(out, gt), result.value().summary.seconds}});
     }
     print_case(name, rows, md::evaluate_quality(noisy.value().parts[0], gt));
     std::fflush(stdout);

@@ -60,10 +60,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   const auto parsed = md::bench::parse_methods(methods_arg);
   if (!parsed) return 2;
-  std::vector<md::Method> methods = *parsed;
+  const std::vector<const md::MethodSpec*> methods = *parsed;
   std::printf("bench/robustness: %s\n\nEach cell: Ea (deg) / Ev (1e-3) / volume %%; '!' = worse than the noisy input on Ea or Ev.\n\n"
               "| mesh | noise | noisy input |", md::bench::machine_line(threads).c_str());
-  for (md::Method m : methods) std::printf(" %s |", md::method_name(m));
+  for (const md::MethodSpec* m : methods) std::printf(" %s |", m->name.c_str());
   std::printf("\n|---|---|---|");
   for (std::size_t k = 0; k < methods.size(); ++k) std::printf("---|");
   std::printf("\n");
@@ -77,11 +77,9 @@ int main(int argc, char** argv) {
     for (const auto& [noise, noisy] : noisy_versions) {
       const md::QualityFigures before = md::evaluate_quality(noisy, clean);
       std::printf("| %s | %s | %.2f / %.3f |", name.c_str(), noise, before.ea_deg, before.ev * 1e3);
-      for (md::Method m : methods) {
-        md::MethodOptions o;
-        o.method = m;
-        auto r = md::denoise(noisy, o, control);
-        if (!r.ok()) return std::fprintf(stderr, "%s: %s\n", md::method_name(m), r.status().message().c_str()), 1;
+      for (const md::MethodSpec* m : methods) {
+        auto r = md::denoise(noisy, *m, md::default_params(*m), control);
+        if (!r.ok()) return std::fprintf(stderr, "%s: %s\n", m->name.c_str(), r.status().message().c_str()), 1;
         const md::QualityFigures q = md::evaluate_quality(r.value().mesh, clean);
         const bool worse = q.ea_deg > before.ea_deg || q.ev > before.ev;
         char volume[32] = "open";  // no enclosed volume

@@ -65,7 +65,7 @@ const md::TriMesh* mesh_of(int kilo_triangles, std::string& why) {
   return fresh.get();
 }
 
-void run_method(benchmark::State& state, md::Method method) {
+void run_method(benchmark::State& state, const md::MethodSpec& method) {
   const int kilo = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   std::string why;
@@ -75,35 +75,32 @@ void run_method(benchmark::State& state, md::Method method) {
     return;
   }
   const md::TriMesh& mesh = *mesh_or_null;
-  md::MethodOptions options;
-  options.method = method;
+  const md::ParamValues values = md::default_params(method);
   md::RunControl control;
   control.threads = threads;
-  const int iterations = md::main_iterations(options);
+  const int iterations = static_cast<int>(values.at("iterations"));
   static int previous_threads = 1;  // of the run before this one
   if (threads == 1 && previous_threads > 1) std::this_thread::sleep_for(std::chrono::seconds(1));  // workers asleep
   previous_threads = md::resolved_thread_count(threads);
   double peak = 0, best = INFINITY;
-  md::StageSeconds stages;  // summed over the runs
+  std::vector<md::StageTime> stages;  // summed over the runs
   int outer_iterations = 0;
   for (auto _ : state) {
     reset_peak_memory();
     const auto start = std::chrono::steady_clock::now();
-    auto result = md::denoise(mesh, options, control);
+    auto result = md::denoise(mesh, method, values, control);
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     if (!result.ok()) state.SkipWithError(result.status().message().c_str());
     benchmark::DoNotOptimize(result);
     peak = std::max(peak, peak_memory_mb());
     if (!result.ok()) continue;
-    stages += result.value().seconds;
+    for (const md::StageTime& s : result.value().stages) md::add_stage_time(stages, s.name, s.seconds);
     outer_iterations += result.value().iterations_run;
   }
   // Seconds per outer iteration of each stage (ntf's stages; other methods report what they time).
   const double per_outer = std::max(1, outer_iterations);
-  state.counters["tensors_s"] = stages.tensors / per_outer;
-  state.counters["edges_s"] = stages.edges / per_outer;
-  state.counters["smoothing_s"] = stages.smoothing / per_outer;
-  state.counters["update_s"] = stages.update / per_outer;
+  for (const md::StageTime& s : stages)
+    if (s.name != "saliency") state.counters[s.name + "_s"] = s.seconds / per_outer;
   state.counters["best_s"] = best;  // fastest single run: the figure the targets are read against
   const double per_run = state.iterations();
   state.counters["triangles"] = static_cast<double>(mesh.face_count());
@@ -117,7 +114,9 @@ void run_method(benchmark::State& state, md::Method method) {
 }
 
 // The cases the scan-scale targets name: ntf on the FanDisk, 1M and 3.7M.
-bool is_target_case(md::Method method, int kilo) { return method == md::Method::kNtf && (kilo == kFanDisk || kilo >= 1000); }
+bool is_target_case(const md::MethodSpec& method, int kilo) {
+  return method.name == "ntf" && (kilo == kFanDisk || kilo >= 1000);
+}
 
 // Every 1-thread run of the grid comes before the first multi-threaded one: after a parallel
 // region, OpenMP's idle workers spin for a while, and a 1-thread run next to a spinning worker
@@ -126,12 +125,12 @@ void register_grid() {
   const int all = md::resolved_thread_count(0);
   for (int threads : {1, all}) {
     if (threads == all && all == 1) continue;
-    for (md::Method method : md::all_methods()) {
+    for (const md::MethodSpec* method : md::all_methods()) {
       for (const auto& [kilo, grid] : kGrid) {
-        if (is_target_case(method, kilo)) continue;  // in the rounds below
-        const std::string name = std::string(md::method_name(method)) + "/" + std::to_string(kilo) + "k";
+        if (is_target_case(*method, kilo)) continue;  // in the rounds below
+        const std::string name = method->name + "/" + std::to_string(kilo) + "k";
         auto* b = benchmark::RegisterBenchmark(name.c_str(),
-                                               [method](benchmark::State& s) { run_method(s, method); });
+                                               [method](benchmark::State& s) { run_method(s, *method); });
         b->Args({kilo, threads})->ArgNames({"ktri", "threads"})->Unit(benchmark::kSecond)->UseRealTime();
         b->Iterations(kilo >= 1000 ? 1 : (kilo >= 200 ? 2 : 10));
       }
@@ -153,7 +152,7 @@ void register_target_rounds() {
       for (int threads : {1, all}) {
         if (threads == all && all == 1) continue;
         auto* b = benchmark::RegisterBenchmark((std::string("ntf/") + label).c_str(),
-                                               [](benchmark::State& s) { run_method(s, md::Method::kNtf); });
+                                               [](benchmark::State& s) { run_method(s, *md::find_method("ntf")); });
         b->Args({kilo, threads})->ArgNames({"ktri", "threads"})->Unit(benchmark::kSecond)->UseRealTime();
         b->Iterations(kilo == kFanDisk ? 20 : 1);
       }
@@ -181,8 +180,10 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::Finalize();
     auto key = [](const Run& r) {
       const std::string name = r.benchmark_name();
-      const auto method = md::method_from_name(name.substr(0, name.find('/')));
-      return std::make_tuple(method ? static_cast<int>(*method) : 99, r.counters.at("triangles").value,
+      const md::MethodSpec* method = md::find_method(name.substr(0, name.find('/')));
+      const auto& all = md::all_methods();
+      const auto place = method && method->is_default ? -1 : std::find(all.begin(), all.end(), method) - all.begin();
+      return std::make_tuple(place, r.counters.at("triangles").value,
                              r.counters.at("threads").value);
     };
     std::stable_sort(rows_.begin(), rows_.end(), [&](const Run& a, const Run& b) { return key(a) < key(b); });

@@ -1,9 +1,28 @@
-# meshdenoise_core: mesh model, the denoisers and the metrics. Depends on Eigen (and OpenMP) only.
-add_library(meshdenoise_core STATIC
+# The method table: every core/denoise/methods/NAME.cpp defines k_NAME_method (a MethodSpec);
+# the list of them is generated here, so a new method is one new file (and its test).
+file(GLOB METHOD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/denoise/methods/*.cpp)
+list(SORT METHOD_SOURCES)
+set(METHOD_DECLARATIONS "")
+set(METHOD_POINTERS "")
+foreach(source ${METHOD_SOURCES})
+  get_filename_component(stem ${source} NAME_WE)
+  string(APPEND METHOD_DECLARATIONS "extern const MethodSpec k_${stem}_method;\n")
+  string(APPEND METHOD_POINTERS "      &k_${stem}_method,\n")
+endforeach()
+configure_file(denoise/method_list.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/method_list.cpp @ONLY)
+
+# meshdenoise_mesh: the mesh model and util/, all that io may depend on. Eigen and OpenMP only.
+add_library(meshdenoise_mesh STATIC
   mesh/tri_mesh.cpp
   mesh/adjacency.cpp
   mesh/weld.cpp
   mesh/shapes.cpp
+)
+target_include_directories(meshdenoise_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(meshdenoise_mesh PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+
+# meshdenoise_core: the denoisers, their table and the metrics.
+add_library(meshdenoise_core STATIC
   denoise/ntf_options.cpp
   denoise/tensor_field.cpp
   denoise/ntf.cpp
@@ -11,20 +30,23 @@ add_library(meshdenoise_core STATIC
   denoise/smoothing_methods.cpp
   denoise/normal_methods.cpp
   denoise/adaptive.cpp
-  denoise/methods.cpp
+  denoise/method_registry.cpp
+  ${METHOD_SOURCES}
+  ${CMAKE_CURRENT_BINARY_DIR}/method_list.cpp
   eval/metrics.cpp
   eval/surface_distance.cpp
 )
-target_include_directories(meshdenoise_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(meshdenoise_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_link_libraries(meshdenoise_core PUBLIC meshdenoise_mesh)
 # The denoisers' loops are the service's hot path: -O3 and no errno from sqrt (so it is one
 # instruction, not a call guarded by a branch) took the 1M-triangle ntf run from 3.18 to 2.95 s
 # (2 threads, alternating runs). Neither changes a result: no fast-math (outputs bit-identical,
 # checked by hash). -ffp-contract=off keeps them so when built with FMA (-march=native, or
 # CXXFLAGS): a fused a*b+c rounds once, and the output would depend on the build machine.
-target_compile_options(meshdenoise_core PRIVATE $<$<CONFIG:Release>:-O3> -fno-math-errno -ffp-contract=off)
+foreach(hot meshdenoise_mesh meshdenoise_core)
+  target_compile_options(${hot} PRIVATE $<$<CONFIG:Release>:-O3> -fno-math-errno -ffp-contract=off)
+endforeach()
 
-# meshdenoise_io: file formats and the per-file pipeline. glTF through our own tinygltf build
+# meshdenoise_io: file formats. glTF through our own tinygltf build
 # (no Draco inside tinygltf, no image decoding, no file system access: see ECOSYSTEM.md),
 # Draco through Debian's libdraco (draco::Decoder is the part built for untrusted input).
 add_library(meshdenoise_io STATIC
@@ -38,14 +60,22 @@ add_library(meshdenoise_io STATIC
   io/draco_codec.cpp
   io/draco_header.cpp
   io/drc_io.cpp
+  io/formats.cpp
   io/mesh_io.cpp
   io/file_bytes.cpp
-  pipeline/denoise_document.cpp
 )
 target_include_directories(meshdenoise_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(meshdenoise_io PRIVATE /usr/include/nlohmann)
 target_compile_definitions(meshdenoise_io PRIVATE
   TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_NO_INCLUDE_STB_IMAGE
   TINYGLTF_NO_INCLUDE_STB_IMAGE_WRITE)
-target_link_libraries(meshdenoise_io PUBLIC meshdenoise_core PRIVATE draco::draco nlohmann_json::nlohmann_json)
+target_link_libraries(meshdenoise_io PUBLIC meshdenoise_mesh PRIVATE draco::draco nlohmann_json::nlohmann_json)
 set_source_files_properties(io/gltf_tinygltf.cpp PROPERTIES COMPILE_OPTIONS "-w")
+
+# meshdenoise_pipeline: read -> weld -> denoise -> write, the one function the CLI and the job
+# worker call.
+add_library(meshdenoise_pipeline STATIC
+  pipeline/denoise_document.cpp
+  pipeline/process.cpp
+)
+target_link_libraries(meshdenoise_pipeline PUBLIC meshdenoise_io meshdenoise_core)

@@ -42,12 +42,10 @@ paths:
         applies after decompression and to chunked bodies too.
       parameters:
         - $ref: '#/components/parameters/format'
-        - $ref: '#/components/parameters/crease_angle'
-        - $ref: '#/components/parameters/iterations'
-        - $ref: '#/components/parameters/tensor_iterations'
+        - $ref: '#/components/parameters/method'
+        - $ref: '#/components/parameters/MethodParameters'
         - $ref: '#/components/parameters/output'
         - $ref: '#/components/parameters/draco'
-        - $ref: '#/components/parameters/method'
       requestBody:
         $ref: '#/components/requestBodies/Mesh'
       responses:
@@ -139,12 +137,10 @@ paths:
       summary: Synchronous form for small meshes; answers the denoised mesh.
       parameters:
         - $ref: '#/components/parameters/format'
-        - $ref: '#/components/parameters/crease_angle'
-        - $ref: '#/components/parameters/iterations'
-        - $ref: '#/components/parameters/tensor_iterations'
+        - $ref: '#/components/parameters/method'
+        - $ref: '#/components/parameters/MethodParameters'
         - $ref: '#/components/parameters/output'
         - $ref: '#/components/parameters/draco'
-        - $ref: '#/components/parameters/method'
       requestBody:
         $ref: '#/components/requestBodies/Mesh'
       responses:
@@ -224,19 +220,17 @@ components:
       in: query
       description: Format of the upload when its Content-Type does not say.
       schema: {type: string, enum: [glb, gltf, drc, off, ply, obj]}
-    crease_angle:
-      name: crease_angle
+    MethodParameters:
+      name: parameters
       in: query
-      description: Crease angle phi in degrees (Eq. 11 of the paper).
-      schema: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 180, default: 10}
-    iterations:
-      name: iterations
-      in: query
-      schema: {type: integer, minimum: 0, maximum: 1000, default: 40}
-    tensor_iterations:
-      name: tensor_iterations
-      in: query
-      schema: {type: integer, minimum: 0, maximum: 100, default: 3}
+      style: form
+      explode: true
+      description: >-
+        The parameters of the chosen method, each a query (or form) field of its own name, such as
+        crease_angle, iterations, tensor_iterations for ntf or lambda and mu for taubin. A field the
+        method does not have is refused (422). proto/methods.schema.json, generated from the method
+        table, has each method's parameters with defaults and ranges; GET /v1/info serves the same.
+      schema: {$ref: 'methods.schema.json#/$defs/QueryParameters'}
     output:
       name: output
       in: query
@@ -254,7 +248,7 @@ components:
         Denoising method. ntf is the paper's normal-tensor method (the default); adaptive measures its
         scales on the mesh and scores best on the dev corpus but is not the default (README, "The adaptive
         method"); the others are the comparison methods. GET /v1/info lists each with its parameters.
-      schema: {type: string, enum: [ntf, laplacian, taubin, amcf, fnf, bilateral-normal, guided-normal, adaptive], default: ntf}
+      schema: {$ref: 'methods.schema.json#/$defs/MethodName'}
   requestBodies:
     Mesh:
       required: true
@@ -270,11 +264,9 @@ components:
           schema:
             type: object
             required: [file]
+            allOf: [{$ref: 'methods.schema.json#/$defs/QueryParameters'}]
             properties:
               file: {type: string, contentMediaType: application/octet-stream}
-              crease_angle: {type: number}
-              iterations: {type: integer}
-              tensor_iterations: {type: integer}
               output: {type: string}
               draco: {type: boolean}
               method: {type: string}
@@ -307,16 +299,14 @@ components:
       examples:
         - {type: about:blank, title: Unprocessable content, status: 422, detail: 'parameter iterations must be an integer in [0, 1000], got 5000'}
     JobParameters:
+      description: The job's method with the value of every one of its parameters, and the output.
       type: object
-      additionalProperties: false
-      required: [method, crease_angle, iterations, tensor_iterations, output, draco]
+      required: [method, output, draco]
       properties:
-        method: {type: string, enum: [ntf, laplacian, taubin, amcf, fnf, bilateral-normal, guided-normal, adaptive]}
-        crease_angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 180}
-        iterations: {type: integer, minimum: 0, maximum: 1000}
-        tensor_iterations: {type: integer, minimum: 0, maximum: 100}
         output: {type: string, enum: [glb, gltf, drc]}
         draco: {type: boolean}
+      $ref: 'methods.schema.json#/$defs/MethodParameters'
+      unevaluatedProperties: false
     Statistics:
       type: object
       required: [vertices, welded_vertices, faces, parts, surface, crease, corner, iterations, mean_displacement, seconds]
@@ -336,7 +326,10 @@ components:
         isolated_vertices: {type: integer, minimum: 0}
         seconds:
           type: object
-          required: [tensors, edges, smoothing, update, saliency, denoise, queued, run]
+          description: >-
+            Seconds: denoise (the method with saliency), queued, run (read to written), saliency, and
+            each stage the method times (GET /v1/info lists them; ntf: tensors, edges, smoothing, update).
+          required: [saliency, denoise, queued, run]
           additionalProperties: {type: number, minimum: 0}
     Job:
       type: object
@@ -384,7 +377,7 @@ components:
           queue_position: -1
           created_at: '2026-12-14T02:41:44Z'
           started_at: '2026-12-14T02:41:44Z'
-          parameters: {method: ntf, crease_angle: 10, iterations: 40, tensor_iterations: 3, output: glb, draco: false}
+          parameters: {method: ntf, crease_angle: 10, iterations: 40, tensor_iterations: 3, stop_tolerance: 0, output: glb, draco: false}
           input: {format: glb, bytes: 233800}
           links: {self: /v1/jobs/3f2a0c9e8b7d41c6a5e4f3b2a1c0d9e8, events: /v1/jobs/3f2a0c9e8b7d41c6a5e4f3b2a1c0d9e8/events}
     Info:
@@ -397,12 +390,16 @@ components:
           type: array
           items:
             type: object
-            required: [name, default, description, parameters]
+            required: [name, default, description, parameters, stages]
             properties:
-              name: {type: string}
+              name: {$ref: 'methods.schema.json#/$defs/MethodName'}
               default: {type: boolean}
               description: {type: string}
-              parameters: {type: object}
+              parameters:
+                type: object
+                description: Each parameter as a JSON Schema (type, range, default, description, unit).
+                additionalProperties: {type: object, required: [type, default, description]}
+              stages: {type: array, items: {type: string}}
         input_formats: {type: array, items: {type: string}}
         output_formats: {type: array, items: {type: string}}
         limits:

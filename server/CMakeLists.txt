@@ -5,6 +5,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)  # Debian
 add_library(meshdenoise_service STATIC
   problem.cpp
   job.cpp
+  method_json.cpp
   job_store.cpp
   job_queue.cpp
   metrics.cpp
@@ -15,7 +16,7 @@ add_library(meshdenoise_service STATIC
   log.cpp
 )
 target_include_directories(meshdenoise_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(meshdenoise_service PUBLIC meshdenoise_io nlohmann_json::nlohmann_json spdlog::spdlog CLI11::CLI11)
+target_link_libraries(meshdenoise_service PUBLIC meshdenoise_pipeline nlohmann_json::nlohmann_json spdlog::spdlog CLI11::CLI11)
 
 add_executable(meshdenoise-server main.cpp http_server.cpp)
 target_link_libraries(meshdenoise-server PRIVATE meshdenoise_service PkgConfig::HTTPLIB)

@@ -2,6 +2,8 @@
 
 #include <thread>
 
+#include "method_json.h"
+
 namespace mds {
 
 ApiResponse problem_response(const Problem& p, const std::string& instance) {
@@ -14,18 +16,14 @@ ApiResponse problem_response(const Problem& p, const std::string& instance) {
 
 std::optional<md::MeshFormat> upload_format(const ApiRequest& r) {
   if (auto it = r.fields.find("format"); it != r.fields.end()) return md::format_from_name(it->second);
-  const std::string type = r.body_type.substr(0, r.body_type.find(';'));
-  static const std::map<std::string, md::MeshFormat> kTypes = {
-      {"model/gltf-binary", md::MeshFormat::kGlb}, {"model/gltf+json", md::MeshFormat::kGltf},
-      {"application/x-draco", md::MeshFormat::kDrc}, {"model/x-off", md::MeshFormat::kOff},
-      {"model/x-ply", md::MeshFormat::kPly}, {"model/obj", md::MeshFormat::kObj}};
-  if (auto it = kTypes.find(type); it != kTypes.end()) return it->second;
+  if (auto f = md::format_from_content_type(r.body_type)) return f;
   if (!r.filename.empty()) {
     if (auto f = md::format_from_extension(r.filename)) return f;
   }
-  if (type.empty() || type == "application/octet-stream") {
-    if (r.body.rfind("glTF", 0) == 0) return md::MeshFormat::kGlb;
-    if (r.body.rfind("DRACO", 0) == 0) return md::MeshFormat::kDrc;
+  const std::string type = r.body_type.substr(0, r.body_type.find(';'));
+  if (type.empty() || type == "application/octet-stream") {  // the binary formats say what they are
+    for (md::MeshFormat f : {md::MeshFormat::kGlb, md::MeshFormat::kDrc})
+      if (md::format_spec(f).check_signature(r.body).ok()) return f;
   }
   return std::nullopt;
 }
@@ -62,32 +60,22 @@ uint64_t version_of(const Job& job) {
   return job.version;
 }
 
-ApiResponse no_such_job(const ApiRequest& r) {
-  return problem_response(make_problem(404, "no job " + r.id.substr(0, 64)), r.path);
+// "glb|gltf|drc|off|ply|obj"
+std::string format_choices() {
+  std::string choices;
+  for (const md::FormatSpec& f : md::all_formats()) choices += (choices.empty() ? "" : "|") + std::string(f.name);
+  return choices;
 }
 
-nlohmann::json methods_json() {
-  static const std::map<std::string, const char*> kDescriptions = {
-      {"ntf", "normal-tensor denoising, Tsuchie & Higashi, Graphical Models 74 (2012); the default"},
-      {"laplacian", "uniform Laplacian smoothing (Eq. 2 of the paper); shrinks"},
-      {"taubin", "Taubin lambda|mu smoothing (SIGGRAPH 1995)"},
-      {"amcf", "anisotropic mean curvature flow (Hildebrandt & Polthier 2004)"},
-      {"fnf", "face-normal-field vertex update from bilateral-filtered normals (Eq. 6)"},
-      {"bilateral-normal", "bilateral normal filtering (Zheng et al., IEEE TVCG 2011)"},
-      {"guided-normal", "guided mesh normal filtering (Zhang et al., Pacific Graphics 2015)"},
-      {"adaptive", "bilateral normal filtering with every scale measured on the mesh: noise estimate, spike removal, "
-                   "discrepancy stop, volume restored"}};
-  nlohmann::json list = nlohmann::json::array();
-  for (md::Method m : md::all_methods()) {
-    md::MethodOptions o;
-    o.method = m;
-    nlohmann::json params = params_schema_json();
-    params["iterations"]["default"] = md::main_iterations(o);
-    if (m != md::Method::kNtf) params.erase("tensor_iterations");
-    list.push_back({{"name", md::method_name(m)}, {"default", m == md::Method::kNtf},
-                    {"description", kDescriptions.at(md::method_name(m))}, {"parameters", params}});
-  }
-  return list;
+std::vector<std::string> format_list(bool output_only) {
+  std::vector<std::string> names;
+  for (const md::FormatSpec& f : md::all_formats())
+    if (f.keeps_saliency || !output_only) names.emplace_back(f.name);
+  return names;
+}
+
+ApiResponse no_such_job(const ApiRequest& r) {
+  return problem_response(make_problem(404, "no job " + r.id.substr(0, 64)), r.path);
 }
 
 }  // namespace
@@ -121,27 +109,20 @@ Api::Accepted Api::accept_upload(const ApiRequest& r, std::size_t max_vertices) 
   if (!format)
     return {nullptr, problem_response(make_problem(415, "unsupported content type '" + r.body_type.substr(0, 80) +
                                                              "': send model/gltf-binary, model/gltf+json or application/x-draco, "
-                                                             "or name the format with ?format=glb|gltf|drc|off|ply|obj"))};
+                                                             "or name the format with ?format=" + format_choices()))};
   JobParams params;
   if (auto problem = parse_params(r.fields, *format, params)) return {nullptr, problem_response(*problem)};
+  params.max_vertices = max_vertices;
   if (queue_.full()) {
     ApiResponse refusal = problem_response(make_problem(503, "the job queue is full; retry later"));
     refusal.headers.emplace_back("Retry-After", "10");
     return {nullptr, refusal};
   }
-  md::ReadLimits limits;
-  limits.max_vertices = max_vertices;
-  limits.max_triangles = 4 * max_vertices;
-  auto doc = md::read_mesh(r.body, *format, limits);
-  if (!doc.ok()) return {nullptr, problem_response(problem_from_status(doc.status()))};
-  if (doc.value().parts.empty())
-    return {nullptr, problem_response(make_problem(422, "the file has no triangle mesh to denoise"))};
-  for (std::size_t p = 0; p < doc.value().parts.size(); ++p) {
-    md::Status valid = md::validate_mesh(doc.value().parts[p]);
-    if (!valid.ok()) return {nullptr, problem_response(problem_from_status(valid))};
-  }
+  // Only the first bytes are looked at here: reading the mesh is the worker's.
+  if (md::Status looks = md::format_spec(*format).check_signature(r.body); !looks.ok())
+    return {nullptr, problem_response(problem_from_status(looks))};
   StoreError error;
-  auto job = store_.create(params, *format, r.body, std::make_shared<md::MeshDocument>(std::move(doc).value()), error);
+  auto job = store_.create(params, *format, r.body, error);
   if (!job) return {nullptr, problem_response(make_problem(error.no_space ? 507 : 503, "cannot store the upload: " + error.message))};
   if (!queue_.submit(job)) {
     store_.remove(job->id);
@@ -248,12 +229,7 @@ ApiResponse Api::delete_job(const ApiRequest& r) {
 ApiResponse Api::denoise_sync(const ApiRequest& r) {
   const std::size_t limit = std::min(config_.max_vertices, config_.sync_max_vertices);
   Accepted a = accept_upload(r, limit);
-  if (!a.job) {
-    if (a.refusal->status == 413)
-      a.refusal->body = to_wire(make_problem(413, "POST /v1/denoise takes meshes up to " + std::to_string(limit) +
-                                                      " vertices; use POST /v1/jobs for larger ones").to_json());
-    return *a.refusal;
-  }
+  if (!a.job) return *a.refusal;
   if (std::optional<ApiResponse> abandoned = wait_for_sync_job(r, a.job)) {
     store_.remove(a.job->id);
     return *abandoned;
@@ -263,7 +239,14 @@ ApiResponse Api::denoise_sync(const ApiRequest& r) {
   ApiResponse res = job_result(result_request);
   {
     std::lock_guard<std::mutex> lock(a.job->mutex);
-    if (res.status != 200 && a.job->error) res = problem_response(*a.job->error);
+    if (res.status != 200 && a.job->error) {
+      res = problem_response(*a.job->error);
+      if (a.job->error->status == 413)
+        res.body = to_wire(make_problem(413, a.job->error->detail + "; POST /v1/denoise takes meshes up to " +
+                                                 std::to_string(limit) + " vertices" +
+                                                 (limit < config_.max_vertices ? ", POST /v1/jobs larger ones" : ""))
+                               .to_json());
+    }
     if (a.job->state == JobState::kCancelled) res = problem_response(make_problem(503, "the job was cancelled"));
   }
   store_.remove(a.job->id);
@@ -302,9 +285,9 @@ ApiResponse Api::info(const ApiRequest&) {
   return json_response(
       200, {{"name", "meshdenoise"},
             {"version", kVersion},
-            {"methods", methods_json()},
-            {"input_formats", {"glb", "gltf", "drc", "off", "ply", "obj"}},
-            {"output_formats", {"glb", "gltf", "drc"}},
+            {"methods", methods_info_json()},
+            {"input_formats", format_list(false)},
+            {"output_formats", format_list(true)},
             {"limits", {{"max_upload_bytes", config_.max_upload_bytes}, {"max_vertices", config_.max_vertices},
                         {"sync_max_vertices", config_.sync_max_vertices}, {"queue_size", config_.queue_size},
                         {"workers", config_.workers}, {"retention_seconds", config_.retention_seconds}}},

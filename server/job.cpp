@@ -1,27 +1,8 @@
 #include "job.h"
 
-#include <charconv>
-#include <cmath>
 #include <ctime>
 
 namespace mds {
-
-namespace {
-
-// One numeric parameter: name, range, default (for /v1/info and the checks below).
-struct NumericParam {
-  const char* name;
-  double min, max;
-  bool integer;
-  const char* description;
-};
-constexpr NumericParam kNumeric[] = {
-    {"crease_angle", 0.0, 180.0, false, "crease angle phi in degrees (Eq. 11), exclusive range"},
-    {"iterations", 0, 1000, true, "vertex iterations N"},
-    {"tensor_iterations", 0, 100, true, "tensor smoothing passes T per iteration"},
-};
-
-}  // namespace
 
 std::string iso8601(Clock::time_point t) {
   const std::time_t s = Clock::to_time_t(t);
@@ -31,28 +12,6 @@ std::string iso8601(Clock::time_point t) {
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
 }
-
-namespace {
-
-std::optional<Problem> parse_number(const std::string& key, const std::string& value, double& out) {
-  const NumericParam* spec = nullptr;
-  for (const NumericParam& p : kNumeric)
-    if (key == p.name) spec = &p;
-  const char* end = value.data() + value.size();
-  const auto r = std::from_chars(value.data(), end, out);
-  const bool exclusive = key == "crease_angle";
-  if (r.ec != std::errc() || r.ptr != end || !std::isfinite(out))
-    return make_problem(422, "parameter " + key + " must be a number, got '" + value.substr(0, 40) + "'");
-  const bool below = exclusive ? out <= spec->min : out < spec->min;
-  const bool above = exclusive ? out >= spec->max : out > spec->max;
-  if (below || above || (spec->integer && out != std::floor(out)))
-    return make_problem(422, "parameter " + key + " must be " + (spec->integer ? "an integer " : "") + "in " +
-                                 (exclusive ? "(" : "[") + std::to_string(static_cast<int>(spec->min)) + ", " +
-                                 std::to_string(static_cast<int>(spec->max)) + (exclusive ? ")" : "]") + ", got " + value);
-  return std::nullopt;
-}
-
-}  // namespace
 
 const char* state_name(JobState s) {
   switch (s) {
@@ -70,100 +29,74 @@ std::optional<JobState> state_from_name(const std::string& n) {
   return std::nullopt;
 }
 
+JobParams::JobParams() : method{&md::default_method(), md::default_params(md::default_method())} {}
+
 std::optional<Problem> parse_params(const std::multimap<std::string, std::string>& fields, md::MeshFormat input_format,
                                     JobParams& out) {
   out = JobParams{};
-  const bool gltf_family = input_format == md::MeshFormat::kGlb || input_format == md::MeshFormat::kGltf ||
-                           input_format == md::MeshFormat::kDrc;
-  out.output = gltf_family ? input_format : md::MeshFormat::kGlb;
+  // The input's own format when it can carry the saliency, else glb.
+  out.output = md::format_spec(input_format).keeps_saliency ? input_format : md::MeshFormat::kGlb;
+  std::map<std::string, std::string, std::less<>> method_fields;
+  const md::MethodSpec* method = &md::default_method();
   for (const auto& [key, value] : fields) {
     if (fields.count(key) > 1)  // which one was meant? Refused rather than guessed
       return make_problem(400, "parameter " + key.substr(0, 40) + " is given more than once");
     if (key == "format" || key == "file") continue;  // the upload's own format; the multipart part
-    if (key == "crease_angle" || key == "iterations" || key == "tensor_iterations") {
-      double v = 0;
-      if (auto p = parse_number(key, value, v)) return p;
-      if (key == "crease_angle") out.ntf.crease_angle_deg = v;
-      if (key == "iterations") {
-        out.ntf.iterations = static_cast<int>(v);
-        out.iterations_given = true;
-      }
-      if (key == "tensor_iterations") out.ntf.tensor_iterations = static_cast<int>(v);
-    } else if (key == "output") {
+    if (key == "output") {
       const auto f = md::format_from_name(value);
-      if (!f || (*f != md::MeshFormat::kGlb && *f != md::MeshFormat::kGltf && *f != md::MeshFormat::kDrc))
-        return make_problem(422, "parameter output must be glb, gltf or drc, got '" + value.substr(0, 40) + "'");
+      if (!f || !md::format_spec(*f).keeps_saliency)
+        return make_problem(422, "parameter output must be one of " + md::format_names(true) + ", got '" +
+                                     value.substr(0, 40) + "'");
       out.output = *f;
     } else if (key == "draco") {
       if (value != "true" && value != "false" && value != "1" && value != "0")
         return make_problem(422, "parameter draco must be true or false, got '" + value.substr(0, 40) + "'");
       out.draco = value == "true" || value == "1";
     } else if (key == "method") {
-      if (!md::method_from_name(value)) {
-        std::string names;
-        for (md::Method m : md::all_methods()) names += std::string(names.empty() ? "" : ", ") + md::method_name(m);
-        return make_problem(422, "parameter method must be one of: " + names + "; got '" + value.substr(0, 40) + "'");
-      }
-      out.method = value;
+      method = md::find_method(value);
+      if (!method)
+        return make_problem(422, "parameter method must be one of: " + md::method_names() + "; got '" + value.substr(0, 40) + "'");
     } else {
-      return make_problem(422, "unknown parameter '" + key.substr(0, 40) +
-                                   "'; known: crease_angle, iterations, tensor_iterations, output, draco, method, format");
+      method_fields[key] = value;  // checked against the method's own parameters below
     }
   }
+  auto values = md::resolve_params(*method, method_fields);
+  if (!values.ok())
+    return make_problem(422, values.status().message() + " (every method also takes output, draco and format)");
+  out.method = {method, std::move(values).value()};
   if (out.draco && out.output == md::MeshFormat::kDrc)
     return make_problem(422, "draco=true applies to glTF output; output=drc is always Draco");
   return std::nullopt;
 }
 
-md::MethodOptions JobParams::method_options() const {
-  md::MethodOptions o;
-  o.method = md::method_from_name(method).value_or(md::Method::kNtf);
-  o.ntf = ntf;
-  md::set_crease_angle(o, ntf.crease_angle_deg);
-  if (iterations_given) md::set_main_iterations(o, ntf.iterations);
-  return o;
-}
-
 nlohmann::json JobParams::to_json() const {
-  return {{"method", method},
-          {"crease_angle", ntf.crease_angle_deg},
-          {"iterations", md::main_iterations(method_options())},
-          {"tensor_iterations", ntf.tensor_iterations},
-          {"output", md::format_name(output)},
-          {"draco", draco}};
-}
-
-nlohmann::json params_schema_json() {
-  const md::NtfOptions defaults;
-  nlohmann::json params = nlohmann::json::object();
-  const double default_values[] = {defaults.crease_angle_deg, double(defaults.iterations), double(defaults.tensor_iterations)};
-  for (std::size_t i = 0; i < std::size(kNumeric); ++i) {
-    const NumericParam& p = kNumeric[i];
-    params[p.name] = {{"type", p.integer ? "integer" : "number"}, {"minimum", p.min}, {"maximum", p.max},
-                      {"default", default_values[i]}, {"description", p.description}};
+  nlohmann::json j = {{"method", method.method->name}, {"output", md::format_name(output)}, {"draco", draco}};
+  for (const md::ParamSpec& p : method.method->params) {
+    const double v = method.values.at(p.name);
+    if (p.type == md::ParamType::kInteger) j[p.name] = static_cast<int64_t>(v);
+    else j[p.name] = v;
   }
-  params["crease_angle"]["exclusiveMinimum"] = true;
-  params["crease_angle"]["exclusiveMaximum"] = true;
-  params["output"] = {{"type", "string"}, {"enum", {"glb", "gltf", "drc"}}, {"default", "the input's format"}};
-  params["draco"] = {{"type", "boolean"}, {"default", false}, {"description", "compress glTF output with KHR_draco_mesh_compression"}};
-  std::vector<std::string> names;
-  for (md::Method m : md::all_methods()) names.push_back(md::method_name(m));
-  params["method"] = {{"type", "string"}, {"enum", names}, {"default", "ntf"}};
-  return params;
+  return j;
 }
 
+// Read back from a job record (or an older record: its parameters are re-checked, and those
+// its method does not have are dropped).
 std::optional<JobParams> JobParams::from_json(const nlohmann::json& j) {
   if (!j.is_object()) return std::nullopt;
   JobParams p;
-  p.method = j.value("method", p.method);
-  p.ntf.crease_angle_deg = j.value("crease_angle", p.ntf.crease_angle_deg);
-  p.ntf.iterations = j.value("iterations", p.ntf.iterations);
-  p.iterations_given = j.value("iterations_given", true);
-  p.ntf.tensor_iterations = j.value("tensor_iterations", p.ntf.tensor_iterations);
+  const md::MethodSpec* method = md::find_method(j.value("method", md::default_method().name));
+  if (!method) return std::nullopt;
+  md::ParamValues given;
+  for (const md::ParamSpec& spec : method->params)
+    if (auto it = j.find(spec.name); it != j.end() && it->is_number()) given[spec.name] = it->get<double>();
+  auto values = md::resolve_params(*method, given);
+  if (!values.ok()) return std::nullopt;
+  p.method = {method, std::move(values).value()};
   const auto f = md::format_from_name(j.value("output", std::string("glb")));
   if (!f) return std::nullopt;
   p.output = *f;
   p.draco = j.value("draco", false);
+  p.max_vertices = j.value("max_vertices", std::size_t{0});
   return p;
 }
 
@@ -173,9 +106,11 @@ nlohmann::json statistics_to_json(const md::DocumentSummary& s, double queued_se
           {"mean_displacement", s.mean_displacement},
           {"degenerate_faces", s.report.degenerate_faces}, {"boundary_edges", s.report.boundary_edges},
           {"nonmanifold_edges", s.report.nonmanifold_edges}, {"isolated_vertices", s.report.isolated_vertices},
-          {"seconds", {{"tensors", s.seconds.tensors}, {"edges", s.seconds.edges}, {"smoothing", s.seconds.smoothing},
-                       {"update", s.seconds.update}, {"saliency", s.seconds.saliency}, {"denoise", s.seconds.total},
-                       {"queued", queued_seconds}, {"run", run_seconds}}}};
+          {"seconds", [&] {
+             nlohmann::json seconds = {{"denoise", s.seconds}, {"queued", queued_seconds}, {"run", run_seconds}};
+             for (const md::StageTime& stage : s.stages) seconds[stage.name] = stage.seconds;
+             return seconds;
+           }()}};
 }
 
 nlohmann::json job_to_json(const Job& job, int queue_position) {

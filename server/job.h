@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "denoise/methods.h"
+#include "denoise/method_registry.h"
 #include "io/mesh_io.h"
 #include "pipeline/denoise_document.h"
 #include "problem.h"
@@ -26,22 +26,21 @@ inline bool is_terminal(JobState s) { return s == JobState::kSucceeded || s == J
 
 // What the caller asked for. Parsed and range-checked from query or form fields.
 struct JobParams {
-  std::string method = "ntf";                      // any name of md::all_methods()
-  md::NtfOptions ntf;                              // crease_angle, iterations, tensor_iterations
-  bool iterations_given = false;                   // else a method other than ntf uses its own default
+  md::MethodRequest method;                        // resolved: every parameter of the method has its value
   md::MeshFormat output = md::MeshFormat::kGlb;    // default: the input's format
   bool draco = false;                              // compress glTF output (KHR_draco_mesh_compression)
+  std::size_t max_vertices = 0;                    // this job's limit (POST /v1/denoise has its own); 0: the server's
 
-  nlohmann::json to_json() const;
+  JobParams();  // the default method at its defaults
+  nlohmann::json to_json() const;  // the API's view: method, output, draco and every parameter's value
   static std::optional<JobParams> from_json(const nlohmann::json& j);
-  md::MethodOptions method_options() const;  // what the core runs
 };
 
-// Parses `fields` (query and form parameters) for an input of `input_format`. Unknown fields
-// and values out of range give a 422 problem naming the field.
+// Parses `fields` (query and form parameters) for an input of `input_format`: `method`,
+// `output`, `draco`, and any parameter of the method by its name in the method table. Unknown
+// fields and values out of range give a 422 problem naming the field.
 std::optional<Problem> parse_params(const std::multimap<std::string, std::string>& fields, md::MeshFormat input_format,
                                     JobParams& out);
-nlohmann::json params_schema_json();  // names, defaults and ranges for GET /v1/info
 
 using Clock = std::chrono::system_clock;
 std::string iso8601(Clock::time_point t);
@@ -71,9 +70,6 @@ struct Job {
   // saved by the worker can never come back after a DELETE has answered 204.
   mutable std::mutex io_mutex;
   bool deleted = false;  // under io_mutex
-
-  // The parsed input, kept between upload and run so the worker does not parse it again.
-  std::shared_ptr<const md::MeshDocument> document;
 };
 
 // The statistics block of a finished job: counts, classes, seconds per stage.

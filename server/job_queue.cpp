@@ -14,7 +14,10 @@ double seconds_between(Clock::time_point a, Clock::time_point b) { return std::c
 
 // Progress 0..1 over the stages: reading 0-2 %, iterations 2-95 %, saliency 95-97 %, writing 97-100 %.
 double overall_progress(const md::Progress& p) {
-  if (std::string(p.stage) == "saliency") return 0.97;
+  const std::string_view stage = p.stage;
+  if (stage == "reading") return 0.0;
+  if (stage == "saliency") return 0.97;
+  if (stage == "writing") return 0.98;
   return 0.02 + 0.93 * (p.total > 0 ? double(p.iteration) / p.total : 1.0);
 }
 
@@ -150,7 +153,6 @@ void JobQueue::finish(Job& job, JobState state, std::optional<Problem> error) {
     job.error = interrupted ? make_problem(500, "interrupted: the server shut down while this job was running; submit it again")
                             : std::move(error);
     if (job.state == JobState::kSucceeded) job.progress = 1.0;
-    job.document.reset();  // the parsed input is no longer needed
     ++job.version;
   }
   store_.save(job);
@@ -172,14 +174,8 @@ void JobQueue::run(const std::shared_ptr<Job>& job) {
   }
   store_.save(*job);
   notify_change();
-  std::shared_ptr<const md::MeshDocument> doc = job->document;
-  if (!doc) {  // re-queued after a restart: parse the stored upload again
-    auto bytes = store_.read_input(*job);
-    if (!bytes.ok()) return finish(*job, JobState::kFailed, problem_from_status(bytes.status()));
-    auto parsed = md::read_mesh(bytes.value(), job->input_format, options_.limits);
-    if (!parsed.ok()) return finish(*job, JobState::kFailed, problem_from_status(parsed.status()));
-    doc = std::make_shared<md::MeshDocument>(std::move(parsed).value());
-  }
+  auto input = store_.read_input(*job);
+  if (!input.ok()) return finish(*job, JobState::kFailed, problem_from_status(input.status()));
   md::RunControl control;
   control.threads = options_.threads_per_job;
   control.cancel = &job->cancel;
@@ -196,22 +192,23 @@ void JobQueue::run(const std::shared_ptr<Job>& job) {
     }
     notify_change();
   };
-  auto result = options_.denoise(*doc, job->params.method_options(), control);
+  md::ProcessOptions process;
+  process.input_format = job->input_format;
+  process.limits = options_.limits;
+  if (job->params.max_vertices > 0 && job->params.max_vertices < process.limits.max_vertices)
+    process.limits.limit_vertices(job->params.max_vertices);
+  process.method = job->params.method;
+  process.write.format = job->params.output;
+  process.write.draco = job->params.draco;
+  auto result = options_.process(std::move(input).value(), process, control);
   if (!result.ok()) {
     const bool cancelled = result.status().code() == md::StatusCode::kCancelled;
     return finish(*job, cancelled ? JobState::kCancelled : JobState::kFailed,
                   cancelled ? std::nullopt : std::optional<Problem>(problem_from_status(result.status())));
   }
-  control.on_progress(md::Progress{"writing", 1, 1});
-  md::WriteOptions write;
-  write.format = job->params.output;
-  write.draco = job->params.draco;
-  write.legend_method = job->params.method;
-  write.legend_crease_angle_deg = job->params.ntf.crease_angle_deg;
-  auto bytes = md::write_mesh(*doc, result.value().outputs, write);
-  if (!bytes.ok()) return finish(*job, JobState::kFailed, problem_from_status(bytes.status()));
+  const std::string& bytes = result.value().bytes;
   StoreError error;
-  if (!store_.save_result(*job, bytes.value(), error))
+  if (!store_.save_result(*job, bytes, error))
     return finish(*job, JobState::kFailed, make_problem(error.no_space ? 507 : 503, "cannot store the result: " + error.message));
   const Clock::time_point done = Clock::now();
   {

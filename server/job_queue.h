@@ -11,26 +11,25 @@
 #include <vector>
 
 #include "io/read_limits.h"
+#include "pipeline/process.h"
 #include "job.h"
 #include "job_store.h"
 #include "metrics.h"
 
 namespace mds {
 
-// What a worker runs on a job's mesh: the core. A parameter so that the queue's handling of a
-// core that fails, throws or runs out of memory can be tested with a core that does so.
-using DenoiseFunction = std::function<md::StatusOr<md::DocumentResult>(const md::MeshDocument&, const md::MethodOptions&,
-                                                                       const md::RunControl&)>;
+// What a worker runs on a job's input: the pipeline the CLI runs too. A parameter so that the
+// queue's handling of a core that fails, throws or runs out of memory can be tested with one
+// that does so.
+using ProcessFunction =
+    std::function<md::StatusOr<md::ProcessResult>(std::string, const md::ProcessOptions&, const md::RunControl&)>;
 
 struct QueueOptions {
   int workers = 2;                 // jobs that run at once
   int threads_per_job = 1;         // core threads per job (0 = all cores)
   std::size_t capacity = 64;       // queued jobs beyond which submissions get 503
-  md::ReadLimits limits;           // for re-reading inputs after a restart
-  DenoiseFunction denoise =        // the core; a job it throws for fails alone (500, or 507 for bad_alloc)
-      [](const md::MeshDocument& doc, const md::MethodOptions& options, const md::RunControl& control) {
-        return md::denoise_document(doc, options, control);
-      };
+  md::ReadLimits limits;           // for every input; a job's own max_vertices may lower it
+  ProcessFunction process = md::process;  // a job it throws for fails alone (500, or 507 for bad_alloc)
 };
 
 class JobQueue {

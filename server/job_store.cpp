@@ -93,7 +93,7 @@ nlohmann::json record_of(const Job& job) {
                       {"state", state_name(job.state)},
                       {"params", [&] {
                          nlohmann::json p = job.params.to_json();
-                         p["iterations_given"] = job.params.iterations_given;
+                         p["max_vertices"] = job.params.max_vertices;
                          return p;
                        }()},
                       {"input_format", md::format_name(job.input_format)},
@@ -187,15 +187,15 @@ md::StatusOr<std::vector<std::shared_ptr<Job>>> JobStore::open() {
 }
 
 std::shared_ptr<Job> JobStore::create(const JobParams& params, md::MeshFormat input_format, std::string_view input,
-                                      std::shared_ptr<const md::MeshDocument> document, StoreError& error) {
+                                      StoreError& error) {
   auto job = std::make_shared<Job>();
   job->id = random_job_id();
   job->params = params;
   job->input_format = input_format;
   job->input_bytes = input.size();
   job->created = Clock::now();
-  job->total_iterations = params.ntf.iterations;
-  job->document = std::move(document);
+  if (auto it = params.method.values.find("iterations"); it != params.method.values.end())
+    job->total_iterations = static_cast<int>(it->second);
   const fs::path dir = job_dir(job->id);
   std::error_code ec;
   if (!fs::create_directories(dir, ec) || ec) {

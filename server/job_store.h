@@ -49,7 +49,7 @@ class JobStore {
   // A new queued job with a fresh 128-bit random id; its input and record are on disk when
   // this returns.
   std::shared_ptr<Job> create(const JobParams& params, md::MeshFormat input_format, std::string_view input,
-                              std::shared_ptr<const md::MeshDocument> document, StoreError& error);
+                              StoreError& error);
 
   std::shared_ptr<Job> find(const std::string& id) const;  // null for unknown or malformed ids
 

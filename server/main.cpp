@@ -13,6 +13,7 @@
 #include "job_queue.h"
 #include "job_store.h"
 #include "log.h"
+#include "method_json.h"
 #include "util/huge_pages.h"
 
 
@@ -23,6 +24,10 @@ int main(int argc, char** argv) {
   if (!config) return exit_code;
   if (config->print_routes) {
     std::fputs(mds::HttpServer::route_list().c_str(), stdout);
+    return 0;
+  }
+  if (config->print_method_schema) {
+    std::puts(mds::method_schema_document().dump(2).c_str());
     return 0;
   }
   mds::setup_logging(config->log_json, config->log_level);
@@ -46,8 +51,7 @@ int main(int argc, char** argv) {
   queue_options.workers = config->workers;
   queue_options.threads_per_job = config->threads_per_job;
   queue_options.capacity = std::max(config->queue_size, recovered.value().size());
-  queue_options.limits.max_vertices = config->max_vertices;
-  queue_options.limits.max_triangles = 4 * config->max_vertices;
+  queue_options.limits.limit_vertices(config->max_vertices);
   mds::JobQueue queue(queue_options, store, metrics);
   for (const auto& job : recovered.value()) queue.submit(job);
   queue.start();

@@ -12,7 +12,7 @@ add_executable(meshdenoise_tests
   test_shared.cpp
   test_draco_limits.cpp
 )
-target_link_libraries(meshdenoise_tests PRIVATE meshdenoise_io GTest::gtest_main)
+target_link_libraries(meshdenoise_tests PRIVATE meshdenoise_pipeline GTest::gtest_main)
 # The I/O tests look inside the glTF/Draco documents: same tinygltf macros as meshdenoise_io.
 target_include_directories(meshdenoise_tests PRIVATE /usr/include/nlohmann)
 target_compile_definitions(meshdenoise_tests PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE
@@ -28,7 +28,7 @@ if(TARGET meshdenoise-server)
   add_subdirectory(fuzz)
   add_executable(meshdenoise_server_tests helpers.cpp server_process.cpp test_server.cpp test_server_faults.cpp
     test_server_hostile.cpp test_proxy.cpp)
-  target_link_libraries(meshdenoise_server_tests PRIVATE meshdenoise_io PkgConfig::HTTPLIB GTest::gtest_main)
+  target_link_libraries(meshdenoise_server_tests PRIVATE meshdenoise_pipeline PkgConfig::HTTPLIB GTest::gtest_main)
   target_include_directories(meshdenoise_server_tests PRIVATE /usr/include/nlohmann)
   target_compile_definitions(meshdenoise_server_tests PRIVATE MESHDENOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     MESHDENOISE_BIN_DIR="${CMAKE_BINARY_DIR}/bin" TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE

@@ -16,7 +16,7 @@ namespace {
 std::string drc_of(const TriMesh& mesh, int compression_level) {
   MeshDocument doc;
   doc.parts.push_back(mesh);
-  auto result = denoise_document(doc, NtfOptions{}, {});
+  auto result = denoise_document(doc, method_request("ntf").value(), {});
   WriteOptions w;
   w.format = MeshFormat::kDrc;
   w.draco_compression_level = compression_level;

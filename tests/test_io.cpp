@@ -21,9 +21,7 @@ MeshDocument document_of(const TriMesh& mesh) {
 }
 
 DocumentResult denoise(const MeshDocument& doc, int iterations = 5) {
-  NtfOptions o;
-  o.iterations = iterations;
-  auto r = denoise_document(doc, o, {});
+  auto r = denoise_document(doc, method_request("ntf", {{"iterations", iterations}}).value(), {});
   EXPECT_TRUE(r.ok()) << r.status().message();
   return std::move(r).value();
 }

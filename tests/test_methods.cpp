@@ -1,10 +1,20 @@
-// Every method: selectable by name, reduces noise, honours cancel and progress, gives the
-// same result for 1 and 2 threads, and carries the §5 saliency of its output.
+// Every method of the table: selectable by name, reduces noise, honours cancel and progress,
+// gives the same result for 1 and 2 threads, carries the §5 saliency of its output, and runs
+// with each parameter at either end of its range. A method added to core/denoise/methods/ is
+// tested by these without a line here.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
+#include <functional>
+#include <map>
+#include <set>
 
+#include "denoise/adaptive.h"
+#include "denoise/method_registry.h"
 #include "denoise/methods.h"
+#include "denoise/ntf.h"
 #include "eval/metrics.h"
 #include "helpers.h"
 #include "mesh/adjacency.h"
@@ -14,42 +24,42 @@ namespace {
 
 TEST(Methods, NamesRoundTrip) {
   EXPECT_EQ(all_methods().size(), 8u);
-  for (Method m : all_methods()) EXPECT_EQ(method_from_name(method_name(m)), m);
-  EXPECT_FALSE(method_from_name("median"));
-  EXPECT_EQ(method_from_name("bilateral-normal"), Method::kBilateralNormal);
+  for (const MethodSpec* m : all_methods()) EXPECT_EQ(find_method(m->name), m);
+  EXPECT_EQ(find_method("median"), nullptr);
+  EXPECT_EQ(default_method().name, "ntf");
 }
 
 TEST(Methods, EachRemovesRoughnessAndOnlyLaplacianShrinksAndRoundsEdges) {
   const TriMesh clean = test::subdivided_octahedron(4);
   const TriMesh noisy = test::add_noise(clean, 0.2, 21);
   const QualityFigures before = evaluate_quality(noisy, clean);
-  for (Method m : all_methods()) {
-    MethodOptions o;
-    o.method = m;
+  for (const MethodSpec* spec : all_methods()) {
+    const MethodRequest o{spec, default_params(*spec)};
+    const char* m = spec->name.c_str();
     auto r = denoise(noisy, o);
-    ASSERT_TRUE(r.ok()) << method_name(m) << ": " << r.status().message();
+    ASSERT_TRUE(r.ok()) << m << ": " << r.status().message();
     const QualityFigures after = evaluate_quality(r.value().mesh, clean);
-    std::printf("%-17s Ea %.2f -> %.2f  roughness %.2f -> %.2f  volume %+.2f %%\n", method_name(m), before.ea_deg,
+    std::printf("%-17s Ea %.2f -> %.2f  roughness %.2f -> %.2f  volume %+.2f %%\n", m, before.ea_deg,
                 after.ea_deg, before.noncrease_mae_deg, after.noncrease_mae_deg, after.volume_change_pct);
-    EXPECT_LT(after.noncrease_mae_deg, 0.5 * before.noncrease_mae_deg) << method_name(m);  // noise on flat parts
-    EXPECT_EQ(r.value().saliency.classes.size(), clean.vertex_count()) << method_name(m);
-    EXPECT_EQ(r.value().mesh.triangles, clean.triangles) << method_name(m);
-    if (m == Method::kLaplacian) {
+    EXPECT_LT(after.noncrease_mae_deg, 0.5 * before.noncrease_mae_deg) << m;  // noise on flat parts
+    EXPECT_EQ(r.value().saliency.classes.size(), clean.vertex_count()) << m;
+    EXPECT_EQ(r.value().mesh.triangles, clean.triangles) << m;
+    if (spec->name == "laplacian") {
       // Uniform smoothing rounds the octahedron's edges and shrinks it: worse normals overall.
       EXPECT_GT(after.ea_deg, before.ea_deg);
       EXPECT_LT(after.volume_change_pct, -20.0);
     } else {
-      EXPECT_LT(after.ea_deg, before.ea_deg) << method_name(m);
-      EXPECT_LT(std::abs(after.volume_change_pct), 2.0) << method_name(m);
+      EXPECT_LT(after.ea_deg, before.ea_deg) << m;
+      EXPECT_LT(std::abs(after.volume_change_pct), 2.0) << m;
     }
   }
 }
 
 TEST(Methods, CancelProgressAndThreadsAreHonouredByEvery) {
   const TriMesh noisy = test::add_noise(test::grid_cube(20), 0.2, 22);  // 2402 vertices: parallel path
-  for (Method m : all_methods()) {
-    MethodOptions o;
-    o.method = m;
+  for (const MethodSpec* spec : all_methods()) {
+    const MethodRequest o{spec, default_params(*spec)};
+    const char* m = spec->name.c_str();
     std::atomic<bool> cancel{false};
     int reports = 0;
     RunControl control;
@@ -57,14 +67,14 @@ TEST(Methods, CancelProgressAndThreadsAreHonouredByEvery) {
     control.on_progress = [&](const Progress&) {
       if (++reports == 2) cancel = true;
     };
-    EXPECT_EQ(denoise(noisy, o, control).status().code(), StatusCode::kCancelled) << method_name(m);
-    EXPECT_LE(reports, 3) << method_name(m);
+    EXPECT_EQ(denoise(noisy, o, control).status().code(), StatusCode::kCancelled) << m;
+    EXPECT_LE(reports, 3) << m;
     RunControl one, two;
     one.threads = 1;
     two.threads = 2;
     auto a = denoise(noisy, o, one), b = denoise(noisy, o, two);
-    ASSERT_TRUE(a.ok() && b.ok()) << method_name(m);
-    EXPECT_EQ(a.value().mesh.positions, b.value().mesh.positions) << method_name(m);
+    ASSERT_TRUE(a.ok() && b.ok()) << m;
+    EXPECT_EQ(a.value().mesh.positions, b.value().mesh.positions) << m;
   }
 }
 
@@ -72,19 +82,111 @@ TEST(Methods, BoundaryVerticesStayFixedInEvery) {
   TriMesh open = test::add_noise(test::subdivided_octahedron(3), 0.1, 23);
   open.triangles.erase(open.triangles.begin(), open.triangles.begin() + 4);  // a hole
   const Adjacency adj = build_adjacency(open);
-  for (Method m : all_methods()) {
-    MethodOptions o;
-    o.method = m;
+  for (const MethodSpec* spec : all_methods()) {
+    const MethodRequest o{spec, default_params(*spec)};
+    const char* m = spec->name.c_str();
     auto r = denoise(open, o);
-    ASSERT_TRUE(r.ok()) << method_name(m);
+    ASSERT_TRUE(r.ok()) << m;
     int fixed = 0;
     for (std::size_t v = 0; v < open.vertex_count(); ++v) {
       if (!adj.fixed[v]) continue;
       ++fixed;
-      EXPECT_EQ(r.value().mesh.positions[v], open.positions[v]) << method_name(m) << " vertex " << v;
+      EXPECT_EQ(r.value().mesh.positions[v], open.positions[v]) << m << " vertex " << v;
     }
     EXPECT_GE(fixed, 4);
   }
+}
+
+TEST(MethodTable, EveryEntryIsComplete) {
+  int defaults = 0;
+  for (const MethodSpec* m : all_methods()) {
+    defaults += m->is_default;
+    EXPECT_FALSE(m->summary.empty()) << m->name;
+    EXPECT_TRUE(m->run) << m->name;
+    ASSERT_NE(find_param(*m, "crease_angle"), nullptr) << m->name << ": the §5 saliency of its output needs it";
+    std::set<std::string> names;
+    for (const ParamSpec& p : m->params) {
+      EXPECT_TRUE(names.insert(p.name).second) << m->name << " lists " << p.name << " twice";
+      EXPECT_TRUE(std::all_of(p.name.begin(), p.name.end(), [](char c) { return std::islower(c) || c == '_'; })) << p.name;
+      EXPECT_FALSE(p.description.empty()) << m->name << " " << p.name;
+      EXPECT_TRUE(check_param(p, p.default_value).ok()) << m->name << " " << p.name << ": default out of its range";
+    }
+    for (const std::string& stage : m->stages)  // the statistics' "seconds" holds these beside its own
+      EXPECT_TRUE(stage != "saliency" && stage != "denoise" && stage != "queued" && stage != "run") << stage;
+    if (m->check) EXPECT_TRUE(m->check(default_params(*m)).ok()) << m->name << ": defaults break its own rule";
+  }
+  EXPECT_EQ(defaults, 1);
+}
+
+TEST(MethodTable, ValuesAreParsedCheckedAndRefusedWithTheReason) {
+  const MethodSpec& ntf = *find_method("ntf");
+  auto ok = resolve_params(ntf, std::map<std::string, std::string, std::less<>>{{"iterations", "7"}, {"crease_angle", "25.5"}});
+  ASSERT_TRUE(ok.ok()) << ok.status().message();
+  EXPECT_EQ(ok.value().at("iterations"), 7);
+  EXPECT_EQ(ok.value().at("crease_angle"), 25.5);
+  EXPECT_EQ(ok.value().at("tensor_iterations"), 3);  // the default
+  auto message = [&](const MethodSpec& m, std::string name, std::string value) {
+    auto r = resolve_params(m, std::map<std::string, std::string, std::less<>>{{name, value}});
+    EXPECT_FALSE(r.ok()) << name << "=" << value;
+    EXPECT_EQ(r.status().code(), StatusCode::kUnprocessable);
+    return r.status().message();
+  };
+  EXPECT_EQ(message(ntf, "iterations", "5000"), "parameter iterations must be an integer in [0, 1000], got 5000");
+  EXPECT_EQ(message(ntf, "iterations", "2.5"), "parameter iterations must be an integer in [0, 1000], got 2.5");
+  EXPECT_EQ(message(ntf, "crease_angle", "180"), "parameter crease_angle must be a number in (0, 180), got 180");
+  EXPECT_EQ(message(ntf, "crease_angle", "nan"), "parameter crease_angle must be a number, got 'nan'");
+  EXPECT_EQ(message(ntf, "crease_angle", "1e999"), "parameter crease_angle must be a number, got '1e999'");
+  EXPECT_EQ(message(ntf, "crease_angle", "10 "), "parameter crease_angle must be a number, got '10 '");
+  EXPECT_NE(message(ntf, "sigma_s", "0.3").find("sigma_s is one of adaptive, bilateral-normal, fnf, guided-normal, not "
+                                                "of method ntf"), std::string::npos);
+  EXPECT_NE(message(ntf, "sigma", "1").find("unknown parameter 'sigma' for method ntf; its parameters are crease_angle, "
+                                            "iterations, tensor_iterations, stop_tolerance"), std::string::npos);
+  EXPECT_NE(message(*find_method("taubin"), "mu", "-0.1").find("taubin needs mu < -lambda"), std::string::npos);
+}
+
+// The table runs each method with exactly the options its typed function takes by default.
+TEST(MethodTable, DefaultsRunExactlyTheTypedFunctions) {
+  const TriMesh noisy = test::add_noise(test::subdivided_octahedron(3), 0.2, 24);
+  const std::map<std::string, std::function<StatusOr<DenoiseResult>()>> typed = {
+      {"ntf", [&] { return denoise_ntf(noisy, NtfOptions{}, {}); }},
+      {"laplacian", [&] { return denoise_laplacian(noisy, LaplacianOptions{}, {}); }},
+      {"taubin", [&] { return denoise_taubin(noisy, TaubinOptions{}, {}); }},
+      {"amcf", [&] { return denoise_amcf(noisy, AmcfOptions{}, {}); }},
+      {"fnf", [&] { return denoise_fnf(noisy, FnfOptions{}, {}); }},
+      {"bilateral-normal", [&] { return denoise_bilateral_normal(noisy, BilateralNormalOptions{}, {}); }},
+      {"guided-normal", [&] { return denoise_guided_normal(noisy, GuidedNormalOptions{}, {}); }},
+      {"adaptive", [&] { return denoise_adaptive(noisy, AdaptiveOptions{}, {}); }},
+  };
+  for (const MethodSpec* m : all_methods()) {
+    if (!typed.count(m->name)) continue;  // a method without a typed function of its own
+    auto table = denoise(noisy, *m, default_params(*m));
+    auto direct = add_saliency(typed.at(m->name)(), 10.0, {});
+    ASSERT_TRUE(table.ok() && direct.ok()) << m->name;
+    EXPECT_EQ(table.value().mesh.positions, direct.value().mesh.positions) << m->name;
+    EXPECT_EQ(table.value().saliency.classes, direct.value().saliency.classes) << m->name;
+  }
+}
+
+TEST(MethodTable, EveryParameterAtEitherEndOfItsRangeRuns) {
+  const TriMesh noisy = test::add_noise(test::subdivided_octahedron(2), 0.2, 25);
+  int runs = 0;
+  for (const MethodSpec* m : all_methods())
+    for (const ParamSpec& p : m->params)
+      for (double end : {p.min, p.max}) {
+        const bool exclusive = end == p.min ? p.min_exclusive : p.max_exclusive;
+        const double inside = end == p.min ? 1e-6 : -1e-6;
+        ParamValues given = {{p.name, exclusive ? end + inside * std::max(1.0, std::abs(end)) : end}};
+        auto values = resolve_params(*m, given);
+        if (!values.ok()) {  // only the method's own rule may refuse an end of a range
+          EXPECT_TRUE(m->check) << m->name << " " << p.name << ": " << values.status().message();
+          continue;
+        }
+        auto r = denoise(noisy, *m, values.value());
+        ASSERT_TRUE(r.ok()) << m->name << " " << p.name << "=" << given.begin()->second << ": " << r.status().message();
+        for (const Vec3& v : r.value().mesh.positions) ASSERT_TRUE(v.allFinite()) << m->name << " " << p.name;
+        ++runs;
+      }
+  std::printf("%d runs at the ends of the ranges\n", runs);
 }
 
 }  // namespace

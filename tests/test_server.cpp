@@ -2,6 +2,7 @@
 // would: uploads in every format, polling, SSE, results, cancellation, errors, a full queue,
 // concurrency, restart after kill -9, SIGTERM, and the OpenAPI description.
 // (md headers first: httplib.h's <resolv.h> breaks Eigen when included before it.)
+#include "denoise/method_registry.h"
 #include "helpers.h"
 #include "io/gltf_model.h"
 #include "io/mesh_io.h"
@@ -11,7 +12,9 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <csignal>
+#include <cstdio>
 #include <map>
 #include <thread>
 
@@ -96,6 +99,18 @@ class ServerTest : public test::ServerFixture {
     EXPECT_NE(p["detail"].get<std::string>().find(words), std::string::npos) << p["detail"];
     save_sample("Problem", res->body);
   }
+  // An upload that passes the connection thread's look at its first bytes but that the worker
+  // cannot read: the job fails with the problem, and POST /v1/denoise answers with it.
+  void expect_job_fails(const std::string& body, const std::string& type, int status, const std::string& words) {
+    auto res = client_->Post("/v1/jobs", body, type);
+    ASSERT_TRUE(res);
+    ASSERT_EQ(res->status, 202) << res->body;
+    const json done = wait_done(json::parse(res->body)["id"]);
+    EXPECT_EQ(done["state"], "failed") << done.dump();
+    EXPECT_EQ(done["error"]["status"], status) << done.dump();
+    EXPECT_NE(done["error"]["detail"].get<std::string>().find(words), std::string::npos) << done.dump();
+    expect_problem(client_->Post("/v1/denoise", body, type), status, words);
+  }
 
 };
 
@@ -162,14 +177,15 @@ TEST_F(ServerTest, ErrorsAreProblemDocumentsThatSayWhatToFix) {
   expect_problem(client_->Post("/v1/jobs?crease_angle=abc", glb, "model/gltf-binary"), 422, "crease_angle");
   expect_problem(client_->Post("/v1/jobs?colour=red", glb, "model/gltf-binary"), 422, "unknown parameter");
   expect_problem(client_->Post("/v1/jobs?method=median", glb, "model/gltf-binary"), 422, "bilateral-normal");
-  expect_problem(client_->Post("/v1/jobs", "glTF but not really", "model/gltf-binary"), 400, "GLB");
+  expect_problem(client_->Post("/v1/jobs", "not glTF at all", "model/gltf-binary"), 400, "magic 'glTF' is missing");
+  expect_job_fails("glTF but not really", "model/gltf-binary", 400, "GLB");
   expect_problem(client_->Post("/v1/jobs", std::string(300000, 'x'), "model/gltf-binary"), 413, "larger than the limit");
   expect_problem(client_->Get("/v1/jobs/0123456789abcdef0123456789abcdef"), 404, "no job");
   expect_problem(client_->Get("/v1/jobs/..%2F..%2Fetc"), 404, "no ");  // never a path from client text
   expect_problem(client_->Get("/v1/nothing"), 404, "no route");
   const std::string lines = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
   const std::string pointless = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n";
-  expect_problem(client_->Post("/v1/jobs?format=ply", pointless, "application/octet-stream"), 422, "no triangles");
+  expect_job_fails(pointless, "model/x-ply", 422, "no triangle");
   EXPECT_EQ(submit(lines, MeshFormat::kOff)["parameters"]["output"], "glb");
   // A job still running (1000 iterations on 2k triangles take a second) has no result yet.
   const json job = submit(test::noisy_octahedron_file(MeshFormat::kGlb, 4), MeshFormat::kGlb, "?iterations=1000");
@@ -203,6 +219,54 @@ TEST_F(ServerTest, EveryMethodRunsAsAJob) {
   }
 }
 
+// A value of `p` other than its default, inside its range: a step towards the middle.
+double other_value(const ParamSpec& p) {
+  if (p.type == ParamType::kInteger) return p.default_value + 1 <= p.max ? p.default_value + 1 : p.default_value - 1;
+  const double v = p.default_value == 0 ? 0.5 * (p.min + p.max) : 0.9 * p.default_value;
+  return check_param(p, v).ok() ? v : 0.5 * (p.min + p.max);
+}
+
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// Every parameter of every method is a query field named as in the table; the job runs the
+// pipeline the CLI runs, so its result is the CLI's output file byte for byte.
+TEST_F(ServerTest, EveryParameterOfEveryMethodIsSetOverHttpAndTheResultIsTheCliOutput) {
+  ASSERT_NO_FATAL_FAILURE(start());
+  const fs::path dir = test::make_temp_dir("cli_vs_server");
+  const std::string mesh = test::noisy_octahedron_file(MeshFormat::kGlb);
+  test::write_file(dir / "in.glb", mesh);
+  for (const MethodSpec* m : all_methods()) {
+    std::string query = "?method=" + m->name, flags = " --method " + m->name;
+    std::map<std::string, double> chosen;
+    for (const ParamSpec& p : m->params) {
+      chosen[p.name] = p.name == "iterations" ? 3 : other_value(p);
+      query += "&" + p.name + "=" + number(chosen[p.name]);
+      std::string flag = p.name;
+      std::replace(flag.begin(), flag.end(), '_', '-');
+      flags += " --" + flag + " " + number(chosen[p.name]);
+    }
+    const json job = submit(mesh, MeshFormat::kGlb, query);
+    for (const auto& [name, value] : chosen) EXPECT_DOUBLE_EQ(job["parameters"][name].get<double>(), value) << m->name << " " << name;
+    const json done = wait_done(job["id"]);
+    ASSERT_EQ(done["state"], "succeeded") << m->name << " " << done.dump();
+    for (const std::string& stage : m->stages) EXPECT_TRUE(done["statistics"]["seconds"].contains(stage)) << stage;
+    auto res = client_->Get(("/v1/jobs/" + job["id"].get<std::string>() + "/result").c_str());
+    ASSERT_TRUE(res && res->status == 200);
+    const fs::path out = dir / (m->name + ".glb");
+    ASSERT_EQ(test::run_command((test::bin_dir() / "meshdenoise").string() + " -q" + flags + " " + (dir / "in.glb").string() +
+                                " " + out.string()), 0) << flags;
+    EXPECT_TRUE(test::read_file(out) == res->body) << m->name << ": the server's result differs from the CLI's output";
+  }
+  expect_problem(client_->Post("/v1/jobs?method=ntf&sigma_s=0.3", mesh, "model/gltf-binary"), 422,
+                 "sigma_s is one of adaptive, bilateral-normal, fnf, guided-normal, not of method ntf");
+  expect_problem(client_->Post("/v1/jobs?method=taubin&mu=-0.1", mesh, "model/gltf-binary"), 422, "mu < -lambda");
+  fs::remove_all(dir);
+}
+
 TEST_F(ServerTest, EveryExternalTestFileGetsASuccessOrAProblemAndTheServerStaysUp) {
   if (test::shared_dir().empty()) GTEST_SKIP() << "../shared is absent: skipping the external-file sweep";
   ASSERT_NO_FATAL_FAILURE(start({"--queue-size", "512"}));
@@ -224,17 +288,32 @@ TEST_F(ServerTest, EveryExternalTestFileGetsASuccessOrAProblemAndTheServerStaysU
     EXPECT_EQ(res->get_header_value("Content-Type"), "application/problem+json") << entry.path();
     EXPECT_FALSE(json::parse(res->body)["detail"].get<std::string>().empty()) << entry.path();
   }
+  // The worker reads each accepted file: it succeeds, or fails with a problem of the client's making.
   int succeeded = 0;
-  for (const std::string& id : accepted) succeeded += wait_done(id)["state"] == "succeeded";
+  std::map<int, int> failures;
+  for (const std::string& id : accepted) {
+    const json done = wait_done(id);
+    if (done["state"] == "succeeded") {
+      ++succeeded;
+      continue;
+    }
+    EXPECT_EQ(done["state"], "failed") << done.dump();
+    const int status = done["error"].value("status", 0);
+    EXPECT_TRUE(status >= 400 && status < 500) << done.dump();
+    EXPECT_FALSE(done["error"].value("detail", "").empty()) << done.dump();
+    ++failures[status];
+  }
   EXPECT_EQ(status_of(client_->Get("/healthz")), 200);
-  std::printf("%d files:", files);
+  std::printf("%d files: at upload", files);
   for (const auto& [status, n] : answers) std::printf(" %d x %d", n, status);
-  std::printf("; %d of %zu accepted jobs succeeded\n", succeeded, accepted.size());
+  std::printf("; of the %zu accepted, %d succeeded and", accepted.size(), succeeded);
+  for (const auto& [status, n] : failures) std::printf(" %d failed %d", n, status);
+  std::printf("\n");
   EXPECT_GT(files, 150);
-  EXPECT_EQ(succeeded, static_cast<int>(accepted.size()));
+  EXPECT_GT(succeeded, 20);
   const fs::path probes = test::shared_dir() / "data" / "external" / "generated-probes";
-  expect_problem(client_->Post("/v1/jobs", test::read_file(probes / "evil_abs_uri.gltf"), "model/gltf+json"), 415, "external file");
-  expect_problem(client_->Post("/v1/jobs", test::read_file(probes / "evil_draco.gltf"), "model/gltf+json"), 400, "bufferView 99");
+  expect_job_fails(test::read_file(probes / "evil_abs_uri.gltf"), "model/gltf+json", 415, "external file");
+  expect_job_fails(test::read_file(probes / "evil_draco.gltf"), "model/gltf+json", 400, "bufferView 99");
 }
 
 TEST_F(ServerTest, FinishedJobsExpireAfterTheRetention) {
@@ -390,6 +469,18 @@ TEST_F(ServerTest, EveryRouteIsInTheOpenApiDescriptionAndResponsesMatchItsSchema
                                        samples_dir().string() + " 2>&1", &out);
   EXPECT_EQ(rc, 0) << out;
   std::printf("%s", out.c_str());
+}
+
+// The method part of the API description is the method table's: a method added, or a parameter
+// changed, fails here until the schema is written again.
+TEST(ApiDescription, ProtoMethodsSchemaIsTheMethodTable) {
+  std::string out;
+  ASSERT_EQ(test::run_command((test::bin_dir() / "meshdenoise-server").string() + " --print-method-schema", &out), 0);
+  const json generated = json::parse(out);
+  const json checked_in = json::parse(test::read_file(test::source_dir() / "proto" / "methods.schema.json"));
+  EXPECT_TRUE(generated == checked_in)
+      << "proto/methods.schema.json is not what the method table gives; write it again with\n"
+         "  build/bin/meshdenoise-server --print-method-schema > proto/methods.schema.json";
 }
 
 TEST(ServerResults, PassTheKhronosValidatorAndDraco3d) {

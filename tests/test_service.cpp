@@ -18,11 +18,8 @@ namespace {
 const char* kTriangleOff = "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0.1\n3 0 1 2\n3 1 3 2\n";
 
 std::shared_ptr<Job> add_job(JobStore& store, JobQueue& queue) {
-  auto doc = md::read_mesh(kTriangleOff, md::MeshFormat::kOff);
-  EXPECT_TRUE(doc.ok());
   StoreError error;
-  auto job = store.create(JobParams{}, md::MeshFormat::kOff, kTriangleOff,
-                          std::make_shared<md::MeshDocument>(std::move(doc).value()), error);
+  auto job = store.create(JobParams{}, md::MeshFormat::kOff, kTriangleOff, error);
   EXPECT_TRUE(job) << error.message;
   EXPECT_TRUE(queue.submit(job));
   return job;
@@ -47,12 +44,12 @@ TEST(JobQueue, ACoreThatThrowsOrRunsOutOfMemoryFailsOnlyItsJob) {
   QueueOptions options;
   options.workers = 1;  // one worker must survive both failures
   std::atomic<int> calls{0};
-  options.denoise = [&](const md::MeshDocument& doc, const md::MethodOptions& method, const md::RunControl& control) {
+  options.process = [&](std::string input, const md::ProcessOptions& process, const md::RunControl& control) {
     switch (calls++) {
       case 0: throw std::bad_alloc();
       case 1: throw std::runtime_error("a bug in the core");
       case 2: throw 42;  // not even an exception type
-      default: return md::denoise_document(doc, method, control);
+      default: return md::process(std::move(input), process, control);
     }
   };
   JobQueue queue(options, store, metrics);

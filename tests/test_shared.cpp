@@ -33,11 +33,11 @@ CaseFigures run_case(const fs::path& noisy_file, MeshFormat format, const TriMes
   auto doc = read_mesh(test::read_file(noisy_file), format);
   EXPECT_TRUE(doc.ok()) << noisy_file << ": " << doc.status().message();
   if (!doc.ok()) return {};
-  auto result = denoise_document(doc.value(), NtfOptions{}, {});
+  auto result = denoise_document(doc.value(), method_request("ntf").value(), {});
   EXPECT_TRUE(result.ok()) << result.status().message();
   TriMesh out{result.value().outputs[0].positions, doc.value().parts[0].triangles};
   return {mean_normal_error_deg(doc.value().parts[0], truth), mean_normal_error_deg(out, truth),
-          volume_change_pct(out, truth), result.value().summary.seconds.total};
+          volume_change_pct(out, truth), result.value().summary.seconds};
 }
 
 TEST(Corpus, EveryNoisyMeshIsDenoisedWithoutShrinkageAndWithMuchLowerNormalError) {
@@ -161,9 +161,7 @@ TEST(External, EveryFileIsReadOrRefusedWithAMessageAndNothingOutsideIsRead) {
       ++outcomes["refused " + std::to_string(static_cast<int>(doc.status().code()))];
       continue;
     }
-    NtfOptions quick;
-    quick.iterations = 2;
-    auto result = denoise_document(doc.value(), quick, {});
+    auto result = denoise_document(doc.value(), method_request("ntf", {{"iterations", 2}}).value(), {});
     if (!result.ok()) {
       EXPECT_FALSE(result.status().message().empty()) << entry.path();
       ++outcomes["not denoisable " + std::to_string(static_cast<int>(result.status().code()))];

@@ -1,22 +1,24 @@
-// meshdenoise IN OUT: denoise one mesh file with the normal-tensor method.
+// meshdenoise IN OUT: denoise one mesh file with any method of the table (the normal-tensor one by default).
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <map>
 
+#include "denoise/method_registry.h"
 #include "io/file_bytes.h"
 #include "io/mesh_io.h"
-#include "pipeline/denoise_document.h"
+#include "pipeline/process.h"
 #include "util/huge_pages.h"
 
 namespace {
 
 struct CliArgs {
   std::string input, output, saliency_csv;
-  std::string method = "ntf";
-  md::MethodOptions options;
-  double crease_angle = 10.0;
-  int iterations = -1;  // -1: the method's own default
+  std::string method;
+  std::map<std::string, std::string, std::less<>> param_texts;  // every parameter name -> what was typed
+  std::map<std::string, CLI::Option*> param_options;
   int threads = 0;
   bool draco = false;
   int draco_bits = 14;
@@ -36,38 +38,77 @@ void draw_progress(const md::Progress& p) {
   std::fflush(stderr);
 }
 
+std::string flag_of(std::string name) {
+  std::replace(name.begin(), name.end(), '_', '-');
+  return "--" + name;
+}
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+// "ntf: N: outer iterations (40 iterations, [0, 1000]); laplacian, amcf: ..." for one parameter
+// name, methods that describe it alike named together.
+std::string param_help(const std::string& name) {
+  std::vector<std::pair<std::string, std::string>> groups;  // what it is -> the methods it is that in
+  for (const md::MethodSpec* m : md::all_methods()) {
+    const md::ParamSpec* p = md::find_param(*m, name);
+    if (!p) continue;
+    const std::string text = p->description + " (" + number_text(p->default_value) + (p->unit.empty() ? "" : " " + p->unit) +
+                             ", " + (p->min_exclusive ? "(" : "[") + number_text(p->min) + ", " + number_text(p->max) +
+                             (p->max_exclusive ? ")" : "]") + ")";
+    auto same = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == text; });
+    if (same == groups.end()) groups.push_back({text, m->name});
+    else same->second += ", " + m->name;
+  }
+  std::string help;
+  for (const auto& [text, methods] : groups) help += (help.empty() ? "" : "; ") + methods + ": " + text;
+  return help;
+}
+
+// One option per parameter name of any method; which method it applies to is checked after parsing.
+void add_param_options(CLI::App& app, CliArgs& args) {
+  for (const md::MethodSpec* m : md::all_methods())
+    for (const md::ParamSpec& p : m->params) {
+      if (args.param_options.count(p.name)) continue;
+      args.param_options[p.name] = app.add_option(flag_of(p.name), args.param_texts[p.name], param_help(p.name))
+                                       ->type_name(p.type == md::ParamType::kInteger ? "INT" : "NUMBER");
+    }
+}
+
 int run(const CliArgs& args) {
   const auto in_format = md::format_from_extension(args.input);
   const auto out_format = md::format_from_extension(args.output);
   if (!in_format) return fail("cannot tell the format of '" + args.input + "' (use .glb .gltf .drc .off .ply .obj)");
   if (!out_format) return fail("cannot tell the format of '" + args.output + "' (use .glb .gltf .drc .off .ply .obj)");
+  md::ProcessOptions options;
+  options.input_format = *in_format;
+  const md::MethodSpec* method = args.method.empty() ? &md::default_method() : md::find_method(args.method);
+  std::map<std::string, std::string, std::less<>> given;
+  for (const auto& [name, option] : args.param_options)
+    if (option->count() > 0) given[name] = args.param_texts.at(name);
+  auto values = md::resolve_params(*method, given);
+  if (!values.ok()) return fail(values.status().message());
+  options.method = {method, std::move(values).value()};
+  options.write.format = *out_format;
+  options.write.draco = args.draco;
+  options.write.draco_position_bits = args.draco_bits;
   std::string bytes;
   if (!md::read_file_bytes(args.input, bytes)) return fail("cannot read '" + args.input + "'");
-  auto doc = md::read_mesh(bytes, *in_format);
-  if (!doc.ok()) return fail(args.input + ": " + doc.status().message());
-  std::string().swap(bytes);  // the document holds what the writer needs; a scan's file is 100+ MB
 
   md::RunControl control;
   control.threads = args.threads;
   const bool show_progress = !args.quiet && isatty(STDERR_FILENO);
-  if (show_progress) control.on_progress = draw_progress;
-  md::MethodOptions options = args.options;
-  options.method = *md::method_from_name(args.method);
-  md::set_crease_angle(options, args.crease_angle);
-  if (args.iterations >= 0) md::set_main_iterations(options, args.iterations);
-  auto result = md::denoise_document(doc.value(), options, control);
+  if (show_progress)
+    control.on_progress = [](const md::Progress& p) {
+      if (std::string_view(p.stage) != "reading" && std::string_view(p.stage) != "writing") draw_progress(p);
+    };
+  auto result = md::process(std::move(bytes), options, control);
   if (show_progress) std::fprintf(stderr, "\n");
   if (!result.ok()) return fail(args.input + ": " + result.status().message());
-
-  md::WriteOptions write;
-  write.format = *out_format;
-  write.draco = args.draco;
-  write.draco_position_bits = args.draco_bits;
-  write.legend_method = args.method;
-  write.legend_crease_angle_deg = args.crease_angle;
-  auto out = md::write_mesh(doc.value(), result.value().outputs, write);
-  if (!out.ok()) return fail(args.output + ": " + out.status().message());
-  if (!md::write_file_bytes(args.output, out.value())) return fail("cannot write '" + args.output + "'");
+  if (!md::write_file_bytes(args.output, result.value().bytes)) return fail("cannot write '" + args.output + "'");
   if (!args.saliency_csv.empty() && !md::write_file_bytes(args.saliency_csv, md::saliency_csv(result.value().outputs)))
     return fail("cannot write '" + args.saliency_csv + "'");
 
@@ -76,7 +117,7 @@ int run(const CliArgs& args) {
     std::printf("%s: %zu vertices (%zu welded), %zu faces, %zu crease, %zu corner, %d iterations, %.3f s, "
                 "mean displacement %.6g\n",
                 args.output.c_str(), s.vertices, s.welded_vertices, s.faces, s.crease, s.corner, s.iterations,
-                s.seconds.total, s.mean_displacement);
+                s.seconds, s.mean_displacement);
   return 0;
 }
 
@@ -88,31 +129,14 @@ int main(int argc, char** argv) {
   CLI::App app{"meshdenoise: feature-preserving mesh denoising (normal tensor framework, Tsuchie & Higashi 2012)"};
   app.add_option("input", args.input, "input mesh (.glb .gltf .drc .off .ply .obj)")->required();
   app.add_option("output", args.output, "output mesh; the format follows the extension")->required();
-  md::MethodOptions& m = args.options;
   std::vector<std::string> names;
-  for (md::Method method : md::all_methods()) names.push_back(md::method_name(method));
-  app.add_option("--method", args.method, "denoising method")->check(CLI::IsMember(names))->capture_default_str();
-  app.add_option("--crease-angle", args.crease_angle, "crease angle phi in degrees (Eq. 11; also amcf and saliency)")
-      ->check(CLI::Range(0.001, 179.999))->capture_default_str();
-  app.add_option("--iterations", args.iterations,
-                 "main iterations: ntf N (40), laplacian/amcf steps (40), taubin pairs (20), fnf vertex steps (20), "
-                 "bilateral/guided normal iterations (20), adaptive rounds at most (60)")->check(CLI::Range(0, 10000));
-  app.add_option("--tensor-iterations", m.ntf.tensor_iterations, "ntf: tensor smoothing passes T")
-      ->check(CLI::Range(0, 100))->capture_default_str();
-  app.add_option("--lambda", m.laplacian.lambda, "laplacian: step")->capture_default_str();
-  app.add_option("--taubin-lambda", m.taubin.lambda, "taubin: shrinking step")->capture_default_str();
-  app.add_option("--taubin-mu", m.taubin.mu, "taubin: inflating step")->capture_default_str();
-  app.add_option("--amcf-step", m.amcf.step, "amcf: step k in units of mean edge length squared")->capture_default_str();
-  app.add_option("--fnf-step", m.fnf.step, "fnf: step k of Eq. 6")->capture_default_str();
-  app.add_option("--sigma-s", m.bilateral.sigma_s, "bilateral-normal/guided-normal/fnf: range sigma")
-      ->each([&m](const std::string& v) { m.guided.sigma_s = m.fnf.sigma_s = m.adaptive.sigma_s = std::stod(v); })
-      ->capture_default_str();
-  app.add_option("--discrepancy", m.adaptive.discrepancy, "adaptive: stop at this x the estimated noise of RMS movement")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--vertex-iterations", m.bilateral.vertex_iterations, "bilateral-normal/guided-normal: vertex updates")
-      ->each([&m](const std::string& v) { m.guided.vertex_iterations = std::stoi(v); })->capture_default_str();
-  app.add_option("--radius", m.guided.radius_multiple, "guided-normal: neighbourhood radius in mean face distances")
-      ->capture_default_str();
+  std::string methods_help = "denoising method (default " + md::default_method().name + "):";
+  for (const md::MethodSpec* m : md::all_methods()) {
+    names.push_back(m->name);
+    methods_help += "\n  " + m->name + ": " + m->summary;
+  }
+  app.add_option("--method", args.method, methods_help)->check(CLI::IsMember(names));
+  add_param_options(app, args);
   app.add_option("--threads", args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024))->capture_default_str();
   app.add_option("--saliency-csv", args.saliency_csv, "write per-vertex saliency, class and direction as CSV");
   app.add_flag("--draco", args.draco, "compress glTF output with KHR_draco_mesh_compression");

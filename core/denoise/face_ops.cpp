@@ -111,7 +111,7 @@ FilterSetup prepare_filter(const TriMesh& mesh, int threads) {
 
 DenoiseResult finish_result(TriMesh mesh, std::vector<double> convergence, double seconds) {
   DenoiseResult r;
-  r.seconds.total = seconds;
+  r.seconds = seconds;
   r.mesh = std::move(mesh);
   r.iterations_run = static_cast<int>(convergence.size());
   r.convergence = std::move(convergence);

@@ -1,24 +1,13 @@
-// Every denoising method of the service, selectable by name, with the conventions of the
-// normal-tensor denoiser: an options struct whose fields all have defaults (from each method's
-// paper), the RunControl progress/cancel hooks, and a DenoiseResult whose saliency is §5 of
-// ALGORITHM.md computed on the mesh the method returns.
+// The comparison methods, with the conventions of the normal-tensor denoiser: an options struct
+// whose fields all have defaults (from each method's paper), the RunControl progress/cancel
+// hooks, and a DenoiseResult. Users reach them by name through the method table
+// (method_registry.h), which also adds the §5 saliency of their output.
 #pragma once
 
-#include <optional>
-#include <string_view>
-
-#include "denoise/adaptive.h"
-#include "denoise/ntf_options.h"
 #include "denoise/run_control.h"
 #include "mesh/tri_mesh.h"
 
 namespace md {
-
-enum class Method { kNtf, kLaplacian, kTaubin, kAmcf, kFnf, kBilateralNormal, kGuidedNormal, kAdaptive };
-
-std::optional<Method> method_from_name(std::string_view name);  // "ntf", "bilateral-normal", ...
-const char* method_name(Method m);
-const std::vector<Method>& all_methods();
 
 // Uniform Laplacian smoothing, Eq. 2 (ALGORITHM.md §6).
 struct LaplacianOptions {
@@ -70,33 +59,7 @@ struct GuidedNormalOptions {
   int vertex_iterations = 10;
 };
 
-struct MethodOptions {
-  Method method = Method::kNtf;
-  NtfOptions ntf;
-  LaplacianOptions laplacian;
-  TaubinOptions taubin;
-  AmcfOptions amcf;
-  FnfOptions fnf;
-  BilateralNormalOptions bilateral;
-  GuidedNormalOptions guided;
-  AdaptiveOptions adaptive;
-  double saliency_crease_angle_deg = 10.0;  // for the §5 output of methods other than ntf
-};
-
-// The count a user means by "iterations" for each method: ntf N; laplacian, taubin, amcf and
-// fnf vertex steps; bilateral-normal and guided-normal normal-filtering iterations; adaptive
-// the upper bound on its outer iterations.
-void set_main_iterations(MethodOptions& options, int iterations);
-int main_iterations(const MethodOptions& options);
-// The crease angle feeds ntf's classification, amcf's damping and every method's §5 saliency.
-void set_crease_angle(MethodOptions& options, double degrees);
-
-// Runs `options.method` on a validated mesh. Boundary and non-manifold vertices stay fixed in
-// every method (as ALGORITHM.md §7 says for ntf), so methods are compared on equal terms.
-StatusOr<DenoiseResult> denoise(const TriMesh& mesh, const MethodOptions& options, const RunControl& control = {});
-
-// The individual methods (denoise() dispatches to these). Apart from denoise_ntf they leave
-// DenoiseResult::saliency empty: denoise() computes it on their result.
+// The individual methods. They leave DenoiseResult::saliency empty (md::denoise computes it).
 StatusOr<DenoiseResult> denoise_laplacian(const TriMesh& mesh, const LaplacianOptions& o, const RunControl& c);
 StatusOr<DenoiseResult> denoise_taubin(const TriMesh& mesh, const TaubinOptions& o, const RunControl& c);
 StatusOr<DenoiseResult> denoise_amcf(const TriMesh& mesh, const AmcfOptions& o, const RunControl& c);

@@ -193,6 +193,7 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
   ws.smoothed.resize(mesh.vertex_count());
   ws.rho.resize(adj.neighbors.size());
   result.convergence.reserve(static_cast<std::size_t>(options.iterations));
+  double tensors = 0, edges = 0, smoothing = 0, update = 0;  // seconds per stage, summed over iterations
 
   for (int n = 0; n < options.iterations; ++n) {
     if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
@@ -202,17 +203,17 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
     } else {
       compute_tensor_field(mesh, adj, epsilon, threads, ws.field);
     }
-    result.seconds.tensors += seconds_since(t0);
+    tensors += seconds_since(t0);
     t0 = Clock::now();
     compute_edge_rho<kOptimised>(mesh, adj, ws.field.vertex_normals, threads, ws.rho);
-    result.seconds.edges += seconds_since(t0);
+    edges += seconds_since(t0);
     t0 = Clock::now();
     smooth_tensors(mesh, adj, options.tensor_iterations, threads, ws);
-    result.seconds.smoothing += seconds_since(t0);
+    smoothing += seconds_since(t0);
     t0 = Clock::now();
     compute_displacements(mesh, adj, ws, threads, ws.displacement());
     const double c_n = apply_displacements(mesh, ws.displacement(), threads);
-    result.seconds.update += seconds_since(t0);
+    update += seconds_since(t0);
     result.convergence.push_back(c_n);
     result.iterations_run = n + 1;
     control.report("denoise", n + 1, options.iterations);
@@ -224,9 +225,10 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
   std::vector<Vec3> face_normals = std::move(ws.field.face_normals);
   ws = Workspace<T>{};  // §5 needs none of it: its memory goes back before the saliency pass
   result.saliency = compute_saliency(mesh, adj, epsilon, threads, face_normals);  // §5: raw tensor of the output
-  result.seconds.saliency = seconds_since(t0);
+  result.stages = {{"tensors", tensors}, {"edges", edges}, {"smoothing", smoothing}, {"update", update},
+                   {"saliency", seconds_since(t0)}};
   control.report("saliency", 1, 1);
-  result.seconds.total = seconds_since(start);
+  result.seconds = seconds_since(start);
   return result;
 }
 

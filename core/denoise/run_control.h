@@ -3,12 +3,13 @@
 #pragma once
 
 #include <atomic>
-#include <cstdint>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mesh/tri_mesh.h"
+#include "mesh/vertex_saliency.h"
 
 namespace md {
 
@@ -29,38 +30,30 @@ struct RunControl {
   }
 };
 
-// Feature class of a vertex (ALGORITHM.md §3.2 and §5); the byte values are the glTF
-// `_FEATURE_CLASS` values.
-enum class FeatureClass : uint8_t { kSurface = 0, kCrease = 1, kCorner = 2, kNone = 255 };
-
-// Per-vertex output of ALGORITHM.md §5, computed on the output mesh.
-struct VertexSaliency {
-  std::vector<Vec3> saliency;          // (S_Su, S_Cr, S_Co) of Eq. 9, without epsilon
-  std::vector<FeatureClass> classes;   // Eq. 10 with the run's crease angle
-  std::vector<Vec3> directions;        // surface: normal E1; crease: E3; corner/none: 0
+// Time one named stage of a method took (for ntf: "tensors", "edges", "smoothing", "update"),
+// summed over its iterations.
+struct StageTime {
+  std::string name;
+  double seconds = 0;
 };
 
-struct StageSeconds {
-  double tensors = 0;    // face normals, tensors (7), eigen-decomposition (8), classes (10), 3.3
-  double edges = 0;      // l, l_perp, rho per directed edge
-  double smoothing = 0;  // tensor smoothing (17)-(18)
-  double update = 0;     // vertex update (4.6)
-  double saliency = 0;   // §5 on the output mesh
-  double total = 0;
-
-  StageSeconds& operator+=(const StageSeconds& s) {
-    tensors += s.tensors, edges += s.edges, smoothing += s.smoothing, update += s.update;
-    saliency += s.saliency, total += s.total;
-    return *this;
-  }
-};
+// Adds `seconds` to the stage called `name`, appending it when `stages` has none of that name.
+inline void add_stage_time(std::vector<StageTime>& stages, std::string_view name, double seconds) {
+  for (StageTime& s : stages)
+    if (s.name == name) {
+      s.seconds += seconds;
+      return;
+    }
+  stages.push_back({std::string(name), seconds});
+}
 
 struct DenoiseResult {
   TriMesh mesh;                     // same triangles and vertex order as the input
   VertexSaliency saliency;          // of `mesh`
   std::vector<double> convergence;  // c_n per iteration (Fig. 12): mean vertex displacement
   int iterations_run = 0;
-  StageSeconds seconds;
+  std::vector<StageTime> stages;    // the method's own stages, then "saliency"
+  double seconds = 0;               // the whole run
 };
 
 }  // namespace md

@@ -3,8 +3,6 @@
 
 #include <limits>
 
-#include <algorithm>
-#include <cctype>
 
 #include "io/gltf_model.h"
 #include "io/simple_formats.h"
@@ -12,17 +10,6 @@
 namespace md {
 
 namespace {
-
-struct FormatInfo {
-  MeshFormat format;
-  const char* name;
-  const char* content_type;
-};
-constexpr FormatInfo kFormats[] = {
-    {MeshFormat::kGlb, "glb", "model/gltf-binary"},   {MeshFormat::kGltf, "gltf", "model/gltf+json"},
-    {MeshFormat::kDrc, "drc", "application/x-draco"}, {MeshFormat::kOff, "off", "model/x-off"},
-    {MeshFormat::kPly, "ply", "model/x-ply"},         {MeshFormat::kObj, "obj", "model/obj"},
-};
 
 // All parts as one mesh (indices offset), for formats that hold a single mesh.
 std::pair<TriMesh, PartOutput> concatenate(const std::vector<TriMesh>& parts, const std::vector<PartOutput>& outputs) {
@@ -57,32 +44,6 @@ const std::vector<RawAttribute>* single_part_attributes(const MeshDocument& doc,
 }
 
 }  // namespace
-
-std::optional<MeshFormat> format_from_name(std::string_view name) {
-  std::string lower(name);
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-  for (const FormatInfo& f : kFormats)
-    if (lower == f.name) return f.format;
-  return std::nullopt;
-}
-
-std::optional<MeshFormat> format_from_extension(std::string_view path) {
-  const std::size_t dot = path.rfind('.');
-  if (dot == std::string_view::npos) return std::nullopt;
-  return format_from_name(path.substr(dot + 1));
-}
-
-const char* format_name(MeshFormat format) {
-  for (const FormatInfo& f : kFormats)
-    if (f.format == format) return f.name;
-  return "?";
-}
-
-const char* content_type(MeshFormat format) {
-  for (const FormatInfo& f : kFormats)
-    if (f.format == format) return f.content_type;
-  return "application/octet-stream";
-}
 
 StatusOr<MeshDocument> read_mesh(std::string_view bytes, MeshFormat format, const ReadLimits& limits) {
   switch (format) {

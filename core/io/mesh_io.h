@@ -9,19 +9,13 @@
 #include <string_view>
 #include <vector>
 
-#include "denoise/run_control.h"
+#include "mesh/vertex_saliency.h"
+#include "io/formats.h"
 #include "io/read_limits.h"
 #include "mesh/tri_mesh.h"
 #include "util/status.h"
 
 namespace md {
-
-enum class MeshFormat { kGlb, kGltf, kDrc, kOff, kPly, kObj };
-
-std::optional<MeshFormat> format_from_name(std::string_view name);       // "glb", "gltf", ...
-std::optional<MeshFormat> format_from_extension(std::string_view path);  // "scan.glb" -> kGlb
-const char* format_name(MeshFormat format);
-const char* content_type(MeshFormat format);  // model/gltf-binary, model/gltf+json, ...
 
 // Format-specific state kept for the writer (the glTF scene, the Draco attributes).
 struct DocumentState {

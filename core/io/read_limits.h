@@ -15,6 +15,13 @@ struct ReadLimits {
   // wrote ourselves). Draco's best case, a flat regular grid at 1-bit quantisation, packs about
   // 1000 faces in a byte; scans are near 1. See io/draco_header.h.
   std::size_t max_draco_elements_per_byte = 1024;
+
+  // At most `vertices` vertices, and the triangles a mesh of that many can sensibly have (a
+  // closed mesh has about two per vertex; four leaves room for seams split in the file).
+  void limit_vertices(std::size_t vertices) {
+    max_vertices = vertices;
+    max_triangles = 4 * vertices;
+  }
 };
 
 }  // namespace md

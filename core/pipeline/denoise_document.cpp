@@ -29,14 +29,7 @@ void count_classes(const std::vector<FeatureClass>& classes, DocumentSummary& s)
 
 }  // namespace
 
-StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const NtfOptions& options, const RunControl& control) {
-  MethodOptions method;
-  method.ntf = options;
-  return denoise_document(doc, method, control);
-}
-
-StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const MethodOptions& options, const RunControl& control) {
-  if (options.method == Method::kNtf) MD_RETURN_IF_ERROR(validate_options(options.ntf));
+StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const MethodRequest& method, const RunControl& control) {
   if (doc.parts.empty()) return Unprocessable("the file has no triangle mesh to denoise");
   DocumentResult result;
   DocumentSummary& summary = result.summary;
@@ -57,7 +50,7 @@ StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const MethodO
       if (!control.on_progress) return;
       control.on_progress(Progress{pr.stage, p * pr.total + pr.iteration, parts * pr.total});
     };
-    MD_ASSIGN_OR_RETURN(DenoiseResult denoised, denoise(welded.mesh, options, part_control));
+    MD_ASSIGN_OR_RETURN(DenoiseResult denoised, denoise(welded.mesh, method, part_control));
     PartOutput out;
     out.positions = scatter_to_original(denoised.mesh.positions, welded.to_welded);
     out.saliency.saliency = scatter_to_original(denoised.saliency.saliency, welded.to_welded);
@@ -69,6 +62,7 @@ StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const MethodO
     summary.faces += part.face_count();
     count_classes(denoised.saliency.classes, summary);
     summary.iterations = std::max(summary.iterations, denoised.iterations_run);
+    for (const StageTime& stage : denoised.stages) add_stage_time(summary.stages, stage.name, stage.seconds);
     summary.seconds += denoised.seconds;
     if (part.face_count() >= largest) {
       largest = part.face_count();

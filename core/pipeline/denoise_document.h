@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "denoise/methods.h"
+#include "denoise/method_registry.h"
 #include "denoise/run_control.h"
 #include "io/mesh_io.h"
 
@@ -21,7 +21,8 @@ struct DocumentSummary {
   MeshReport report;                 // degenerate faces, boundary/non-manifold edges, isolated vertices (summed)
   int iterations = 0;
   double mean_displacement = 0.0;    // mean |V_out - V_in| over the file's vertices
-  StageSeconds seconds;              // summed over parts
+  std::vector<StageTime> stages;     // the method's stages and "saliency", summed over parts
+  double seconds = 0;                // denoising, summed over parts
   std::vector<double> convergence;   // c_n of the largest part
 };
 
@@ -31,9 +32,7 @@ struct DocumentResult {
 };
 
 // Fails with kUnprocessable when the file has no triangle to denoise.
-StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const MethodOptions& options, const RunControl& control);
-// The same with the normal-tensor method.
-StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const NtfOptions& options, const RunControl& control);
+StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const MethodRequest& method, const RunControl& control);
 
 // ALGORITHM.md §5 CSV: vertex,s_surface,s_crease,s_corner,class,class_name,dir_x,dir_y,dir_z
 // (vertices numbered across parts in order).

@@ -34,11 +34,9 @@ inline void exercise(const uint8_t* data, size_t size, MeshFormat format) {
   }
   for (const TriMesh& part : doc.value().parts)
     if (!validate_mesh(part).ok()) return;  // the service refuses these before denoising
-  NtfOptions options;
-  options.iterations = 2;
   RunControl control;
   control.threads = 1;
-  auto result = denoise_document(doc.value(), options, control);
+  auto result = denoise_document(doc.value(), method_request("ntf", {{"iterations", 2}}).value(), control);
   if (!result.ok()) return;  // e.g. no triangles at all
   // The outputs the service offers for any input: its own format, glb, drc, Draco-in-glb.
   for (MeshFormat out : {format, MeshFormat::kGlb, MeshFormat::kDrc}) {

@@ -3,9 +3,11 @@
 //    --print-routes) is described in OPENAPI;
 // 2. every SAMPLES_DIR/<Schema>.<anything>.json (real responses saved by the tests) validates
 //    against components.schemas.<Schema> with ajv (JSON Schema 2020-12, as OpenAPI 3.1 uses).
+// The JSON Schema documents beside OPENAPI (*.schema.json, such as the generated
+// methods.schema.json) are loaded too, for the $refs into them.
 // Prints one line per check and "openapi: N passed, N failed"; exits 1 on any failure.
 import { readFileSync, readdirSync } from 'node:fs';
-import { join } from 'node:path';
+import { dirname, join } from 'node:path';
 import YAML from 'yaml';
 import Ajv2020 from 'ajv/dist/2020.js';
 import addFormats from 'ajv-formats';
@@ -23,6 +25,8 @@ for (const line of readFileSync(routesFile, 'utf8').split('\n').filter(Boolean))
 
 const ajv = new Ajv2020({ strict: false, allErrors: true });
 addFormats(ajv);
+for (const file of readdirSync(dirname(specFile)).filter((f) => f.endsWith('.schema.json')))
+  ajv.addSchema(JSON.parse(readFileSync(join(dirname(specFile), file), 'utf8')));
 ajv.addSchema({ $id: 'openapi.json', components: spec.components });
 for (const file of readdirSync(samplesDir).filter((f) => f.endsWith('.json'))) {
   const schema = file.split('.')[0];
