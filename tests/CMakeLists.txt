@@ -1,17 +1,19 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# A method's own tests are tests/methods/test_NAME.cpp, listed like its core/denoise/methods/NAME.cpp.
+file(GLOB METHOD_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/methods/*.cpp)
 add_executable(meshdenoise_tests
   helpers.cpp
   test_mesh.cpp
-  test_ntf.cpp
   test_io.cpp
   test_metrics.cpp
   test_methods.cpp
-  test_adaptive.cpp
   test_shared.cpp
   test_draco_limits.cpp
+  ${METHOD_TESTS}
 )
+target_include_directories(meshdenoise_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshdenoise_tests PRIVATE meshdenoise_pipeline GTest::gtest_main)
 # The I/O tests look inside the glTF/Draco documents: same tinygltf macros as meshdenoise_io.
 target_include_directories(meshdenoise_tests PRIVATE /usr/include/nlohmann)

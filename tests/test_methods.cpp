@@ -23,7 +23,8 @@ namespace md {
 namespace {
 
 TEST(Methods, NamesRoundTrip) {
-  EXPECT_EQ(all_methods().size(), 8u);
+  for (const char* name : {"ntf", "laplacian", "taubin", "amcf", "fnf", "bilateral-normal", "guided-normal", "adaptive"})
+    EXPECT_NE(find_method(name), nullptr) << name;
   for (const MethodSpec* m : all_methods()) EXPECT_EQ(find_method(m->name), m);
   EXPECT_EQ(find_method("median"), nullptr);
   EXPECT_EQ(default_method().name, "ntf");
@@ -111,8 +112,9 @@ TEST(MethodTable, EveryEntryIsComplete) {
       EXPECT_FALSE(p.description.empty()) << m->name << " " << p.name;
       EXPECT_TRUE(check_param(p, p.default_value).ok()) << m->name << " " << p.name << ": default out of its range";
     }
-    for (const std::string& stage : m->stages)  // the statistics' "seconds" holds these beside its own
+    for (const std::string& stage : m->stages) {  // the statistics' "seconds" holds these beside its own
       EXPECT_TRUE(stage != "saliency" && stage != "denoise" && stage != "queued" && stage != "run") << stage;
+    }
     if (m->check) EXPECT_TRUE(m->check(default_params(*m)).ok()) << m->name << ": defaults break its own rule";
   }
   EXPECT_EQ(defaults, 1);

@@ -210,8 +210,9 @@ TEST_F(ServerTest, ErrorsAreProblemDocumentsThatSayWhatToFix) {
 
 TEST_F(ServerTest, EveryMethodRunsAsAJob) {
   ASSERT_NO_FATAL_FAILURE(start());
-  for (const char* method : {"laplacian", "taubin", "amcf", "fnf", "bilateral-normal", "guided-normal", "adaptive"}) {
-    const json job = submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb, std::string("?method=") + method);
+  for (const MethodSpec* spec : all_methods()) {
+    const std::string& method = spec->name;
+    const json job = submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb, "?method=" + method);
     EXPECT_EQ(job["parameters"]["method"], method);
     const json done = wait_done(job["id"]);
     EXPECT_EQ(done["state"], "succeeded") << method << done.dump();
