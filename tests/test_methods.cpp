@@ -115,7 +115,9 @@ TEST(MethodTable, EveryEntryIsComplete) {
     for (const std::string& stage : m->stages) {  // the statistics' "seconds" holds these beside its own
       EXPECT_TRUE(stage != "saliency" && stage != "denoise" && stage != "queued" && stage != "run") << stage;
     }
-    if (m->check) EXPECT_TRUE(m->check(default_params(*m)).ok()) << m->name << ": defaults break its own rule";
+    if (m->check) {
+      EXPECT_TRUE(m->check(default_params(*m)).ok()) << m->name << ": defaults break its own rule";
+    }
   }
   EXPECT_EQ(defaults, 1);
 }
