@@ -22,8 +22,9 @@ inline std::string cpu_model() {
 }
 
 inline std::string machine_line(int threads) {
-  return "machine: " + cpu_model() + ", " + std::to_string(std::thread::hardware_concurrency()) + " cores; threads: " +
-         std::to_string(resolved_thread_count(threads)) + "; build: " + MESHDENOISE_BUILD_TYPE;
+  return "machine: " + cpu_model() + ", " + std::to_string(std::thread::hardware_concurrency()) +
+         " cores; threads: " + std::to_string(resolved_thread_count(threads)) +
+         "; build: " + MESHDENOISE_BUILD_TYPE;
 }
 
 // "a,b,c" -> methods; an unknown name is reported on stderr and gives nullopt.

@@ -46,9 +46,13 @@ int main(int argc, char** argv) {
     t0 = Clock::now();
     const md::MeshDocument back = md::read_mesh(bytes, format).value();
     const double read_s = seconds_since(t0);
-    if (back.parts.empty() || back.parts[0].face_count() != triangles) std::printf("(read back the wrong mesh)\n");
-    std::printf("| %s | %zu | %zu | %.3f | %.3f |\n", md::format_name(format), triangles, bytes.size(), write_s, read_s);
-    if (!keep.empty()) md::write_file_bytes((std::filesystem::path(keep) / (std::string("scan.") + md::format_name(format))).string(), bytes);
+    if (back.parts.empty() || back.parts[0].face_count() != triangles)
+      std::printf("(read back the wrong mesh)\n");
+    std::printf("| %s | %zu | %zu | %.3f | %.3f |\n", md::format_name(format), triangles, bytes.size(),
+                write_s, read_s);
+    if (!keep.empty())
+      md::write_file_bytes(
+          (std::filesystem::path(keep) / (std::string("scan.") + md::format_name(format))).string(), bytes);
   }
   return 0;
 }

@@ -12,8 +12,8 @@
 #include "server_process.h"
 #include "util/huge_pages.h"
 
-#include <CLI/CLI.hpp>
 #include <httplib.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -32,8 +32,8 @@ constexpr int kDistinctMeshes = 8;
 
 struct Load {
   std::mutex mutex;
-  std::map<int, int> statuses;                      // HTTP status -> answers
-  int no_answer = 0;                                // transport errors
+  std::map<int, int> statuses;                        // HTTP status -> answers
+  int no_answer = 0;                                  // transport errors
   std::vector<std::pair<std::string, int>> accepted;  // job id, which input
   std::vector<double> poll_ms;
   int streams_finished = 0, streams_without_end = 0;
@@ -42,7 +42,10 @@ struct Load {
 
   void count(const httplib::Result& res) {
     std::lock_guard<std::mutex> lock(mutex);
-    if (res) ++statuses[res->status]; else ++no_answer;
+    if (res)
+      ++statuses[res->status];
+    else
+      ++no_answer;
   }
   std::string pick(std::mt19937& rng) {
     std::lock_guard<std::mutex> lock(mutex);
@@ -86,7 +89,8 @@ void poller(int port, unsigned seed, Load& load) {
     if (!id.empty()) {
       const auto t0 = std::chrono::steady_clock::now();
       auto res = client.Get(("/v1/jobs/" + id).c_str());
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       load.count(res);
       std::lock_guard<std::mutex> lock(load.mutex);
       load.poll_ms.push_back(ms);
@@ -112,18 +116,25 @@ void follower(int port, unsigned seed, Load& load) {
     });
     load.count(res);
     std::lock_guard<std::mutex> lock(load.mutex);
-    if (events.find("event: succeeded\n") != std::string::npos) ++load.streams_finished; else ++load.streams_without_end;
+    if (events.find("event: succeeded\n") != std::string::npos)
+      ++load.streams_finished;
+    else
+      ++load.streams_without_end;
   }
 }
 
 // The job's result against the core's output for the same input, as float32 (glb stores floats).
-bool result_is_correct(httplib::Client& client, const std::string& id, const std::vector<md::Vec3>& expected) {
+bool result_is_correct(httplib::Client& client, const std::string& id,
+                       const std::vector<md::Vec3>& expected) {
   auto res = client.Get(("/v1/jobs/" + id + "/result").c_str());
   if (!res || res->status != 200) return false;
   auto doc = md::read_mesh(res->body, md::MeshFormat::kGlb);
-  if (!doc.ok() || doc.value().parts.size() != 1 || doc.value().parts[0].positions.size() != expected.size()) return false;
+  if (!doc.ok() || doc.value().parts.size() != 1 || doc.value().parts[0].positions.size() != expected.size())
+    return false;
   for (std::size_t i = 0; i < expected.size(); ++i)
-    if ((doc.value().parts[0].positions[i] - expected[i].cast<float>().cast<double>()).cwiseAbs().maxCoeff() > 0.0) return false;
+    if ((doc.value().parts[0].positions[i] - expected[i].cast<float>().cast<double>()).cwiseAbs().maxCoeff() >
+        0.0)
+      return false;
   return true;
 }
 
@@ -150,10 +161,14 @@ int main(int argc, char** argv) {
   std::vector<std::vector<md::Vec3>> expected;
   for (int s = 0; s < kDistinctMeshes; ++s) {
     inputs.push_back(md::test::noisy_octahedron_file(md::MeshFormat::kGlb, 3, 100 + s));
-    const md::MeshDocument read = md::read_mesh(inputs.back(), md::MeshFormat::kGlb).value();  // as the server sees it
+    const md::MeshDocument read =
+        md::read_mesh(inputs.back(), md::MeshFormat::kGlb).value();  // as the server sees it
     md::RunControl one_thread;
     one_thread.threads = 1;
-    expected.push_back(md::denoise_document(read, md::method_request("ntf").value(), one_thread).value().outputs[0].positions);
+    expected.push_back(md::denoise_document(read, md::method_request("ntf").value(), one_thread)
+                           .value()
+                           .outputs[0]
+                           .positions);
   }
 
   const auto data = md::test::make_temp_dir("load");
@@ -167,14 +182,16 @@ int main(int argc, char** argv) {
     Load warm;
     submitter(port, 16, inputs, warm);
     httplib::Client client("127.0.0.1", port);
-    for (const auto& [id, _] : warm.accepted) client.Get(("/v1/jobs/" + id + "/events").c_str(), [](const char*, size_t) { return true; });
+    for (const auto& [id, _] : warm.accepted)
+      client.Get(("/v1/jobs/" + id + "/events").c_str(), [](const char*, size_t) { return true; });
   }
   const long baseline_kb = rss_kb(server.pid());
 
   Load load;
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::thread> submitters, readers;
-  for (int i = 0; i < clients; ++i) submitters.emplace_back(submitter, port, jobs, std::cref(inputs), std::ref(load));
+  for (int i = 0; i < clients; ++i)
+    submitters.emplace_back(submitter, port, jobs, std::cref(inputs), std::ref(load));
   for (int i = 0; i < pollers; ++i) readers.emplace_back(poller, port, 1000u + i, std::ref(load));
   for (int i = 0; i < followers; ++i) readers.emplace_back(follower, port, 2000u + i, std::ref(load));
   for (std::thread& t : submitters) t.join();
@@ -184,7 +201,8 @@ int main(int argc, char** argv) {
   for (const auto& [id, input] : load.accepted) {
     for (int i = 0; i < 6000; ++i) {
       auto res = client.Get(("/v1/jobs/" + id).c_str());
-      const std::string state = res && res->status == 200 ? json::parse(res->body)["state"].get<std::string>() : "";
+      const std::string state =
+          res && res->status == 200 ? json::parse(res->body)["state"].get<std::string>() : "";
       if (state != "queued" && state != "running") {
         succeeded += state == "succeeded";
         break;
@@ -200,13 +218,15 @@ int main(int argc, char** argv) {
   const long after_kb = rss_kb(server.pid()), peak_kb = rss_kb(server.pid(), "VmHWM:");
 
   int server_errors = 0, backpressure = 0;
-  std::printf("load: %d jobs from %d clients, %d pollers, %d event-stream followers, %d workers; %.2f s\n", jobs, clients,
-              pollers, followers, workers, seconds);
+  std::printf("load: %d jobs from %d clients, %d pollers, %d event-stream followers, %d workers; %.2f s\n",
+              jobs, clients, pollers, followers, workers, seconds);
   std::printf("answers:");
   for (const auto& [status, n] : load.statuses) {
     std::printf(" %d x %d", n, status);
-    if (status == 503) backpressure += n;
-    else if (status >= 500) server_errors += n;
+    if (status == 503)
+      backpressure += n;
+    else if (status >= 500)
+      server_errors += n;
   }
   std::printf("; no answer: %d\n", load.no_answer);
   std::printf("accepted %zu, succeeded %d, results equal to the core's %d; 503 backpressure answers %d\n",
@@ -215,12 +235,13 @@ int main(int argc, char** argv) {
               load.streams_without_end);
   std::printf("status polls: %zu, p50 %.2f ms, p99 %.2f ms, max %.2f ms\n", load.poll_ms.size(),
               percentile(load.poll_ms, 0.50), percentile(load.poll_ms, 0.99), percentile(load.poll_ms, 1.0));
-  std::printf("server memory: baseline %.1f MB, peak %.1f MB, after %.1f MB\n", baseline_kb / 1024.0, peak_kb / 1024.0,
-              after_kb / 1024.0);
+  std::printf("server memory: baseline %.1f MB, peak %.1f MB, after %.1f MB\n", baseline_kb / 1024.0,
+              peak_kb / 1024.0, after_kb / 1024.0);
   // Back to baseline: within 16 MB (allocator caches, the job records kept in memory).
   const bool memory_back = after_kb - baseline_kb <= 16 * 1024;
-  const bool ok = server_errors == 0 && load.no_answer == 0 && static_cast<int>(load.accepted.size()) == jobs &&
-                  succeeded == jobs && correct == jobs && load.streams_without_end == 0 && memory_back;
+  const bool ok = server_errors == 0 && load.no_answer == 0 &&
+                  static_cast<int>(load.accepted.size()) == jobs && succeeded == jobs && correct == jobs &&
+                  load.streams_without_end == 0 && memory_back;
   if (!ok) std::printf("FAILED%s\n", memory_back ? "" : ": memory did not come back to the baseline");
   server.stop();
   std::filesystem::remove_all(data);

@@ -35,13 +35,16 @@ struct Row {
   double seconds = 0;
 };
 
-void print_case(const std::string& name, const std::vector<std::pair<std::string, Row>>& rows, const md::QualityFigures& noisy) {
-  std::printf("\n### %s\n\n| method | Ea (deg) | Ev (1e-3) | Hd_sym (1e-3) | within 0.1%% | volume %% | crease (deg) | "
-              "non-crease (deg) | flipped | s |\n|---|---|---|---|---|---|---|---|---|---|\n", name.c_str());
+void print_case(const std::string& name, const std::vector<std::pair<std::string, Row>>& rows,
+                const md::QualityFigures& noisy) {
+  std::printf(
+      "\n### %s\n\n| method | Ea (deg) | Ev (1e-3) | Hd_sym (1e-3) | within 0.1%% | volume %% | crease (deg) | "
+      "non-crease (deg) | flipped | s |\n|---|---|---|---|---|---|---|---|---|---|\n",
+      name.c_str());
   auto line = [](const char* method, const md::QualityFigures& q, double s) {
-    std::printf("| %s | %.2f | %.3f | %.2f | %.3f | %+.3f | %.2f | %.2f | %zu | %.3f |\n", method, q.ea_deg, q.ev * 1e3,
-                q.hd_sym * 1e3, q.frac_gt_within, q.volume_change_pct, q.crease_mae_deg, q.noncrease_mae_deg,
-                q.flipped_faces, s);
+    std::printf("| %s | %.2f | %.3f | %.2f | %.3f | %+.3f | %.2f | %.2f | %zu | %.3f |\n", method, q.ea_deg,
+                q.ev * 1e3, q.hd_sym * 1e3, q.frac_gt_within, q.volume_change_pct, q.crease_mae_deg,
+                q.noncrease_mae_deg, q.flipped_faces, s);
   };
   line("(noisy input)", noisy, 0.0);
   for (const auto& [method, row] : rows) line(method.c_str(), row.q, row.seconds);
@@ -54,7 +57,8 @@ void print_summary(const std::map<std::string, std::vector<std::pair<std::string
   for (const auto& [name, rows] : cases) {
     const std::array<std::function<double(const Row&)>, 4> figure = {
         [](const Row& r) { return r.q.ea_deg; }, [](const Row& r) { return r.q.ev; },
-        [](const Row& r) { return r.q.crease_mae_deg; }, [](const Row& r) { return std::abs(r.q.volume_change_pct); }};
+        [](const Row& r) { return r.q.crease_mae_deg; },
+        [](const Row& r) { return std::abs(r.q.volume_change_pct); }};
     for (const auto& [method, row] : rows) {
       auto& s = sums[method];
       for (int k = 0; k < 4; ++k) {
@@ -67,12 +71,14 @@ void print_summary(const std::map<std::string, std::vector<std::pair<std::string
     }
   }
   const double n = static_cast<double>(cases.size());
-  std::printf("\n### Summary over %zu cases (means; rank averaged over Ea, Ev, crease and |volume|)\n\n"
-              "| method | mean Ea (deg) | mean Ev (1e-3) | mean crease (deg) | mean abs volume %% | mean rank | total s |\n"
-              "|---|---|---|---|---|---|---|\n", cases.size());
+  std::printf(
+      "\n### Summary over %zu cases (means; rank averaged over Ea, Ev, crease and |volume|)\n\n"
+      "| method | mean Ea (deg) | mean Ev (1e-3) | mean crease (deg) | mean abs volume %% | mean rank | total s |\n"
+      "|---|---|---|---|---|---|---|\n",
+      cases.size());
   for (const auto& [method, s] : sums)
-    std::printf("| %s | %.2f | %.3f | %.2f | %.3f | %.2f | %.2f |\n", method.c_str(), s[0] / n, s[1] / n * 1e3, s[2] / n,
-                s[3] / n, s[4] / n, s[5]);
+    std::printf("| %s | %.2f | %.3f | %.2f | %.3f | %.2f | %.2f |\n", method.c_str(), s[0] / n,
+                s[1] / n * 1e3, s[2] / n, s[3] / n, s[4] / n, s[5]);
 }
 
 // A method to compare: one of the table, or a variant of one (its own MethodSpec), with values.
@@ -82,7 +88,8 @@ struct Variant {
 };
 
 Variant table_method(const md::MethodSpec& m, md::ParamValues given = {}) {
-  return {std::shared_ptr<const md::MethodSpec>(&m, [](const md::MethodSpec*) {}), md::resolve_params(m, given).value()};
+  return {std::shared_ptr<const md::MethodSpec>(&m, [](const md::MethodSpec*) {}),
+          md::resolve_params(m, given).value()};
 }
 
 // adaptive with one part off at a time (switches of AdaptiveOptions the table does not offer,
@@ -96,7 +103,8 @@ void add_ablation_variants(std::vector<std::pair<std::string, Variant>>& variant
       {"adaptive -volume", &md::AdaptiveOptions::use_volume_correction}};
   for (const auto& [label, part] : parts) {
     auto without = std::make_shared<md::MethodSpec>(adaptive);
-    without->run = [part = part](const md::TriMesh& mesh, const md::ParamValues&, const md::RunControl& control) {
+    without->run = [part = part](const md::TriMesh& mesh, const md::ParamValues&,
+                                 const md::RunControl& control) {
       md::AdaptiveOptions o;
       o.*part = false;
       return md::denoise_adaptive(mesh, o, control);
@@ -123,7 +131,8 @@ int main(int argc, char** argv) {
   app.add_option("--methods", methods_arg, "comma-separated methods (default: all)");
   app.add_option("--cases", filter, "only cases whose name contains one of these comma-separated strings");
   app.add_option("--threads", threads, "threads (0 = all)");
-  app.add_flag("--ablation", ablation, "also adaptive with each of its parts switched off and other discrepancy factors");
+  app.add_flag("--ablation", ablation,
+               "also adaptive with each of its parts switched off and other discrepancy factors");
   CLI11_PARSE(app, argc, argv);
   const auto parsed = md::bench::parse_methods(methods_arg);
   if (!parsed) return 2;
@@ -133,7 +142,8 @@ int main(int argc, char** argv) {
   for (const md::MethodSpec* method : methods) variants.emplace_back(method->name, table_method(*method));
   if (ablation) add_ablation_variants(variants);
   const fs::path dir(corpus);
-  if (!fs::exists(dir / "manifest.json")) return std::fprintf(stderr, "no manifest.json in %s\n", corpus.c_str()), 2;
+  if (!fs::exists(dir / "manifest.json"))
+    return std::fprintf(stderr, "no manifest.json in %s\n", corpus.c_str()), 2;
   const nlohmann::json manifest = nlohmann::json::parse(slurp(dir / "manifest.json"));
   std::printf("bench/quality: %s\ncorpus: %s\n", md::bench::machine_line(threads).c_str(), corpus.c_str());
   std::map<std::string, std::vector<std::pair<std::string, Row>>> cases;
@@ -143,18 +153,24 @@ int main(int argc, char** argv) {
     const std::string name = c["name"];
     bool wanted = filter.empty();
     std::stringstream wanted_list(filter);
-    for (std::string part; std::getline(wanted_list, part, ',');) wanted = wanted || name.find(part) != std::string::npos;
+    for (std::string part; std::getline(wanted_list, part, ',');)
+      wanted = wanted || name.find(part) != std::string::npos;
     if (!wanted) continue;
     const fs::path case_dir = dir / c["dir"].get<std::string>();
-    auto noisy = md::read_mesh(slurp(case_dir / c["files"]["noisy_off"].get<std::string>()), md::MeshFormat::kOff);
-    auto truth = md::read_mesh(slurp(case_dir / c["files"]["ground_truth"].get<std::string>()), md::MeshFormat::kOff);
-    if (!noisy.ok() || !truth.ok()) return std::fprintf(stderr, "%s: cannot read the case\n", name.c_str()), 1;
+    auto noisy =
+        md::read_mesh(slurp(case_dir / c["files"]["noisy_off"].get<std::string>()), md::MeshFormat::kOff);
+    auto truth =
+        md::read_mesh(slurp(case_dir / c["files"]["ground_truth"].get<std::string>()), md::MeshFormat::kOff);
+    if (!noisy.ok() || !truth.ok())
+      return std::fprintf(stderr, "%s: cannot read the case\n", name.c_str()), 1;
     const md::TriMesh& gt = truth.value().parts[0];
     std::vector<std::pair<std::string, Row>> rows;
     for (const auto& [label, variant] : variants) {
       auto result = md::denoise_document(noisy.value(), {variant.method.get(), variant.values}, control);
-      if (!result.ok()) return std::fprintf(stderr, "%s %s: %s\n", name.c_str(), label.c_str(),
-                                            result.status().message().c_str()), 1;
+      if (!result.ok())
+        return std::fprintf(stderr, "%s %s: %s\n", name.c_str(), label.c_str(),
+                            result.status().message().c_str()),
+               1;
       const md::TriMesh out{result.value().outputs[0].positions, gt.triangles};
       rows.push_back({label, {md::evaluate_quality(out, gt), result.value().summary.seconds}});
     }

@@ -21,8 +21,9 @@ using md::Vec3;
 
 std::vector<std::pair<std::string, TriMesh>> clean_shapes() {
   namespace s = md::shapes;
-  std::vector<std::pair<std::string, TriMesh>> out = {
-      {"cube 16x16", s::grid_cube(16)}, {"octahedron", s::subdivided_octahedron(4)}, {"torus", s::torus(1.0, 0.4, 64, 32)}};
+  std::vector<std::pair<std::string, TriMesh>> out = {{"cube 16x16", s::grid_cube(16)},
+                                                      {"octahedron", s::subdivided_octahedron(4)},
+                                                      {"torus", s::torus(1.0, 0.4, 64, 32)}};
   TriMesh box = s::grid_cube(16);  // 4:1 triangles: the box stretched along x
   for (Vec3& p : box.positions) p[0] *= 4.0;
   out.emplace_back("box, 4:1 triangles", box);
@@ -32,7 +33,8 @@ std::vector<std::pair<std::string, TriMesh>> clean_shapes() {
   TriMesh open = s::grid_cube(16);  // the top face removed: a boundary loop
   std::vector<md::Triangle> kept;
   for (const md::Triangle& t : open.triangles)
-    if (open.positions[t[0]][2] + open.positions[t[1]][2] + open.positions[t[2]][2] < 2.999) kept.push_back(t);
+    if (open.positions[t[0]][2] + open.positions[t[1]][2] + open.positions[t[2]][2] < 2.999)
+      kept.push_back(t);
   std::vector<uint32_t> index(open.vertex_count(), UINT32_MAX);
   TriMesh compact;  // without the top's now unused vertices (they would count in Ev)
   for (md::Triangle& t : kept)
@@ -61,8 +63,10 @@ int main(int argc, char** argv) {
   const auto parsed = md::bench::parse_methods(methods_arg);
   if (!parsed) return 2;
   const std::vector<const md::MethodSpec*> methods = *parsed;
-  std::printf("bench/robustness: %s\n\nEach cell: Ea (deg) / Ev (1e-3) / volume %%; '!' = worse than the noisy input on Ea or Ev.\n\n"
-              "| mesh | noise | noisy input |", md::bench::machine_line(threads).c_str());
+  std::printf(
+      "bench/robustness: %s\n\nEach cell: Ea (deg) / Ev (1e-3) / volume %%; '!' = worse than the noisy input on Ea or Ev.\n\n"
+      "| mesh | noise | noisy input |",
+      md::bench::machine_line(threads).c_str());
   for (const md::MethodSpec* m : methods) std::printf(" %s |", m->name.c_str());
   std::printf("\n|---|---|---|");
   for (std::size_t k = 0; k < methods.size(); ++k) std::printf("---|");
@@ -79,11 +83,13 @@ int main(int argc, char** argv) {
       std::printf("| %s | %s | %.2f / %.3f |", name.c_str(), noise, before.ea_deg, before.ev * 1e3);
       for (const md::MethodSpec* m : methods) {
         auto r = md::denoise(noisy, *m, md::default_params(*m), control);
-        if (!r.ok()) return std::fprintf(stderr, "%s: %s\n", m->name.c_str(), r.status().message().c_str()), 1;
+        if (!r.ok())
+          return std::fprintf(stderr, "%s: %s\n", m->name.c_str(), r.status().message().c_str()), 1;
         const md::QualityFigures q = md::evaluate_quality(r.value().mesh, clean);
         const bool worse = q.ea_deg > before.ea_deg || q.ev > before.ev;
         char volume[32] = "open";  // no enclosed volume
-        if (std::isfinite(q.volume_change_pct)) std::snprintf(volume, sizeof volume, "%+.2f", q.volume_change_pct);
+        if (std::isfinite(q.volume_change_pct))
+          std::snprintf(volume, sizeof volume, "%+.2f", q.volume_change_pct);
         std::printf(" %.2f / %.3f / %s%s |", q.ea_deg, q.ev * 1e3, volume, worse ? " !" : "");
       }
       std::printf("\n");

@@ -8,15 +8,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
-#include <iterator>
 #include <cstdio>
-#include <tuple>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <string>
 #include <thread>
+#include <tuple>
 
 #include "bench_common.h"
 #include "denoise/methods.h"
@@ -40,8 +40,8 @@ const std::map<int, int> kGrid = {{13, 33}, {200, 129}, {1000, 289}, {3700, 555}
 constexpr int kFanDisk = 0;  // size label of the FanDisk case (ntf only; read from ../shared)
 
 std::string fandisk_path() {
-  return (std::filesystem::path(MESHDENOISE_SOURCE_DIR).parent_path() / "shared" / "data" / "corpus" / "fandisk" /
-          "noisy_gauss_s0.20.off")
+  return (std::filesystem::path(MESHDENOISE_SOURCE_DIR).parent_path() / "shared" / "data" / "corpus" /
+          "fandisk" / "noisy_gauss_s0.20.off")
       .string();
 }
 
@@ -53,7 +53,8 @@ const md::TriMesh* mesh_of(int kilo_triangles, std::string& why) {
   cache.clear();  // keep one mesh in memory at a time
   auto& fresh = cache[kilo_triangles];
   if (kilo_triangles != kFanDisk) {
-    fresh = std::make_unique<md::TriMesh>(md::shapes::add_noise(md::shapes::grid_cube(kGrid.at(kilo_triangles)), 0.2, 7));
+    fresh = std::make_unique<md::TriMesh>(
+        md::shapes::add_noise(md::shapes::grid_cube(kGrid.at(kilo_triangles)), 0.2, 7));
     return fresh.get();
   }
   std::ifstream file(fandisk_path(), std::ios::binary);
@@ -80,7 +81,8 @@ void run_method(benchmark::State& state, const md::MethodSpec& method) {
   control.threads = threads;
   const int iterations = static_cast<int>(values.at("iterations"));
   static int previous_threads = 1;  // of the run before this one
-  if (threads == 1 && previous_threads > 1) std::this_thread::sleep_for(std::chrono::seconds(1));  // workers asleep
+  if (threads == 1 && previous_threads > 1)
+    std::this_thread::sleep_for(std::chrono::seconds(1));  // workers asleep
   previous_threads = md::resolved_thread_count(threads);
   double peak = 0, best = INFINITY;
   std::vector<md::StageTime> stages;  // summed over the runs
@@ -108,8 +110,8 @@ void run_method(benchmark::State& state, const md::MethodSpec& method) {
   state.counters["threads"] = md::resolved_thread_count(threads);
   state.counters["s_per_iter"] =
       benchmark::Counter(per_run * iterations, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["tri_iter_per_s"] =
-      benchmark::Counter(per_run * iterations * static_cast<double>(mesh.face_count()), benchmark::Counter::kIsRate);
+  state.counters["tri_iter_per_s"] = benchmark::Counter(
+      per_run * iterations * static_cast<double>(mesh.face_count()), benchmark::Counter::kIsRate);
   state.counters["peak_MB"] = peak;
 }
 
@@ -151,8 +153,9 @@ void register_target_rounds() {
     for (const auto& [label, kilo] : cases) {
       for (int threads : {1, all}) {
         if (threads == all && all == 1) continue;
-        auto* b = benchmark::RegisterBenchmark((std::string("ntf/") + label).c_str(),
-                                               [](benchmark::State& s) { run_method(s, *md::find_method("ntf")); });
+        auto* b =
+            benchmark::RegisterBenchmark((std::string("ntf/") + label).c_str(),
+                                         [](benchmark::State& s) { run_method(s, *md::find_method("ntf")); });
         b->Args({kilo, threads})->ArgNames({"ktri", "threads"})->Unit(benchmark::kSecond)->UseRealTime();
         b->Iterations(kilo == kFanDisk ? 20 : 1);
       }
@@ -168,7 +171,8 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& r : runs) {
       if (r.run_type == Run::RT_Aggregate || r.error_occurred) continue;
-      auto same = std::find_if(rows_.begin(), rows_.end(), [&](const Run& o) { return o.benchmark_name() == r.benchmark_name(); });
+      auto same = std::find_if(rows_.begin(), rows_.end(),
+                               [&](const Run& o) { return o.benchmark_name() == r.benchmark_name(); });
       if (same == rows_.end()) {
         rows_.push_back(r);
       } else if (r.GetAdjustedRealTime() < same->GetAdjustedRealTime()) {
@@ -182,13 +186,14 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
       const std::string name = r.benchmark_name();
       const md::MethodSpec* method = md::find_method(name.substr(0, name.find('/')));
       const auto& all = md::all_methods();
-      const auto place = method && method->is_default ? -1 : std::find(all.begin(), all.end(), method) - all.begin();
-      return std::make_tuple(place, r.counters.at("triangles").value,
-                             r.counters.at("threads").value);
+      const auto place =
+          method && method->is_default ? -1 : std::find(all.begin(), all.end(), method) - all.begin();
+      return std::make_tuple(place, r.counters.at("triangles").value, r.counters.at("threads").value);
     };
     std::stable_sort(rows_.begin(), rows_.end(), [&](const Run& a, const Run& b) { return key(a) < key(b); });
-    std::printf("\n| method | triangles | threads | seconds | s per iteration | triangle-iterations/s | peak MB |\n"
-                "|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "\n| method | triangles | threads | seconds | s per iteration | triangle-iterations/s | peak MB |\n"
+        "|---|---|---|---|---|---|---|\n");
     for (const Run& r : rows_) {
       auto counter = [&](const char* name) {
         auto it = r.counters.find(name);
@@ -196,13 +201,15 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
         return it->second.value;  // rates are already final when reported
       };
       const std::string name = r.benchmark_name();
-      std::printf("| %s | %.0f | %.0f | %.3f | %.4f | %.3g | %.0f |\n", name.substr(0, name.find('/')).c_str(),
-                  counter("triangles"), counter("threads"), r.GetAdjustedRealTime(), counter("s_per_iter"),
-                  counter("tri_iter_per_s"), counter("peak_MB"));
+      std::printf("| %s | %.0f | %.0f | %.3f | %.4f | %.3g | %.0f |\n",
+                  name.substr(0, name.find('/')).c_str(), counter("triangles"), counter("threads"),
+                  r.GetAdjustedRealTime(), counter("s_per_iter"), counter("tri_iter_per_s"),
+                  counter("peak_MB"));
     }
-    std::printf("\nntf, seconds per outer iteration by stage (tensors: normals, Eq. 7, eigen-decomposition, "
-                "classes; edges: rho; smoothing: T = 3 passes of Eq. 17-18; update: §4.6):\n\n"
-                "| triangles | threads | tensors | edges | smoothing | update |\n|---|---|---|---|---|---|\n");
+    std::printf(
+        "\nntf, seconds per outer iteration by stage (tensors: normals, Eq. 7, eigen-decomposition, "
+        "classes; edges: rho; smoothing: T = 3 passes of Eq. 17-18; update: §4.6):\n\n"
+        "| triangles | threads | tensors | edges | smoothing | update |\n|---|---|---|---|---|---|\n");
     for (const Run& r : rows_) {
       if (r.benchmark_name().rfind("ntf/", 0) != 0) continue;
       auto value = [&](const char* name) { return r.counters.at(name).value; };
@@ -219,17 +226,18 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
     struct Target {
       const char* mesh;
       const char* case_name;
-      double seconds;       // target at 2 threads
-      bool needs_scaling;   // 2 threads >= 1.7x 1 thread
+      double seconds;      // target at 2 threads
+      bool needs_scaling;  // 2 threads >= 1.7x 1 thread
     };
     const Target targets[] = {{"FanDisk (corpus, sigma 0.2)", "ntf/fandisk", 0.060, false},
                               {"1M-triangle noisy cube", "ntf/1000k", 3.0, true},
                               {"3.7M-triangle noisy cube (Bimba scale)", "ntf/3700k", 10.0, true}};
     const int all = md::resolved_thread_count(0);  // 2 on the machine the targets are set for
-    std::printf("\nScan-scale targets (ntf, default parameters; three rounds of each case at 1 thread, then at %d; "
-                "fastest single run of each):\n\n"
-                "| mesh | triangles | %d threads | target | 1 thread | %d threads / 1 thread |\n|---|---|---|---|---|---|\n",
-                all, all, all);
+    std::printf(
+        "\nScan-scale targets (ntf, default parameters; three rounds of each case at 1 thread, then at %d; "
+        "fastest single run of each):\n\n"
+        "| mesh | triangles | %d threads | target | 1 thread | %d threads / 1 thread |\n|---|---|---|---|---|---|\n",
+        all, all, all);
     for (const Target& t : targets) {
       const Run* one = find(t.case_name, 1);
       const Run* two = find(t.case_name, all);
@@ -239,8 +247,9 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
       }
       const double s1 = one->counters.at("best_s").value, s2 = two->counters.at("best_s").value;
       const double ratio = s1 / s2;
-      std::printf("| %s | %.0f | %.3f s | <= %g s: %s | %.3f s | %.2fx%s |\n", t.mesh, two->counters.at("triangles").value,
-                  s2, t.seconds, s2 <= t.seconds ? "met" : "**not met**", s1, ratio,
+      std::printf("| %s | %.0f | %.3f s | <= %g s: %s | %.3f s | %.2fx%s |\n", t.mesh,
+                  two->counters.at("triangles").value, s2, t.seconds, s2 <= t.seconds ? "met" : "**not met**",
+                  s1, ratio,
                   t.needs_scaling ? (ratio >= 1.7 ? " (>= 1.7x: met)" : " (>= 1.7x: **not met**)") : "");
     }
   }
@@ -257,14 +266,16 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
   // or writes, once), the time that takes at this machine's stream rate (12 GB/s on one core,
   // 17 GB/s on two, measured for the scan-scale issue), and how far the measured stage is above it.
   void print_memory_floor() const {
-    std::printf("\nntf per outer iteration against the memory floor (bytes each stage must touch at the least; floor "
-                "= bytes / (12 GB/s on 1 thread, 17 GB/s on 2); x = measured / floor):\n\n"
-                "| triangles | threads | tensors MB, floor ms, x | edges | smoothing | update |\n|---|---|---|---|---|---|\n");
+    std::printf(
+        "\nntf per outer iteration against the memory floor (bytes each stage must touch at the least; floor "
+        "= bytes / (12 GB/s on 1 thread, 17 GB/s on 2); x = measured / floor):\n\n"
+        "| triangles | threads | tensors MB, floor ms, x | edges | smoothing | update |\n|---|---|---|---|---|---|\n");
     for (const Run& r : rows_) {
       if (r.benchmark_name().rfind("ntf/", 0) != 0) continue;
       auto value = [&](const char* name) { return r.counters.at(name).value; };
-      const double v = value("vertices"), f = value("triangles"), e = 3.0 * f;  // directed edges of a closed mesh
-      const double csr_v = 4.0 * v, csr_e = 4.0 * e;                           // offsets, neighbour ids
+      const double v = value("vertices"), f = value("triangles"),
+                   e = 3.0 * f;                       // directed edges of a closed mesh
+      const double csr_v = 4.0 * v, csr_e = 4.0 * e;  // offsets, neighbour ids
       // tensors: positions 24 V and triangles 12 F read, face normals and three corner weights
       // written then read (2 x 48 F), vertex->face CSR with corners (4 V + 15 F), six-entry tensors
       // 48 V, normals 24 V, classes V written.
@@ -278,10 +289,11 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
       const double update = 48 * v + 24 * v + 2 * v + csr_v + csr_e + 8 * e + 24 * v + 24 * v + 48 * v;
       const double rate = value("threads") > 1 ? 17e9 : 12e9;
       std::printf("| %.0f | %.0f |", f, value("threads"));
-      const std::pair<double, const char*> stages[] = {{tensors, "tensors_s"}, {edges, "edges_s"}, {smoothing, "smoothing_s"},
-                                                        {update, "update_s"}};
+      const std::pair<double, const char*> stages[] = {
+          {tensors, "tensors_s"}, {edges, "edges_s"}, {smoothing, "smoothing_s"}, {update, "update_s"}};
       for (const auto& [bytes, counter] : stages)
-        std::printf(" %.0f MB, %.1f ms, %.1fx |", bytes / 1e6, bytes / rate * 1e3, value(counter) / (bytes / rate));
+        std::printf(" %.0f MB, %.1f ms, %.1fx |", bytes / 1e6, bytes / rate * 1e3,
+                    value(counter) / (bytes / rate));
       std::printf("\n");
     }
   }

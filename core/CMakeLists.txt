@@ -61,6 +61,7 @@ add_library(meshdenoise_io STATIC
   io/draco_header.cpp
   io/drc_io.cpp
   io/formats.cpp
+  io/raw_attribute.cpp
   io/mesh_io.cpp
   io/file_bytes.cpp
 )

@@ -21,7 +21,8 @@ PACKAGES=(
 
 if [ "${1:-}" = "--fuzz" ]; then PACKAGES+=(clang-14 libclang-rt-14-dev libomp-14-dev); fi
 # The tests start their own nginx (the reverse proxy of docker/nginx.conf) on a free port.
-if [ "${1:-}" = "--test" ]; then PACKAGES+=(nginx); fi
+# clang-format: the test command fails on a file not formatted by .clang-format.
+if [ "${1:-}" = "--test" ]; then PACKAGES+=(nginx clang-format); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# Installs what the build and the tests need, builds, and runs every test (ctest); then builds
+# Installs what the build and the tests need, checks that every C++ file is formatted by
+# .clang-format, builds, and runs every test (ctest); then builds
 # the same tree with AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/ and runs the
 # suite again there (any sanitizer report fails the run). This is the README's test command and
 # the whole of .ci/run. MESHDENOISE_SKIP_SANITIZERS=1 skips the second pass.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --test
+bash scripts/check_format.sh
 bash scripts/build.sh -DMESHDENOISE_BUILD_TESTS=ON
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure --timeout 900
 

@@ -6,6 +6,12 @@
 
 namespace mds {
 
+ApiResponse status_response(const md::Status& s, const std::string& instance) {
+  ApiResponse r = problem_response(problem_from_status(s), instance);
+  if (s.code() == md::StatusCode::kUnavailable) r.headers.emplace_back("Retry-After", "5");
+  return r;
+}
+
 ApiResponse problem_response(const Problem& p, const std::string& instance) {
   ApiResponse r;
   r.status = p.status;
@@ -63,7 +69,8 @@ uint64_t version_of(const Job& job) {
 // "glb|gltf|drc|off|ply|obj"
 std::string format_choices() {
   std::string choices;
-  for (const md::FormatSpec& f : md::all_formats()) choices += (choices.empty() ? "" : "|") + std::string(f.name);
+  for (const md::FormatSpec& f : md::all_formats())
+    choices += (choices.empty() ? "" : "|") + std::string(f.name);
   return choices;
 }
 
@@ -85,7 +92,6 @@ std::string ApiRequest::header(const std::string& lower_name) const {
   return it == headers.end() ? std::string() : it->second;
 }
 
-
 Api::Api(const ServerConfig& config, JobStore& store, JobQueue& queue, Metrics& metrics)
     : config_(config), store_(store), queue_(queue), metrics_(metrics) {}
 
@@ -97,41 +103,31 @@ bool Api::authorized(const ApiRequest& r) const {
   return !presented.empty() && constant_time_equal(presented, config_.api_key);
 }
 
-Api::Accepted Api::accept_upload(const ApiRequest& r, std::size_t max_vertices) {
-  if (queue_.draining()) {
-    ApiResponse refusal = problem_response(make_problem(503, "the server is shutting down; retry on another instance"));
-    refusal.headers.emplace_back("Retry-After", "5");
-    return {nullptr, refusal};
-  }
+md::StatusOr<std::shared_ptr<Job>> Api::accept_upload(const ApiRequest& r, std::size_t max_vertices) {
+  if (queue_.draining()) return md::Unavailable("the server is shutting down; retry on another instance");
   if (r.multipart && r.body.empty() && r.filename.empty())
-    return {nullptr, problem_response(make_problem(400, "the multipart body has no 'file' part; send curl -F file=@scan.glb"))};
+    return md::InvalidInput("the multipart body has no 'file' part; send curl -F file=@scan.glb");
   const auto format = upload_format(r);
   if (!format)
-    return {nullptr, problem_response(make_problem(415, "unsupported content type '" + r.body_type.substr(0, 80) +
-                                                             "': send model/gltf-binary, model/gltf+json or application/x-draco, "
-                                                             "or name the format with ?format=" + format_choices()))};
-  JobParams params;
-  if (auto problem = parse_params(r.fields, *format, params)) return {nullptr, problem_response(*problem)};
+    return md::Unsupported("unsupported content type '" + r.body_type.substr(0, 80) +
+                           "': send model/gltf-binary, model/gltf+json or application/x-draco, or name the "
+                           "format with ?format=" +
+                           format_choices());
+  MD_ASSIGN_OR_RETURN(JobParams params, parse_params(r.fields, *format));
   params.max_vertices = max_vertices;
-  if (queue_.full()) {
-    ApiResponse refusal = problem_response(make_problem(503, "the job queue is full; retry later"));
-    refusal.headers.emplace_back("Retry-After", "10");
-    return {nullptr, refusal};
-  }
+  if (queue_.full()) return md::Unavailable("the job queue is full; retry later");
   // Only the first bytes are looked at here: reading the mesh is the worker's.
-  if (md::Status looks = md::format_spec(*format).check_signature(r.body); !looks.ok())
-    return {nullptr, problem_response(problem_from_status(looks))};
-  StoreError error;
-  auto job = store_.create(params, *format, r.body, error);
-  if (!job) return {nullptr, problem_response(make_problem(error.no_space ? 507 : 503, "cannot store the upload: " + error.message))};
+  MD_RETURN_IF_ERROR(md::format_spec(*format).check_signature(r.body));
+  auto created = store_.create(params, *format, r.body);
+  if (!created.ok())
+    return md::Status(created.status().code(), "cannot store the upload: " + created.status().message());
+  std::shared_ptr<Job> job = std::move(created).value();
   if (!queue_.submit(job)) {
     store_.remove(job->id);
-    ApiResponse refusal = problem_response(make_problem(503, "the job queue is full; retry later"));
-    refusal.headers.emplace_back("Retry-After", "10");
-    return {nullptr, refusal};
+    return md::Unavailable("the job queue is full; retry later");
   }
   metrics_.upload_bytes.observe(static_cast<double>(r.body.size()));
-  return {job, std::nullopt};
+  return job;
 }
 
 ApiResponse Api::job_response(const Job& job, int status) {
@@ -139,10 +135,11 @@ ApiResponse Api::job_response(const Job& job, int status) {
 }
 
 ApiResponse Api::submit_job(const ApiRequest& r) {
-  Accepted a = accept_upload(r, config_.max_vertices);
-  if (!a.job) return *a.refusal;
-  ApiResponse res = job_response(*a.job, 202);
-  res.headers.emplace_back("Location", "/v1/jobs/" + a.job->id);
+  auto accepted = accept_upload(r, config_.max_vertices);
+  if (!accepted.ok()) return status_response(accepted.status());
+  const Job& job = *accepted.value();
+  ApiResponse res = job_response(job, 202);
+  res.headers.emplace_back("Location", "/v1/jobs/" + job.id);
   return res;
 }
 
@@ -157,9 +154,7 @@ ApiResponse Api::job_events(const ApiRequest& r) {
   if (!job) return no_such_job(r);
   if (sse_clients_.fetch_add(1) >= config_.max_sse_clients) {
     --sse_clients_;
-    ApiResponse refusal = problem_response(make_problem(503, "too many event streams; poll GET /v1/jobs/{id} instead"));
-    refusal.headers.emplace_back("Retry-After", "5");
-    return refusal;
+    return status_response(md::Unavailable("too many event streams; poll GET /v1/jobs/{id} instead"));
   }
   ApiResponse res;
   res.content_type = "text/event-stream";
@@ -171,7 +166,8 @@ ApiResponse Api::job_events(const ApiRequest& r) {
     auto last_write = std::chrono::steady_clock::now() - std::chrono::seconds(1);
     for (;;) {
       if (closing_) {
-        write(sse_event("shutdown", seen == ~uint64_t{0} ? 0 : seen, job_to_json(*job, queue_.position(*job))));
+        write(
+            sse_event("shutdown", seen == ~uint64_t{0} ? 0 : seen, job_to_json(*job, queue_.position(*job))));
         break;
       }
       // Short waits, so that a shutdown is seen within a quarter second.
@@ -185,12 +181,15 @@ ApiResponse Api::job_events(const ApiRequest& r) {
       // At most ten events a second: a client far away (or slow to read) is not sent one per
       // iteration; each event carries the job as it is when sent.
       const auto since = std::chrono::steady_clock::now() - last_write;
-      if (since < std::chrono::milliseconds(100)) std::this_thread::sleep_for(std::chrono::milliseconds(100) - since);
+      if (since < std::chrono::milliseconds(100))
+        std::this_thread::sleep_for(std::chrono::milliseconds(100) - since);
       seen = version_of(*job);
       last_write = std::chrono::steady_clock::now();
       const nlohmann::json body = job_to_json(*job, queue_.position(*job));
       const JobState state = state_of(*job);
-      if (!write(sse_event(is_terminal(state) ? state_name(state) : "progress", seen, body)) || is_terminal(state)) break;
+      if (!write(sse_event(is_terminal(state) ? state_name(state) : "progress", seen, body)) ||
+          is_terminal(state))
+        break;
     }
   };
   return res;
@@ -202,10 +201,12 @@ ApiResponse Api::job_result(const ApiRequest& r) {
   const JobState state = state_of(*job);
   if (state != JobState::kSucceeded)
     return problem_response(make_problem(409, std::string("the job is ") + state_name(state) +
-                                                  "; the result is available once it has succeeded"), r.path);
+                                                  "; the result is available once it has succeeded"),
+                            r.path);
   ApiResponse res;
   res.source = store_.open_result(*job);
-  if (!res.source) return problem_response(make_problem(404, "the result has expired or was deleted"), r.path);
+  if (!res.source)
+    return problem_response(make_problem(404, "the result has expired or was deleted"), r.path);
   res.content_type = md::content_type(job->params.output);
   res.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + job->id + "_denoised." +
                                                       md::format_name(job->params.output) + "\"");
@@ -228,28 +229,31 @@ ApiResponse Api::delete_job(const ApiRequest& r) {
 
 ApiResponse Api::denoise_sync(const ApiRequest& r) {
   const std::size_t limit = std::min(config_.max_vertices, config_.sync_max_vertices);
-  Accepted a = accept_upload(r, limit);
-  if (!a.job) return *a.refusal;
-  if (std::optional<ApiResponse> abandoned = wait_for_sync_job(r, a.job)) {
-    store_.remove(a.job->id);
+  auto accepted = accept_upload(r, limit);
+  if (!accepted.ok()) return status_response(accepted.status());
+  const std::shared_ptr<Job>& job = accepted.value();
+  if (std::optional<ApiResponse> abandoned = wait_for_sync_job(r, job)) {
+    store_.remove(job->id);
     return *abandoned;
   }
   ApiRequest result_request = r;
-  result_request.id = a.job->id;
+  result_request.id = job->id;
   ApiResponse res = job_result(result_request);
   {
-    std::lock_guard<std::mutex> lock(a.job->mutex);
-    if (res.status != 200 && a.job->error) {
-      res = problem_response(*a.job->error);
-      if (a.job->error->status == 413)
-        res.body = to_wire(make_problem(413, a.job->error->detail + "; POST /v1/denoise takes meshes up to " +
-                                                 std::to_string(limit) + " vertices" +
-                                                 (limit < config_.max_vertices ? ", POST /v1/jobs larger ones" : ""))
-                               .to_json());
+    std::lock_guard<std::mutex> lock(job->mutex);
+    if (res.status != 200 && job->error) {
+      res = problem_response(*job->error);
+      if (job->error->status == 413)
+        res.body =
+            to_wire(make_problem(413, job->error->detail + "; POST /v1/denoise takes meshes up to " +
+                                          std::to_string(limit) + " vertices" +
+                                          (limit < config_.max_vertices ? ", POST /v1/jobs larger ones" : ""))
+                        .to_json());
     }
-    if (a.job->state == JobState::kCancelled) res = problem_response(make_problem(503, "the job was cancelled"));
+    if (job->state == JobState::kCancelled)
+      res = problem_response(make_problem(503, "the job was cancelled"));
   }
-  store_.remove(a.job->id);
+  store_.remove(job->id);
   return res;
 }
 
@@ -267,9 +271,7 @@ std::optional<ApiResponse> Api::wait_for_sync_job(const ApiRequest& r, const std
     }
     if (queue_.draining() && state == JobState::kQueued) {
       queue_.cancel(job);
-      ApiResponse refusal = problem_response(make_problem(503, "the server is shutting down; retry on another instance"));
-      refusal.headers.emplace_back("Retry-After", "5");
-      return refusal;
+      return status_response(md::Unavailable("the server is shutting down; retry on another instance"));
     }
   }
 }
@@ -282,16 +284,19 @@ void Api::close_streams(std::chrono::steady_clock::time_point deadline) {
 }
 
 ApiResponse Api::info(const ApiRequest&) {
-  return json_response(
-      200, {{"name", "meshdenoise"},
-            {"version", kVersion},
-            {"methods", methods_info_json()},
-            {"input_formats", format_list(false)},
-            {"output_formats", format_list(true)},
-            {"limits", {{"max_upload_bytes", config_.max_upload_bytes}, {"max_vertices", config_.max_vertices},
-                        {"sync_max_vertices", config_.sync_max_vertices}, {"queue_size", config_.queue_size},
-                        {"workers", config_.workers}, {"retention_seconds", config_.retention_seconds}}},
-            {"auth", config_.api_key.empty() ? "none" : "api-key"}});
+  return json_response(200, {{"name", "meshdenoise"},
+                             {"version", kVersion},
+                             {"methods", methods_info_json()},
+                             {"input_formats", format_list(false)},
+                             {"output_formats", format_list(true)},
+                             {"limits",
+                              {{"max_upload_bytes", config_.max_upload_bytes},
+                               {"max_vertices", config_.max_vertices},
+                               {"sync_max_vertices", config_.sync_max_vertices},
+                               {"queue_size", config_.queue_size},
+                               {"workers", config_.workers},
+                               {"retention_seconds", config_.retention_seconds}}},
+                             {"auth", config_.api_key.empty() ? "none" : "api-key"}});
 }
 
 ApiResponse Api::healthz(const ApiRequest&) { return json_response(200, {{"status", "ok"}}); }
@@ -306,9 +311,11 @@ ApiResponse Api::readyz(const ApiRequest&) {
 ApiResponse Api::metrics(const ApiRequest&) {
   std::map<std::string, double> gauges;
   const auto counts = store_.count_by_state();
-  for (JobState s : {JobState::kQueued, JobState::kRunning, JobState::kSucceeded, JobState::kFailed, JobState::kCancelled}) {
+  for (JobState s : {JobState::kQueued, JobState::kRunning, JobState::kSucceeded, JobState::kFailed,
+                     JobState::kCancelled}) {
     auto it = counts.find(s);
-    gauges[std::string("meshdenoise_jobs{state=\"") + state_name(s) + "\"}"] = it == counts.end() ? 0.0 : double(it->second);
+    gauges[std::string("meshdenoise_jobs{state=\"") + state_name(s) + "\"}"] =
+        it == counts.end() ? 0.0 : double(it->second);
   }
   gauges["meshdenoise_queue_depth"] = static_cast<double>(queue_.depth());
   gauges["meshdenoise_queue_capacity"] = static_cast<double>(config_.queue_size);

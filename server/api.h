@@ -23,7 +23,7 @@ struct ApiRequest {
   std::string body_type;                           // its content type
   std::string filename;                            // multipart file name, if any
   bool multipart = false;
-  std::function<bool()> client_gone;               // true once the client has closed (may be empty)
+  std::function<bool()> client_gone;  // true once the client has closed (may be empty)
 
   std::string header(const std::string& lower_name) const;
 };
@@ -40,6 +40,9 @@ struct ApiResponse {
   std::shared_ptr<const ByteSource> source;         // set for a result sent from the store in pieces
 };
 
+// The one place a Status becomes an answer: problem_from_status's HTTP status, with Retry-After
+// for kUnavailable (the client should try again).
+ApiResponse status_response(const md::Status& s, const std::string& instance = "");
 ApiResponse problem_response(const Problem& p, const std::string& instance = "");
 
 // The upload's format: ?format= (or form field), else the content type, else the file name,
@@ -69,11 +72,8 @@ class Api {
   void close_streams(std::chrono::steady_clock::time_point deadline);
 
  private:
-  struct Accepted {
-    std::shared_ptr<Job> job;
-    std::optional<ApiResponse> refusal;
-  };
-  Accepted accept_upload(const ApiRequest& r, std::size_t max_vertices);
+  // The upload checked, stored and queued; a refusal's code says what the client gets.
+  md::StatusOr<std::shared_ptr<Job>> accept_upload(const ApiRequest& r, std::size_t max_vertices);
   ApiResponse job_response(const Job& job, int status);
   std::optional<ApiResponse> wait_for_sync_job(const ApiRequest& r, const std::shared_ptr<Job>& job);
 

@@ -20,11 +20,12 @@ std::string inconsistency(ServerConfig& c) {
   const int long_slots = c.http_threads - reserved_http_threads(c.http_threads);
   if (c.max_sse_clients == 0) c.max_sse_clients = static_cast<std::size_t>(c.http_threads / 2);
   if (c.max_sse_clients > static_cast<std::size_t>(long_slots))
-    return "--max-sse-clients " + std::to_string(c.max_sse_clients) + " must be at most " + std::to_string(long_slots) +
-           " with --http-threads " + std::to_string(c.http_threads) + ": " +
+    return "--max-sse-clients " + std::to_string(c.max_sse_clients) + " must be at most " +
+           std::to_string(long_slots) + " with --http-threads " + std::to_string(c.http_threads) + ": " +
            std::to_string(reserved_http_threads(c.http_threads)) + " threads stay free for probes and polls";
   if (!is_loopback_host(c.host) && c.api_key.empty() && !c.allow_unauthenticated)
-    return "refusing to serve " + c.host + " without an API key: anyone who reaches it could use it. Set one with "
+    return "refusing to serve " + c.host +
+           " without an API key: anyone who reaches it could use it. Set one with "
            "--api-key KEY (or MESHDENOISE_API_KEY), or bind 127.0.0.1; --allow-unauthenticated serves without one";
   return "";
 }
@@ -40,13 +41,17 @@ std::optional<ServerConfig> parse_config(int argc, char** argv, int& exit_code) 
   opt("--host", c.host, "MESHDENOISE_HOST", "address to bind");
   opt("--port", c.port, "MESHDENOISE_PORT", "port to bind (0 = any free port)")->check(CLI::Range(0, 65535));
   opt("--workers", c.workers, "MESHDENOISE_WORKERS", "jobs that run at once")->check(CLI::Range(1, 256));
-  opt("--threads-per-job", c.threads_per_job, "MESHDENOISE_THREADS_PER_JOB", "core threads per job (0 = all cores)")
+  opt("--threads-per-job", c.threads_per_job, "MESHDENOISE_THREADS_PER_JOB",
+      "core threads per job (0 = all cores)")
       ->check(CLI::Range(0, 1024));
-  opt("--http-threads", c.http_threads, "MESHDENOISE_HTTP_THREADS", "threads serving requests")->check(CLI::Range(8, 1024));
+  opt("--http-threads", c.http_threads, "MESHDENOISE_HTTP_THREADS", "threads serving requests")
+      ->check(CLI::Range(8, 1024));
   opt("--max-upload-bytes", c.max_upload_bytes, "MESHDENOISE_MAX_UPLOAD_BYTES", "largest accepted body");
   opt("--max-vertices", c.max_vertices, "MESHDENOISE_MAX_VERTICES", "largest accepted mesh");
-  opt("--sync-max-vertices", c.sync_max_vertices, "MESHDENOISE_SYNC_MAX_VERTICES", "largest mesh for POST /v1/denoise");
-  opt("--queue-size", c.queue_size, "MESHDENOISE_QUEUE_SIZE", "queued jobs before 503")->check(CLI::Range(1, 1000000));
+  opt("--sync-max-vertices", c.sync_max_vertices, "MESHDENOISE_SYNC_MAX_VERTICES",
+      "largest mesh for POST /v1/denoise");
+  opt("--queue-size", c.queue_size, "MESHDENOISE_QUEUE_SIZE", "queued jobs before 503")
+      ->check(CLI::Range(1, 1000000));
   opt("--max-sse-clients", c.max_sse_clients, "MESHDENOISE_MAX_SSE_CLIENTS",
       "concurrent event streams (0 = half the HTTP threads)");
   // The front holds at most this many sockets; cpp-httplib's select() cannot take a descriptor
@@ -55,21 +60,28 @@ std::optional<ServerConfig> parse_config(int argc, char** argv, int& exit_code) 
       ->check(CLI::Range(8, 900));
   opt("--max-connections-per-client", c.max_connections_per_client, "MESHDENOISE_MAX_CONNECTIONS_PER_CLIENT",
       "open connections per client address (0 = no limit)");
-  opt("--header-timeout", c.header_timeout_seconds, "MESHDENOISE_HEADER_TIMEOUT", "seconds for a whole request head")
+  opt("--header-timeout", c.header_timeout_seconds, "MESHDENOISE_HEADER_TIMEOUT",
+      "seconds for a whole request head")
       ->check(CLI::Range(1, 600));
-  opt("--idle-timeout", c.idle_timeout_seconds, "MESHDENOISE_IDLE_TIMEOUT", "seconds a keep-alive connection may idle")
+  opt("--idle-timeout", c.idle_timeout_seconds, "MESHDENOISE_IDLE_TIMEOUT",
+      "seconds a keep-alive connection may idle")
       ->check(CLI::Range(1, 600));
-  opt("--io-timeout", c.io_timeout_seconds, "MESHDENOISE_IO_TIMEOUT", "seconds one body read or answer write may wait")
+  opt("--io-timeout", c.io_timeout_seconds, "MESHDENOISE_IO_TIMEOUT",
+      "seconds one body read or answer write may wait")
       ->check(CLI::Range(1, 3600));
   opt("--data-dir", c.data_dir, "MESHDENOISE_DATA_DIR", "job store folder");
-  opt("--retention", c.retention_seconds, "MESHDENOISE_RETENTION", "seconds finished jobs are kept")->check(CLI::Range(1, 1 << 30));
-  opt("--shutdown-grace", c.shutdown_grace_seconds, "MESHDENOISE_SHUTDOWN_GRACE", "seconds running jobs get on SIGTERM");
-  opt("--api-key", c.api_key, "MESHDENOISE_API_KEY", "require this key (Authorization: Bearer KEY or X-API-Key)");
+  opt("--retention", c.retention_seconds, "MESHDENOISE_RETENTION", "seconds finished jobs are kept")
+      ->check(CLI::Range(1, 1 << 30));
+  opt("--shutdown-grace", c.shutdown_grace_seconds, "MESHDENOISE_SHUTDOWN_GRACE",
+      "seconds running jobs get on SIGTERM");
+  opt("--api-key", c.api_key, "MESHDENOISE_API_KEY",
+      "require this key (Authorization: Bearer KEY or X-API-Key)");
   app.add_flag("--allow-unauthenticated", c.allow_unauthenticated, "serve beyond loopback without an API key")
       ->envname("MESHDENOISE_ALLOW_UNAUTHENTICATED");
   app.add_flag("--log-json", c.log_json, "log JSON lines")->envname("MESHDENOISE_LOG_JSON");
   app.add_flag("--print-routes", c.print_routes, "print every route as 'METHOD /path' and exit");
-  app.add_flag("--print-method-schema", c.print_method_schema, "print proto/methods.schema.json from the method table and exit");
+  app.add_flag("--print-method-schema", c.print_method_schema,
+               "print proto/methods.schema.json from the method table and exit");
   opt("--log-level", c.log_level, "MESHDENOISE_LOG_LEVEL", "trace, debug, info, warn, error");
   try {
     app.parse(argc, argv);

@@ -118,7 +118,8 @@ void ConnectionFront::adopt(int fd) {
     } else if (open_ >= options_.max_connections) {
       refused = "the server has " + std::to_string(open_) + " connections open, its limit; retry shortly";
     } else if (options_.max_connections_per_client > 0 && mine >= options_.max_connections_per_client) {
-      refused = "this address has " + std::to_string(mine) + " connections open, the limit per client; reuse one";
+      refused =
+          "this address has " + std::to_string(mine) + " connections open, the limit per client; reuse one";
     } else {
       ++mine;
       ++open_;
@@ -235,8 +236,9 @@ void ConnectionFront::expire(Clock::time_point now) {
   for (int fd : due) {
     Connection& c = *waiting_[fd];
     if (!c.lingering && !c.buffer.empty()) {  // a head that did not arrive in time
-      refuse(c, 408, "the request head did not arrive within " +
-                         std::to_string(options_.header_timeout.count() / 1000) + " s");
+      refuse(c, 408,
+             "the request head did not arrive within " +
+                 std::to_string(options_.header_timeout.count() / 1000) + " s");
       continue;
     }
     close_connection(take_waiting(fd));
@@ -289,11 +291,14 @@ void ConnectionFront::serve_until_idle(std::unique_ptr<Connection> c) {
       return give_back(std::move(c));
     }
     HeadRefusal refusal;
-    const HeadParse next = c->buffer.empty() ? HeadParse::kIncomplete
-                                             : parse_request_head(c->buffer, options_.limits, c->head, refusal);
+    const HeadParse next = c->buffer.empty()
+                               ? HeadParse::kIncomplete
+                               : parse_request_head(c->buffer, options_.limits, c->head, refusal);
     if (next == HeadParse::kComplete) continue;
-    if (next == HeadParse::kRefused) refuse(*c, refusal.status, refusal.detail);
-    else c->deadline = Clock::now() + (c->buffer.empty() ? options_.idle_timeout : options_.header_timeout);
+    if (next == HeadParse::kRefused)
+      refuse(*c, refusal.status, refusal.detail);
+    else
+      c->deadline = Clock::now() + (c->buffer.empty() ? options_.idle_timeout : options_.header_timeout);
     return give_back(std::move(c));
   }
 }

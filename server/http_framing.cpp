@@ -9,7 +9,8 @@ namespace mds {
 namespace {
 
 bool is_token_char(unsigned char c) {
-  return std::isalnum(c) || std::string_view("!#$%&'*+-.^_`|~").find(static_cast<char>(c)) != std::string_view::npos;
+  return std::isalnum(c) ||
+         std::string_view("!#$%&'*+-.^_`|~").find(static_cast<char>(c)) != std::string_view::npos;
 }
 // Field values: HTAB, SP, visible ASCII and obs-text (RFC 9110 section 5.5); no other control byte.
 bool is_value_char(unsigned char c) { return c == '\t' || (c >= 0x20 && c != 0x7f); }
@@ -53,20 +54,25 @@ bool parse_request_line(std::string_view line, RequestHead& head, HeadRefusal& r
   head.method = std::string(line.substr(0, sp1));
   head.target = std::string(line.substr(sp1 + 1, sp2 - sp1 - 1));
   head.version = std::string(line.substr(sp2 + 1));
-  const bool token = std::all_of(head.method.begin(), head.method.end(), [](unsigned char c) { return is_token_char(c); });
+  const bool token =
+      std::all_of(head.method.begin(), head.method.end(), [](unsigned char c) { return is_token_char(c); });
   // Raw bytes outside visible ASCII are not a request target (RFC 3986): percent-encode them.
-  const bool target = std::all_of(head.target.begin(), head.target.end(), [](unsigned char c) { return c > 0x20 && c < 0x7f; });
+  const bool target = std::all_of(head.target.begin(), head.target.end(),
+                                  [](unsigned char c) { return c > 0x20 && c < 0x7f; });
   if (!token || !target) {
-    refuse(refusal, 400, "the request line holds a byte that is not allowed there; percent-encode the target");
+    refuse(refusal, 400,
+           "the request line holds a byte that is not allowed there; percent-encode the target");
     return false;
   }
   if (head.version != "HTTP/1.1" && head.version != "HTTP/1.0") {
     const bool http = head.version.rfind("HTTP/", 0) == 0;
-    refuse(refusal, http ? 505 : 400, http ? "only HTTP/1.1 and HTTP/1.0 are served" : "the request line must end in HTTP/1.1");
+    refuse(refusal, http ? 505 : 400,
+           http ? "only HTTP/1.1 and HTTP/1.0 are served" : "the request line must end in HTTP/1.1");
     return false;
   }
   static const char* kMethods[] = {"GET", "HEAD", "POST", "PUT", "DELETE", "OPTIONS", "PATCH"};
-  if (std::none_of(std::begin(kMethods), std::end(kMethods), [&](const char* m) { return head.method == m; })) {
+  if (std::none_of(std::begin(kMethods), std::end(kMethods),
+                   [&](const char* m) { return head.method == m; })) {
     refuse(refusal, 501, "method " + head.method.substr(0, 32) + " is not implemented");
     return false;
   }
@@ -100,18 +106,24 @@ HeadParse check_fields(const std::vector<Field>& fields, RequestHead& head, Head
     if (f.name != "content-length") continue;
     uint64_t length = 0;
     if (!parse_length(f.value, length))
-      return refuse(refusal, 400, "Content-Length must be a decimal number of bytes, got '" + std::string(f.value.substr(0, 40)) + "'");
+      return refuse(refusal, 400,
+                    "Content-Length must be a decimal number of bytes, got '" +
+                        std::string(f.value.substr(0, 40)) + "'");
     if (lengths++ > 0 && length != head.content_length)
       return refuse(refusal, 400, "the request has several different Content-Length headers");
     head.content_length = length;
   }
   if (head.version == "HTTP/1.1" && hosts != 1)
-    return refuse(refusal, 400, hosts == 0 ? "an HTTP/1.1 request must carry a Host header" : "the request has several Host headers");
+    return refuse(
+        refusal, 400,
+        hosts == 0 ? "an HTTP/1.1 request must carry a Host header" : "the request has several Host headers");
   if (transfer_codings > 0) {
-    if (lengths > 0) return refuse(refusal, 400, "a request must not carry both Content-Length and Transfer-Encoding");
+    if (lengths > 0)
+      return refuse(refusal, 400, "a request must not carry both Content-Length and Transfer-Encoding");
     if (transfer_codings > 1 || lower(transfer) != "chunked" || head.version != "HTTP/1.1")
-      return refuse(refusal, 400, "Transfer-Encoding '" + std::string(transfer.substr(0, 40)) +
-                                      "' is not supported; send Transfer-Encoding: chunked (HTTP/1.1) or a Content-Length");
+      return refuse(refusal, 400,
+                    "Transfer-Encoding '" + std::string(transfer.substr(0, 40)) +
+                        "' is not supported; send Transfer-Encoding: chunked (HTTP/1.1) or a Content-Length");
     head.framing = BodyFraming::kChunked;
   } else if (lengths > 0) {
     head.framing = head.content_length > 0 ? BodyFraming::kLength : BodyFraming::kNone;
@@ -119,15 +131,17 @@ HeadParse check_fields(const std::vector<Field>& fields, RequestHead& head, Head
   if (encodings > 0) {
     const std::string c = lower(coding);
     if (encodings > 1 || (c != "identity" && c != "gzip" && c != "deflate"))
-      return refuse(refusal, 415, "Content-Encoding '" + std::string(coding.substr(0, 40)) +
-                                      "' is not supported; send the body as it is, or with gzip or deflate");
+      return refuse(refusal, 415,
+                    "Content-Encoding '" + std::string(coding.substr(0, 40)) +
+                        "' is not supported; send the body as it is, or with gzip or deflate");
   }
   return HeadParse::kComplete;
 }
 
 }  // namespace
 
-HeadParse parse_request_head(std::string_view bytes, const HeadLimits& limits, RequestHead& head, HeadRefusal& refusal) {
+HeadParse parse_request_head(std::string_view bytes, const HeadLimits& limits, RequestHead& head,
+                             HeadRefusal& refusal) {
   head = RequestHead{};
   std::size_t pos = 0;
   while (bytes.substr(pos, 2) == "\r\n") pos += 2;  // a client may send a blank line before a request
@@ -144,13 +158,17 @@ HeadParse parse_request_head(std::string_view bytes, const HeadLimits& limits, R
                               ? length > limit
                               : length > limit + 1 || (length == limit + 1 && bytes.back() != '\r');
     if (too_long)
-      return request_line ? refuse(refusal, 414, "the request line is longer than " + std::to_string(limit) + " bytes")
-                          : refuse(refusal, 431, "a header line is longer than " + std::to_string(limit) + " bytes");
+      return request_line
+                 ? refuse(refusal, 414, "the request line is longer than " + std::to_string(limit) + " bytes")
+                 : refuse(refusal, 431, "a header line is longer than " + std::to_string(limit) + " bytes");
     if ((end == std::string_view::npos ? bytes.size() : end + 2) - pos > limits.max_head_bytes)
-      return refuse(refusal, 431, "the request headers are larger than " + std::to_string(limits.max_head_bytes) + " bytes");
+      return refuse(
+          refusal, 431,
+          "the request headers are larger than " + std::to_string(limits.max_head_bytes) + " bytes");
     if (end == std::string_view::npos) {
       if (bad_partial_line(bytes.substr(at), request_line))
-        return refuse(refusal, 400, "the request head holds a byte that is not allowed there (lines end in CRLF)");
+        return refuse(refusal, 400,
+                      "the request head holds a byte that is not allowed there (lines end in CRLF)");
       return HeadParse::kIncomplete;
     }
     const std::string_view line = bytes.substr(at, length);
@@ -165,15 +183,18 @@ HeadParse parse_request_head(std::string_view bytes, const HeadLimits& limits, R
       return check_fields(fields, head, refusal);
     }
     if (fields.size() == limits.max_headers)
-      return refuse(refusal, 431, "the request has more than " + std::to_string(limits.max_headers) + " headers");
+      return refuse(refusal, 431,
+                    "the request has more than " + std::to_string(limits.max_headers) + " headers");
     const std::size_t colon = line.find(':');
     const std::string_view name = line.substr(0, colon);
     if (colon == std::string_view::npos || name.empty() ||
         !std::all_of(name.begin(), name.end(), [](unsigned char c) { return is_token_char(c); }))
-      return refuse(refusal, 400, "a header line must be 'Name: value' (no space before the colon, no folded lines)");
+      return refuse(refusal, 400,
+                    "a header line must be 'Name: value' (no space before the colon, no folded lines)");
     const std::string_view value = trim(line.substr(colon + 1));
     if (!std::all_of(value.begin(), value.end(), [](unsigned char c) { return is_value_char(c); }))
-      return refuse(refusal, 400, "the value of header " + std::string(name.substr(0, 40)) + " holds a control byte");
+      return refuse(refusal, 400,
+                    "the value of header " + std::string(name.substr(0, 40)) + " holds a control byte");
     fields.push_back({lower(name), value});
   }
 }
@@ -195,7 +216,8 @@ bool ChunkedBodyChecker::end_size_line() {
   }
   std::string_view rest = trim(line.substr(std::min(digits, line.size())));
   const bool extension_ok =
-      rest.empty() || (rest.front() == ';' && std::all_of(rest.begin(), rest.end(), [](unsigned char c) { return is_value_char(c); }));
+      rest.empty() || (rest.front() == ';' && std::all_of(rest.begin(), rest.end(),
+                                                          [](unsigned char c) { return is_value_char(c); }));
   if (digits == 0 || digits > 15 || !extension_ok) {
     fail("a chunk size must be 1 to 15 hexadecimal digits, got '" + std::string(line.substr(0, 40)) + "'");
     return false;
@@ -218,18 +240,24 @@ std::size_t ChunkedBodyChecker::feed(const char* data, std::size_t n) {
     }
     const char c = data[i++];
     if (state_ == State::kDataEnd) {
-      if (c != (crlf_seen_ == 0 ? '\r' : '\n')) fail("chunk data must be followed by CRLF");
-      else if (++crlf_seen_ == 2) state_ = State::kSizeLine;
+      if (c != (crlf_seen_ == 0 ? '\r' : '\n'))
+        fail("chunk data must be followed by CRLF");
+      else if (++crlf_seen_ == 2)
+        state_ = State::kSizeLine;
       continue;
     }
     line_ += c;
     if (line_.size() > 1024) {
       fail("a chunk size line is longer than 1024 bytes");
     } else if (c == '\n') {
-      if (line_.size() < 2 || line_[line_.size() - 2] != '\r') fail("chunked body lines end in CRLF");
-      else if (state_ == State::kSizeLine) end_size_line();
-      else if (line_ == "\r\n") state_ = State::kDone;
-      else fail("trailer fields after a chunked body are not supported");
+      if (line_.size() < 2 || line_[line_.size() - 2] != '\r')
+        fail("chunked body lines end in CRLF");
+      else if (state_ == State::kSizeLine)
+        end_size_line();
+      else if (line_ == "\r\n")
+        state_ = State::kDone;
+      else
+        fail("trailer fields after a chunked body are not supported");
     }
   }
   return i;

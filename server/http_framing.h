@@ -63,8 +63,8 @@ class ChunkedBodyChecker {
   bool end_size_line();
 
   State state_ = State::kSizeLine;
-  std::string line_;         // the size line (or the final line) so far
-  uint64_t data_left_ = 0;   // of the current chunk
+  std::string line_;        // the size line (or the final line) so far
+  uint64_t data_left_ = 0;  // of the current chunk
   std::size_t crlf_seen_ = 0;
   std::string error_;
 };

@@ -60,9 +60,10 @@ const RouteSpec* find_route(const std::string& method, const std::string& path) 
 
 std::string request_id(const httplib::Request& req) {
   const std::string given = req.get_header_value("X-Request-Id");
-  const bool usable = !given.empty() && given.size() <= 64 && std::all_of(given.begin(), given.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_';
-  });
+  const bool usable =
+      !given.empty() && given.size() <= 64 && std::all_of(given.begin(), given.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_';
+      });
   if (usable) return given;
   static thread_local std::mt19937_64 rng{std::random_device{}()};
   char buf[17];
@@ -81,21 +82,28 @@ class FramedStream final : public httplib::Stream {
   static constexpr std::chrono::seconds kRateGrace{10};
 
   FramedStream(Connection& c, std::chrono::seconds io_timeout)
-      : c_(c), io_timeout_ms_(static_cast<int>(io_timeout.count() * 1000)), pos_(c.head.skipped),
-        head_left_(c.head.head_bytes), length_left_(c.head.content_length) {}
+      : c_(c),
+        io_timeout_ms_(static_cast<int>(io_timeout.count() * 1000)),
+        pos_(c.head.skipped),
+        head_left_(c.head.head_bytes),
+        length_left_(c.head.content_length) {}
   ~FramedStream() override { c_.buffer.erase(0, pos_); }
 
   bool is_readable() const override { return pos_ < c_.buffer.size() || wait(POLLIN); }
   bool is_writable() const override { return wait(POLLOUT); }
   ssize_t read(char* ptr, size_t size) override;
   ssize_t write(const char* ptr, size_t size) override;
-  void get_remote_ip_and_port(std::string& ip, int& port) const override { ip = c_.remote_ip, port = c_.remote_port; }
-  void get_local_ip_and_port(std::string& ip, int& port) const override { ip = c_.local_ip, port = c_.local_port; }
+  void get_remote_ip_and_port(std::string& ip, int& port) const override {
+    ip = c_.remote_ip, port = c_.remote_port;
+  }
+  void get_local_ip_and_port(std::string& ip, int& port) const override {
+    ip = c_.local_ip, port = c_.local_port;
+  }
   socket_t socket() const override { return c_.fd; }
 
   bool body_done() const {
-    return c_.head.framing == BodyFraming::kNone || (c_.head.framing == BodyFraming::kLength && length_left_ == 0) ||
-           chunks_.done();
+    return c_.head.framing == BodyFraming::kNone ||
+           (c_.head.framing == BodyFraming::kLength && length_left_ == 0) || chunks_.done();
   }
   bool broken() const { return broken_; }
   bool has_body() const { return c_.head.framing != BodyFraming::kNone; }
@@ -213,7 +221,8 @@ class LongRequestSlots {
       ++free_;
       return nullptr;
     }
-    return std::shared_ptr<void>(static_cast<void*>(this), [](void* self) { ++static_cast<LongRequestSlots*>(self)->free_; });
+    return std::shared_ptr<void>(static_cast<void*>(this),
+                                 [](void* self) { ++static_cast<LongRequestSlots*>(self)->free_; });
   }
 
  private:
@@ -224,16 +233,20 @@ class LongRequestSlots {
 
 namespace {
 
-void apply(const ApiResponse& from, httplib::Response& to, Metrics& metrics, std::shared_ptr<void> hold = nullptr) {
+void apply(const ApiResponse& from, httplib::Response& to, Metrics& metrics,
+           std::shared_ptr<void> hold = nullptr) {
   to.status = from.status;
   for (const auto& [k, v] : from.headers) to.set_header(k, v);
   if (from.stream) {
     // `hold` (a long-request slot) lives as long as the provider, until the stream has ended.
-    to.set_chunked_content_provider(from.content_type, [stream = from.stream, hold](size_t, httplib::DataSink& sink) {
-      stream([&sink](const std::string& chunk) { return sink.is_writable() && sink.write(chunk.data(), chunk.size()); });
-      sink.done();
-      return true;
-    });
+    to.set_chunked_content_provider(from.content_type,
+                                    [stream = from.stream, hold](size_t, httplib::DataSink& sink) {
+                                      stream([&sink](const std::string& chunk) {
+                                        return sink.is_writable() && sink.write(chunk.data(), chunk.size());
+                                      });
+                                      sink.done();
+                                      return true;
+                                    });
   } else if (from.source) {
     // One buffer per download, reused for every piece.
     auto chunk = std::make_shared<std::string>();
@@ -256,15 +269,16 @@ std::size_t declared_length(const httplib::Request& req) {
 }
 
 ApiResponse unauthorized() {
-  ApiResponse res =
-      problem_response(make_problem(401, "this server requires an API key: send Authorization: Bearer KEY or X-API-Key: KEY"));
+  ApiResponse res = problem_response(
+      make_problem(401, "this server requires an API key: send Authorization: Bearer KEY or X-API-Key: KEY"));
   res.headers.emplace_back("WWW-Authenticate", "Bearer");
   return res;
 }
 
 ApiResponse busy() {
   ApiResponse res = problem_response(make_problem(
-      503, "every thread for long requests (uploads, downloads, event streams) is busy; retry shortly, or poll GET /v1/jobs/{id}"));
+      503,
+      "every thread for long requests (uploads, downloads, event streams) is busy; retry shortly, or poll GET /v1/jobs/{id}"));
   res.headers.emplace_back("Retry-After", "2");
   return res;
 }
@@ -276,7 +290,8 @@ ApiRequest plain_request(const httplib::Request& req) {
   for (const auto& [k, v] : req.params) r.fields.emplace(k, v);
   for (const auto& [k, v] : req.headers) {
     std::string lower = k;
-    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
     r.headers[lower] = v;
   }
   r.body_type = req.get_header_value("Content-Type");
@@ -329,9 +344,13 @@ std::string HttpServer::route_list() {
 class HttpServer::Impl final : public httplib::Server {
  public:
   Impl(const ServerConfig& c, Api& a, Metrics& m)
-      : config(c), api(a), metrics(m), long_slots(c.http_threads - reserved_http_threads(c.http_threads)),
-        front(front_options(c), [this](Connection& conn) { return serve(conn); },
-              [this](const FrontRefusal& r) { log_refusal(r); }) {}
+      : config(c),
+        api(a),
+        metrics(m),
+        long_slots(c.http_threads - reserved_http_threads(c.http_threads)),
+        front(
+            front_options(c), [this](Connection& conn) { return serve(conn); },
+            [this](const FrontRefusal& r) { log_refusal(r); }) {}
 
   const ServerConfig& config;
   Api& api;
@@ -350,8 +369,8 @@ class HttpServer::Impl final : public httplib::Server {
   }
   AfterRequest serve(Connection& c);
   void log_refusal(const FrontRefusal& r);
-  std::optional<Problem> read_body(const httplib::Request& req, const httplib::ContentReader& reader, ApiRequest& r,
-                                   bool drop_all);
+  std::optional<Problem> read_body(const httplib::Request& req, const httplib::ContentReader& reader,
+                                   ApiRequest& r, bool drop_all);
   std::string too_large(std::size_t declared) const;
   void handle(const RouteSpec& route, const httplib::Request& req, httplib::Response& res,
               const httplib::ContentReader* reader);
@@ -379,12 +398,18 @@ AfterRequest HttpServer::Impl::serve(Connection& c) {
 
 void HttpServer::Impl::log_refusal(const FrontRefusal& r) {
   metrics.count_request("connection", r.status);
-  log_request({{"request_id", "-"}, {"method", "-"}, {"path", "-"}, {"status", r.status}, {"bytes", 0},
-               {"remote", r.remote_ip}, {"detail", r.detail}});
+  log_request({{"request_id", "-"},
+               {"method", "-"},
+               {"path", "-"},
+               {"status", r.status},
+               {"bytes", 0},
+               {"remote", r.remote_ip},
+               {"detail", r.detail}});
 }
 
 std::string HttpServer::Impl::too_large(std::size_t declared) const {
-  return (declared > 0 ? "the body (" + std::to_string(declared) + " bytes) is" : std::string("the body is")) +
+  return (declared > 0 ? "the body (" + std::to_string(declared) + " bytes) is"
+                       : std::string("the body is")) +
          " larger than the limit of " + std::to_string(config.max_upload_bytes) +
          " bytes (counted after decompression); use a smaller mesh or ask the operator to raise --max-upload-bytes";
 }
@@ -396,13 +421,15 @@ std::string HttpServer::Impl::too_large(std::size_t declared) const {
 // write error instead of the answer). Decompressing is the one costly part of dropping, so a
 // compressed body stops being read kDrainCompressed bytes past the limit (the front then closes
 // the connection after the answer). `drop_all`: refused already (no key); only read and dropped.
-std::optional<Problem> HttpServer::Impl::read_body(const httplib::Request& req, const httplib::ContentReader& reader,
-                                                   ApiRequest& r, bool drop_all) {
+std::optional<Problem> HttpServer::Impl::read_body(const httplib::Request& req,
+                                                   const httplib::ContentReader& reader, ApiRequest& r,
+                                                   bool drop_all) {
   static constexpr std::size_t kDrainCompressed = 64u << 20;
   std::size_t total = 0;
   std::optional<Problem> refusal;
   if (drop_all) refusal = make_problem(401, "refused before its body");
-  if (!refusal && declared_length(req) > config.max_upload_bytes) refusal = make_problem(413, too_large(declared_length(req)));
+  if (!refusal && declared_length(req) > config.max_upload_bytes)
+    refusal = make_problem(413, too_large(declared_length(req)));
   auto keep = [&](std::size_t n) {
     total += n;
     if (total > config.max_upload_bytes && !refusal) refusal = make_problem(413, too_large(0));
@@ -420,7 +447,8 @@ std::optional<Problem> HttpServer::Impl::read_body(const httplib::Request& req, 
         [&](const httplib::MultipartFormData& item) {
           field = r.fields.end();
           if (item.name == "file") {
-            if (++file_parts > 1 && !refusal) refusal = make_problem(400, "the form has several 'file' parts; send one mesh per job");
+            if (++file_parts > 1 && !refusal)
+              refusal = make_problem(400, "the form has several 'file' parts; send one mesh per job");
             r.filename = item.filename;
             r.body_type = item.content_type;
           } else {
@@ -433,8 +461,8 @@ std::optional<Problem> HttpServer::Impl::read_body(const httplib::Request& req, 
           std::string& into = field == r.fields.end() ? r.body : field->second;
           into.append(data, n);
           if (field != r.fields.end() && into.size() > 1024 && !refusal)
-            refusal = make_problem(
-                400, "form field '" + field->first.substr(0, 64) + "' is longer than 1024 bytes; form fields are short parameters");
+            refusal = make_problem(400, "form field '" + field->first.substr(0, 64) +
+                                            "' is longer than 1024 bytes; form fields are short parameters");
           return go_on();
         });
   } else {
@@ -449,8 +477,10 @@ std::optional<Problem> HttpServer::Impl::read_body(const httplib::Request& req, 
   if (!read && go_on() && declared_length(req) <= config.max_upload_bytes) {
     if (current_stream) current_stream->body_failed = true;
     if (!refusal || refusal->status == 401)
-      refusal = make_problem(400, "the body could not be read to its end: it broke off, or its Content-Encoding or "
-                                  "multipart framing does not decode");
+      refusal =
+          make_problem(400,
+                       "the body could not be read to its end: it broke off, or its Content-Encoding or "
+                       "multipart framing does not decode");
   }
   return refusal;
 }
@@ -473,7 +503,8 @@ void HttpServer::Impl::handle(const RouteSpec& route, const httplib::Request& re
 
 // Before the body is read: request id, and the API key of every request except the probes and
 // the uploads (which read their body before refusing it, see read_body).
-httplib::Server::HandlerResponse HttpServer::Impl::pre_route(const httplib::Request& req, httplib::Response& res) {
+httplib::Server::HandlerResponse HttpServer::Impl::pre_route(const httplib::Request& req,
+                                                             httplib::Response& res) {
   res.set_header("X-Request-Id", request_id(req));
   const RouteSpec* route = find_route(req.method, req.path);
   if (route && (route->public_route || route->upload)) return HandlerResponse::Unhandled;
@@ -485,8 +516,12 @@ httplib::Server::HandlerResponse HttpServer::Impl::pre_route(const httplib::Requ
 void HttpServer::Impl::log(const httplib::Request& req, const httplib::Response& res) {
   const RouteSpec* route = find_route(req.method, req.path);
   metrics.count_request(req.method + " " + (route ? route->openapi_path : "other"), res.status);
-  log_request({{"request_id", res.get_header_value("X-Request-Id")}, {"method", req.method}, {"path", req.path},
-               {"status", res.status}, {"bytes", res.body.size()}, {"remote", req.remote_addr}});
+  log_request({{"request_id", res.get_header_value("X-Request-Id")},
+               {"method", req.method},
+               {"path", req.path},
+               {"status", res.status},
+               {"bytes", res.body.size()},
+               {"remote", req.remote_addr}});
 }
 
 void HttpServer::Impl::configure() {
@@ -524,7 +559,8 @@ void HttpServer::Impl::configure() {
   set_error_handler([this](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty() || res.content_provider_) return;
     std::string detail = "the request could not be processed";
-    if (res.status == 404) detail = "no route " + req.method + " " + req.path.substr(0, 100) + "; see GET /v1/info";
+    if (res.status == 404)
+      detail = "no route " + req.method + " " + req.path.substr(0, 100) + "; see GET /v1/info";
     if (res.status == 413) detail = too_large(declared_length(req));
     if (res.status == 400 && current_stream && current_stream->broken())
       detail = "the body ended early, arrived too slowly or is not valid chunked encoding";
@@ -545,13 +581,18 @@ void HttpServer::Impl::configure() {
   for (const RouteSpec& route : kRoutes) {
     const std::string method = route.method;
     if (route.upload) {
-      Post(route.regex, [this, &route](const httplib::Request& req, httplib::Response& res,
-                                        const httplib::ContentReader& reader) { handle(route, req, res, &reader); });
+      Post(route.regex,
+           [this, &route](const httplib::Request& req, httplib::Response& res,
+                          const httplib::ContentReader& reader) { handle(route, req, res, &reader); });
       continue;
     }
-    auto handler = [this, &route](const httplib::Request& req, httplib::Response& res) { handle(route, req, res, nullptr); };
-    if (method == "DELETE") Delete(route.regex, handler);
-    else Get(route.regex, handler);
+    auto handler = [this, &route](const httplib::Request& req, httplib::Response& res) {
+      handle(route, req, res, nullptr);
+    };
+    if (method == "DELETE")
+      Delete(route.regex, handler);
+    else
+      Get(route.regex, handler);
   }
 }
 
@@ -568,7 +609,8 @@ bool HttpServer::bind() {
     impl_->bound_port = impl_->config.port;
   }
   if (impl_->bound_port > 0) raise_listen_backlog(impl_->bound_port);
-  if (impl_->bound_port <= 0) log_error("cannot bind " + impl_->config.host + ":" + std::to_string(impl_->config.port));
+  if (impl_->bound_port <= 0)
+    log_error("cannot bind " + impl_->config.host + ":" + std::to_string(impl_->config.port));
   return impl_->bound_port > 0;
 }
 

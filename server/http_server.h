@@ -18,9 +18,9 @@ class HttpServer {
  public:
   HttpServer(const ServerConfig& config, Api& api, Metrics& metrics);
   ~HttpServer();
-  bool bind();      // binds host:port; false (logged) on failure
-  int port() const; // the bound port (useful with --port 0)
-  void listen();    // serves until stop()
+  bool bind();       // binds host:port; false (logged) on failure
+  int port() const;  // the bound port (useful with --port 0)
+  void listen();     // serves until stop()
   // Stops accepting, closes idle connections, and gives requests in progress until `deadline`.
   void stop(std::chrono::steady_clock::time_point deadline);
   static std::string route_list();  // "METHOD /openapi/path" per line, every registered route

@@ -15,66 +15,76 @@ std::string iso8601(Clock::time_point t) {
 
 const char* state_name(JobState s) {
   switch (s) {
-    case JobState::kQueued: return "queued";
-    case JobState::kRunning: return "running";
-    case JobState::kSucceeded: return "succeeded";
-    case JobState::kFailed: return "failed";
-    default: return "cancelled";
+    case JobState::kQueued:
+      return "queued";
+    case JobState::kRunning:
+      return "running";
+    case JobState::kSucceeded:
+      return "succeeded";
+    case JobState::kFailed:
+      return "failed";
+    default:
+      return "cancelled";
   }
 }
 
 std::optional<JobState> state_from_name(const std::string& n) {
-  for (JobState s : {JobState::kQueued, JobState::kRunning, JobState::kSucceeded, JobState::kFailed, JobState::kCancelled})
+  for (JobState s :
+       {JobState::kQueued, JobState::kRunning, JobState::kSucceeded, JobState::kFailed, JobState::kCancelled})
     if (n == state_name(s)) return s;
   return std::nullopt;
 }
 
 JobParams::JobParams() : method{&md::default_method(), md::default_params(md::default_method())} {}
 
-std::optional<Problem> parse_params(const std::multimap<std::string, std::string>& fields, md::MeshFormat input_format,
-                                    JobParams& out) {
-  out = JobParams{};
+md::StatusOr<JobParams> parse_params(const std::multimap<std::string, std::string>& fields,
+                                     md::MeshFormat input_format) {
+  JobParams out;
   // The input's own format when it can carry the saliency, else glb.
   out.output = md::format_spec(input_format).keeps_saliency ? input_format : md::MeshFormat::kGlb;
   std::map<std::string, std::string, std::less<>> method_fields;
   const md::MethodSpec* method = &md::default_method();
   for (const auto& [key, value] : fields) {
     if (fields.count(key) > 1)  // which one was meant? Refused rather than guessed
-      return make_problem(400, "parameter " + key.substr(0, 40) + " is given more than once");
+      return md::InvalidInput("parameter " + key.substr(0, 40) + " is given more than once");
     if (key == "format" || key == "file") continue;  // the upload's own format; the multipart part
     if (key == "output") {
       const auto f = md::format_from_name(value);
       if (!f || !md::format_spec(*f).keeps_saliency)
-        return make_problem(422, "parameter output must be one of " + md::format_names(true) + ", got '" +
-                                     value.substr(0, 40) + "'");
+        return md::Unprocessable("parameter output must be one of " + md::format_names(true) + ", got '" +
+                                 value.substr(0, 40) + "'");
       out.output = *f;
     } else if (key == "draco") {
       if (value != "true" && value != "false" && value != "1" && value != "0")
-        return make_problem(422, "parameter draco must be true or false, got '" + value.substr(0, 40) + "'");
+        return md::Unprocessable("parameter draco must be true or false, got '" + value.substr(0, 40) + "'");
       out.draco = value == "true" || value == "1";
     } else if (key == "method") {
       method = md::find_method(value);
       if (!method)
-        return make_problem(422, "parameter method must be one of: " + md::method_names() + "; got '" + value.substr(0, 40) + "'");
+        return md::Unprocessable("parameter method must be one of: " + md::method_names() + "; got '" +
+                                 value.substr(0, 40) + "'");
     } else {
       method_fields[key] = value;  // checked against the method's own parameters below
     }
   }
   auto values = md::resolve_params(*method, method_fields);
   if (!values.ok())
-    return make_problem(422, values.status().message() + " (every method also takes output, draco and format)");
+    return md::Unprocessable(values.status().message() +
+                             " (every method also takes output, draco and format)");
   out.method = {method, std::move(values).value()};
   if (out.draco && out.output == md::MeshFormat::kDrc)
-    return make_problem(422, "draco=true applies to glTF output; output=drc is always Draco");
-  return std::nullopt;
+    return md::Unprocessable("draco=true applies to glTF output; output=drc is always Draco");
+  return out;
 }
 
 nlohmann::json JobParams::to_json() const {
   nlohmann::json j = {{"method", method.method->name}, {"output", md::format_name(output)}, {"draco", draco}};
   for (const md::ParamSpec& p : method.method->params) {
     const double v = method.values.at(p.name);
-    if (p.type == md::ParamType::kInteger) j[p.name] = static_cast<int64_t>(v);
-    else j[p.name] = v;
+    if (p.type == md::ParamType::kInteger)
+      j[p.name] = static_cast<int64_t>(v);
+    else
+      j[p.name] = v;
   }
   return j;
 }
@@ -101,16 +111,25 @@ std::optional<JobParams> JobParams::from_json(const nlohmann::json& j) {
 }
 
 nlohmann::json statistics_to_json(const md::DocumentSummary& s, double queued_seconds, double run_seconds) {
-  return {{"vertices", s.vertices}, {"welded_vertices", s.welded_vertices}, {"faces", s.faces}, {"parts", s.parts},
-          {"surface", s.surface}, {"crease", s.crease}, {"corner", s.corner}, {"iterations", s.iterations},
-          {"mean_displacement", s.mean_displacement},
-          {"degenerate_faces", s.report.degenerate_faces}, {"boundary_edges", s.report.boundary_edges},
-          {"nonmanifold_edges", s.report.nonmanifold_edges}, {"isolated_vertices", s.report.isolated_vertices},
-          {"seconds", [&] {
-             nlohmann::json seconds = {{"denoise", s.seconds}, {"queued", queued_seconds}, {"run", run_seconds}};
-             for (const md::StageTime& stage : s.stages) seconds[stage.name] = stage.seconds;
-             return seconds;
-           }()}};
+  return {
+      {"vertices", s.vertices},
+      {"welded_vertices", s.welded_vertices},
+      {"faces", s.faces},
+      {"parts", s.parts},
+      {"surface", s.surface},
+      {"crease", s.crease},
+      {"corner", s.corner},
+      {"iterations", s.iterations},
+      {"mean_displacement", s.mean_displacement},
+      {"degenerate_faces", s.report.degenerate_faces},
+      {"boundary_edges", s.report.boundary_edges},
+      {"nonmanifold_edges", s.report.nonmanifold_edges},
+      {"isolated_vertices", s.report.isolated_vertices},
+      {"seconds", [&] {
+         nlohmann::json seconds = {{"denoise", s.seconds}, {"queued", queued_seconds}, {"run", run_seconds}};
+         for (const md::StageTime& stage : s.stages) seconds[stage.name] = stage.seconds;
+         return seconds;
+       }()}};
 }
 
 nlohmann::json job_to_json(const Job& job, int queue_position) {

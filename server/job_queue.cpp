@@ -10,7 +10,9 @@ namespace mds {
 
 namespace {
 
-double seconds_between(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+double seconds_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
 
 // Progress 0..1 over the stages: reading 0-2 %, iterations 2-95 %, saliency 95-97 %, writing 97-100 %.
 double overall_progress(const md::Progress& p) {
@@ -62,7 +64,7 @@ void JobQueue::cancel(const std::shared_ptr<Job>& job) {
       was_queued = true;
     }
   }
-  if (was_queued) finish(*job, JobState::kCancelled, std::nullopt);
+  if (was_queued) finish(*job, md::Status(md::StatusCode::kCancelled, "cancelled"));
 }
 
 int JobQueue::position(const Job& job) const {
@@ -126,11 +128,11 @@ void JobQueue::worker_loop() {
     try {
       run(job);
     } catch (const std::bad_alloc&) {
-      finish(*job, JobState::kFailed, make_problem(507, "the job ran out of memory; try a smaller mesh"));
+      finish(*job, md::ResourceExhausted("the job ran out of memory; try a smaller mesh"));
     } catch (const std::exception& e) {
-      finish(*job, JobState::kFailed, make_problem(500, std::string("internal error: ") + e.what()));
+      finish(*job, md::Status(md::StatusCode::kInternal, std::string("internal error: ") + e.what()));
     } catch (...) {
-      finish(*job, JobState::kFailed, make_problem(500, "internal error"));
+      finish(*job, md::Status(md::StatusCode::kInternal, "internal error"));
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -143,15 +145,23 @@ void JobQueue::worker_loop() {
   }
 }
 
-void JobQueue::finish(Job& job, JobState state, std::optional<Problem> error) {
-  const bool interrupted = state == JobState::kCancelled && draining_;
+// Ok: succeeded; kCancelled: cancelled (or interrupted, when the server is draining); any other
+// status: failed with its problem.
+void JobQueue::finish(Job& job, const md::Status& outcome) {
+  const bool cancelled = outcome.code() == md::StatusCode::kCancelled;
+  const bool interrupted = cancelled && draining_;
   {
     std::lock_guard<std::mutex> lock(job.mutex);
-    job.state = interrupted ? JobState::kFailed : state;
+    job.state = outcome.ok()                ? JobState::kSucceeded
+                : cancelled && !interrupted ? JobState::kCancelled
+                                            : JobState::kFailed;
     job.stage = state_name(job.state);
     job.finished = Clock::now();
-    job.error = interrupted ? make_problem(500, "interrupted: the server shut down while this job was running; submit it again")
-                            : std::move(error);
+    if (interrupted)
+      job.error =
+          make_problem(500, "interrupted: the server shut down while this job was running; submit it again");
+    else if (job.state == JobState::kFailed)
+      job.error = problem_from_status(outcome);
     if (job.state == JobState::kSucceeded) job.progress = 1.0;
     ++job.version;
   }
@@ -164,7 +174,8 @@ void JobQueue::finish(Job& job, JobState state, std::optional<Problem> error) {
 
 void JobQueue::run(const std::shared_ptr<Job>& job) {
   const Clock::time_point started = Clock::now();
-  if (job->cancel) return finish(*job, JobState::kCancelled, std::nullopt);  // cancelled as it was taken
+  if (job->cancel)
+    return finish(*job, md::Status(md::StatusCode::kCancelled, "cancelled"));  // cancelled as it was taken
   {
     std::lock_guard<std::mutex> lock(job->mutex);
     job->state = JobState::kRunning;
@@ -175,7 +186,7 @@ void JobQueue::run(const std::shared_ptr<Job>& job) {
   store_.save(*job);
   notify_change();
   auto input = store_.read_input(*job);
-  if (!input.ok()) return finish(*job, JobState::kFailed, problem_from_status(input.status()));
+  if (!input.ok()) return finish(*job, input.status());
   md::RunControl control;
   control.threads = options_.threads_per_job;
   control.cancel = &job->cancel;
@@ -201,15 +212,10 @@ void JobQueue::run(const std::shared_ptr<Job>& job) {
   process.write.format = job->params.output;
   process.write.draco = job->params.draco;
   auto result = options_.process(std::move(input).value(), process, control);
-  if (!result.ok()) {
-    const bool cancelled = result.status().code() == md::StatusCode::kCancelled;
-    return finish(*job, cancelled ? JobState::kCancelled : JobState::kFailed,
-                  cancelled ? std::nullopt : std::optional<Problem>(problem_from_status(result.status())));
-  }
+  if (!result.ok()) return finish(*job, result.status());
   const std::string& bytes = result.value().bytes;
-  StoreError error;
-  if (!store_.save_result(*job, bytes, error))
-    return finish(*job, JobState::kFailed, make_problem(error.no_space ? 507 : 503, "cannot store the result: " + error.message));
+  if (md::Status stored = store_.save_result(*job, bytes); !stored.ok())
+    return finish(*job, md::Status(stored.code(), "cannot store the result: " + stored.message()));
   const Clock::time_point done = Clock::now();
   {
     std::lock_guard<std::mutex> lock(job->mutex);
@@ -218,9 +224,10 @@ void JobQueue::run(const std::shared_ptr<Job>& job) {
   }
   metrics_.vertices_processed += result.value().summary.vertices;
   metrics_.job_seconds.observe(seconds_between(started, done));
-  log_info("job " + job->id + " succeeded: " + std::to_string(result.value().summary.vertices) + " vertices, " +
-           std::to_string(result.value().summary.faces) + " faces, " + std::to_string(seconds_between(started, done)) + " s");
-  finish(*job, JobState::kSucceeded, std::nullopt);
+  log_info("job " + job->id + " succeeded: " + std::to_string(result.value().summary.vertices) +
+           " vertices, " + std::to_string(result.value().summary.faces) + " faces, " +
+           std::to_string(seconds_between(started, done)) + " s");
+  finish(*job, md::Status::Ok());
 }
 
 }  // namespace mds

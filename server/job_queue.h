@@ -11,24 +11,24 @@
 #include <vector>
 
 #include "io/read_limits.h"
-#include "pipeline/process.h"
 #include "job.h"
 #include "job_store.h"
 #include "metrics.h"
+#include "pipeline/process.h"
 
 namespace mds {
 
 // What a worker runs on a job's input: the pipeline the CLI runs too. A parameter so that the
 // queue's handling of a core that fails, throws or runs out of memory can be tested with one
 // that does so.
-using ProcessFunction =
-    std::function<md::StatusOr<md::ProcessResult>(std::string, const md::ProcessOptions&, const md::RunControl&)>;
+using ProcessFunction = std::function<md::StatusOr<md::ProcessResult>(std::string, const md::ProcessOptions&,
+                                                                      const md::RunControl&)>;
 
 struct QueueOptions {
-  int workers = 2;                 // jobs that run at once
-  int threads_per_job = 1;         // core threads per job (0 = all cores)
-  std::size_t capacity = 64;       // queued jobs beyond which submissions get 503
-  md::ReadLimits limits;           // for every input; a job's own max_vertices may lower it
+  int workers = 2;                        // jobs that run at once
+  int threads_per_job = 1;                // core threads per job (0 = all cores)
+  std::size_t capacity = 64;              // queued jobs beyond which submissions get 503
+  md::ReadLimits limits;                  // for every input; a job's own max_vertices may lower it
   ProcessFunction process = md::process;  // a job it throws for fails alone (500, or 507 for bad_alloc)
 };
 
@@ -57,7 +57,7 @@ class JobQueue {
  private:
   void worker_loop();
   void run(const std::shared_ptr<Job>& job);
-  void finish(Job& job, JobState state, std::optional<Problem> error);
+  void finish(Job& job, const md::Status& outcome);
 
   QueueOptions options_;
   JobStore& store_;

@@ -25,15 +25,14 @@ int64_t to_ms(Clock::time_point t) {
 Clock::time_point from_ms(int64_t ms) { return Clock::time_point(std::chrono::milliseconds(ms)); }
 
 // Writes `bytes` to `path` atomically: temporary file in the same folder, fsync, rename, fsync folder.
-bool write_atomic(const fs::path& path, std::string_view bytes, StoreError* error) {
+// A full disk is kResourceExhausted (507), any other failure kUnavailable (503).
+md::Status write_atomic(const fs::path& path, std::string_view bytes) {
   const fs::path tmp = path.string() + ".tmp";
   auto fail = [&](const char* what) {
-    if (error) {
-      error->no_space = errno == ENOSPC || errno == EDQUOT;
-      error->message = std::string(what) + " " + path.filename().string() + ": " + std::strerror(errno);
-    }
+    const bool no_space = errno == ENOSPC || errno == EDQUOT;
+    std::string message = std::string(what) + " " + path.filename().string() + ": " + std::strerror(errno);
     ::unlink(tmp.c_str());
-    return false;
+    return no_space ? md::ResourceExhausted(std::move(message)) : md::Unavailable(std::move(message));
   };
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0640);
   if (fd < 0) return fail("cannot create");
@@ -58,7 +57,7 @@ bool write_atomic(const fs::path& path, std::string_view bytes, StoreError* erro
     ::fsync(dir);
     ::close(dir);
   }
-  return true;
+  return md::Status::Ok();
 }
 
 bool read_whole(const fs::path& path, std::string& out) { return md::read_file_bytes(path.string(), out); }
@@ -73,7 +72,8 @@ class FileSource final : public ByteSource {
     out.resize(start + n);
     std::size_t done = 0;
     while (done < n) {
-      const ssize_t got = ::pread(fd_, out.data() + start + done, n - done, static_cast<off_t>(offset + done));
+      const ssize_t got =
+          ::pread(fd_, out.data() + start + done, n - done, static_cast<off_t>(offset + done));
       if (got < 0 && errno == EINTR) continue;
       if (got <= 0) break;
       done += static_cast<std::size_t>(got);
@@ -91,7 +91,8 @@ nlohmann::json record_of(const Job& job) {
   std::lock_guard<std::mutex> lock(job.mutex);
   nlohmann::json j = {{"id", job.id},
                       {"state", state_name(job.state)},
-                      {"params", [&] {
+                      {"params",
+                       [&] {
                          nlohmann::json p = job.params.to_json();
                          p["max_vertices"] = job.params.max_vertices;
                          return p;
@@ -123,7 +124,9 @@ std::string random_job_id() {
 }
 
 bool is_valid_job_id(const std::string& id) {
-  return id.size() == 32 && std::all_of(id.begin(), id.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
+  return id.size() == 32 && std::all_of(id.begin(), id.end(), [](char c) {
+           return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+         });
 }
 
 JobStore::JobStore(StoreOptions options) : options_(std::move(options)) {}
@@ -159,7 +162,9 @@ std::shared_ptr<Job> JobStore::load(const fs::path& dir) {
 md::StatusOr<std::vector<std::shared_ptr<Job>>> JobStore::open() {
   std::error_code ec;
   fs::create_directories(options_.data_dir / "jobs", ec);
-  if (ec) return md::Status(md::StatusCode::kInternal, "cannot create " + (options_.data_dir / "jobs").string() + ": " + ec.message());
+  if (ec)
+    return md::Status(md::StatusCode::kInternal,
+                      "cannot create " + (options_.data_dir / "jobs").string() + ": " + ec.message());
   std::vector<std::shared_ptr<Job>> requeue;
   for (const auto& entry : fs::directory_iterator(options_.data_dir / "jobs", ec)) {
     if (!entry.is_directory()) continue;
@@ -174,7 +179,8 @@ md::StatusOr<std::vector<std::shared_ptr<Job>>> JobStore::open() {
       job->state = JobState::kFailed;
       job->stage = "failed";
       job->finished = Clock::now();
-      job->error = make_problem(500, "interrupted: the server stopped while this job was running; submit it again");
+      job->error =
+          make_problem(500, "interrupted: the server stopped while this job was running; submit it again");
       save(*job);
     }
     if (job->state != JobState::kSucceeded) fs::remove(result_path(*job), ec);
@@ -182,12 +188,13 @@ md::StatusOr<std::vector<std::shared_ptr<Job>>> JobStore::open() {
     std::lock_guard<std::mutex> lock(mutex_);
     jobs_[job->id] = job;
   }
-  std::sort(requeue.begin(), requeue.end(), [](const auto& a, const auto& b) { return a->created < b->created; });
+  std::sort(requeue.begin(), requeue.end(),
+            [](const auto& a, const auto& b) { return a->created < b->created; });
   return requeue;
 }
 
-std::shared_ptr<Job> JobStore::create(const JobParams& params, md::MeshFormat input_format, std::string_view input,
-                                      StoreError& error) {
+md::StatusOr<std::shared_ptr<Job>> JobStore::create(const JobParams& params, md::MeshFormat input_format,
+                                                    std::string_view input) {
   auto job = std::make_shared<Job>();
   job->id = random_job_id();
   job->params = params;
@@ -199,13 +206,15 @@ std::shared_ptr<Job> JobStore::create(const JobParams& params, md::MeshFormat in
   const fs::path dir = job_dir(job->id);
   std::error_code ec;
   if (!fs::create_directories(dir, ec) || ec) {
-    error.no_space = ec == std::errc::no_space_on_device;
-    error.message = "cannot create the job folder: " + ec.message();
-    return nullptr;
+    const std::string message = "cannot create the job folder: " + ec.message();
+    if (ec == std::errc::no_space_on_device) return md::ResourceExhausted(message);
+    return md::Unavailable(message);
   }
-  if (!write_atomic(dir / (std::string("input.") + md::format_name(input_format)), input, &error) || !save(*job, &error)) {
+  md::Status stored = write_atomic(dir / (std::string("input.") + md::format_name(input_format)), input);
+  if (stored.ok()) stored = save(*job);
+  if (!stored.ok()) {
     fs::remove_all(dir, ec);
-    return nullptr;
+    return stored;
   }
   std::lock_guard<std::mutex> lock(mutex_);
   jobs_[job->id] = job;
@@ -219,24 +228,21 @@ std::shared_ptr<Job> JobStore::find(const std::string& id) const {
   return it == jobs_.end() ? nullptr : it->second;
 }
 
-bool JobStore::save(const Job& job, StoreError* error) {
+md::Status JobStore::save(const Job& job) {
   std::lock_guard<std::mutex> io(job.io_mutex);
-  if (job.deleted) return true;
-  return write_atomic(job_dir(job.id) / "job.json", to_wire(record_of(job)), error);
+  if (job.deleted) return md::Status::Ok();
+  return write_atomic(job_dir(job.id) / "job.json", to_wire(record_of(job)));
 }
 
-bool JobStore::save_result(Job& job, const std::string& bytes, StoreError& error) {
+md::Status JobStore::save_result(Job& job, const std::string& bytes) {
   {
     std::lock_guard<std::mutex> io(job.io_mutex);
-    if (job.deleted) {
-      error.message = "the job was deleted";
-      return false;
-    }
-    if (!write_atomic(result_path(job), bytes, &error)) return false;
+    if (job.deleted) return md::Status(md::StatusCode::kCancelled, "the job was deleted");
+    MD_RETURN_IF_ERROR(write_atomic(result_path(job), bytes));
   }
   std::lock_guard<std::mutex> lock(job.mutex);
   job.result_bytes = bytes.size();
-  return true;
+  return md::Status::Ok();
 }
 
 fs::path JobStore::result_path(const Job& job) const {
@@ -260,7 +266,7 @@ bool JobStore::writable() const {
   if (now - probed_at_ < std::chrono::seconds(1)) return probe_ok_;
   probed_at_ = now;
   const fs::path probe = options_.data_dir / ".ready-probe";
-  probe_ok_ = write_atomic(probe, std::string(4096, '\0'), nullptr);  // a page, as a record or an upload needs
+  probe_ok_ = write_atomic(probe, std::string(4096, '\0')).ok();  // a page, as a record or an upload needs
   ::unlink(probe.c_str());
   return probe_ok_;
 }
@@ -293,7 +299,8 @@ std::size_t JobStore::expire(Clock::time_point now) {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const auto& [id, job] : jobs_) {
       std::lock_guard<std::mutex> job_lock(job->mutex);
-      if (is_terminal(job->state) && job->finished && now - *job->finished > options_.retention) old.push_back(id);
+      if (is_terminal(job->state) && job->finished && now - *job->finished > options_.retention)
+        old.push_back(id);
     }
   }
   for (const std::string& id : old) remove(id);

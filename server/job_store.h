@@ -18,16 +18,11 @@
 namespace mds {
 
 struct StoreOptions {
-  std::filesystem::path data_dir = "data";             // created if missing
-  std::chrono::seconds retention{24 * 3600};           // finished jobs are deleted this long after finishing
+  std::filesystem::path data_dir = "data";    // created if missing
+  std::chrono::seconds retention{24 * 3600};  // finished jobs are deleted this long after finishing
 };
 
 // Why a write failed, for the HTTP status: no space (507) or any other I/O failure (503).
-struct StoreError {
-  bool no_space = false;
-  std::string message;
-};
-
 // Bytes read in pieces, so that a large result is sent without being held in memory.
 class ByteSource {
  public:
@@ -48,15 +43,16 @@ class JobStore {
 
   // A new queued job with a fresh 128-bit random id; its input and record are on disk when
   // this returns.
-  std::shared_ptr<Job> create(const JobParams& params, md::MeshFormat input_format, std::string_view input,
-                              StoreError& error);
+  // kResourceExhausted when the disk is full, kUnavailable when it cannot be written otherwise.
+  md::StatusOr<std::shared_ptr<Job>> create(const JobParams& params, md::MeshFormat input_format,
+                                            std::string_view input);
 
   std::shared_ptr<Job> find(const std::string& id) const;  // null for unknown or malformed ids
 
   // Persists the job's record (after a state change). Returns false on an I/O failure. A job
   // removed meanwhile is not written again.
-  bool save(const Job& job, StoreError* error = nullptr);
-  bool save_result(Job& job, const std::string& bytes, StoreError& error);
+  md::Status save(const Job& job);
+  md::Status save_result(Job& job, const std::string& bytes);  // kCancelled when the job was deleted
   // The result, open: it stays readable to the end even if the job is removed meanwhile.
   // Null when there is none (not finished, expired or deleted).
   std::shared_ptr<const ByteSource> open_result(const Job& job) const;
@@ -64,8 +60,8 @@ class JobStore {
   // Whether a write to the data folder succeeds now (a small probe file, at most once a second).
   bool writable() const;
 
-  void remove(const std::string& id);             // the job and its files, for good
-  std::size_t expire(Clock::time_point now);      // removes finished jobs past the retention
+  void remove(const std::string& id);         // the job and its files, for good
+  std::size_t expire(Clock::time_point now);  // removes finished jobs past the retention
   std::map<JobState, std::size_t> count_by_state() const;
   std::size_t size() const;
 

@@ -38,8 +38,9 @@ void setup_logging(bool json, const std::string& level) {
   spdlog::set_default_logger(spdlog::stderr_logger_mt("meshdenoise"));
   spdlog::set_level(spdlog::level::from_str(level));
   // In JSON mode every message is already a JSON member list ("msg":... or "http":{...}).
-  spdlog::set_pattern(json ? R"({"time":"%Y-%m-%dT%H:%M:%S.%eZ","level":"%l",%v})" : "%Y-%m-%dT%H:%M:%S.%e %l %v",
-                      spdlog::pattern_time_type::utc);
+  spdlog::set_pattern(
+      json ? R"({"time":"%Y-%m-%dT%H:%M:%S.%eZ","level":"%l",%v})" : "%Y-%m-%dT%H:%M:%S.%e %l %v",
+      spdlog::pattern_time_type::utc);
 }
 
 bool json_logs() { return g_json; }
@@ -53,7 +54,8 @@ void log_request(const nlohmann::json& f) {
     return;
   }
   spdlog::info("{} {} {} {} {}B {}", f.value("request_id", ""), printable(f.value("method", "")),
-               printable(f.value("path", "")), f.value("status", 0), f.value("bytes", 0), f.value("remote", ""));
+               printable(f.value("path", "")), f.value("status", 0), f.value("bytes", 0),
+               f.value("remote", ""));
 }
 
 }  // namespace mds

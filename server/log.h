@@ -2,8 +2,8 @@
 // The shape is chosen once at start-up (set_json_logs), like spdlog's own default logger.
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include <string>
 

@@ -16,7 +16,6 @@
 #include "method_json.h"
 #include "util/huge_pages.h"
 
-
 int main(int argc, char** argv) {
   md::reexec_with_huge_pages(argv);
   int exit_code = 0;
@@ -59,9 +58,9 @@ int main(int argc, char** argv) {
   mds::Api api(*config, store, queue, metrics);
   mds::HttpServer http(*config, api, metrics);
   if (!http.bind()) return 1;
-  mds::log_info("meshdenoise-server listening on http://" + config->host + ":" + std::to_string(http.port()) + " (data " +
-                 config->data_dir + ", " + std::to_string(config->workers) + " workers, " +
-                 std::to_string(recovered.value().size()) + " jobs re-queued)");
+  mds::log_info("meshdenoise-server listening on http://" + config->host + ":" + std::to_string(http.port()) +
+                " (data " + config->data_dir + ", " + std::to_string(config->workers) + " workers, " +
+                std::to_string(recovered.value().size()) + " jobs re-queued)");
   std::printf("listening on http://%s:%d\n", config->host.c_str(), http.port());
   std::fflush(stdout);
 
@@ -80,7 +79,8 @@ int main(int argc, char** argv) {
   std::thread signal_thread([&] {
     int sig = 0;
     sigwait(&signals, &sig);
-    mds::log_info("signal " + std::to_string(sig) + ": draining (grace " + std::to_string(config->shutdown_grace_seconds) + " s)");
+    mds::log_info("signal " + std::to_string(sig) + ": draining (grace " +
+                  std::to_string(config->shutdown_grace_seconds) + " s)");
     // Running jobs get the grace to finish (queued ones stay queued for the next start); then
     // every event stream sends its final event, and requests still in progress get a second.
     queue.drain(std::chrono::seconds(config->shutdown_grace_seconds));

@@ -29,7 +29,8 @@ nlohmann::json query_field_schema(const std::string& name) {
 }  // namespace
 
 nlohmann::json param_schema(const md::ParamSpec& p) {
-  nlohmann::json s = {{"type", type_name(p.type)}, {"default", default_value(p)}, {"description", p.description}};
+  nlohmann::json s = {
+      {"type", type_name(p.type)}, {"default", default_value(p)}, {"description", p.description}};
   s[p.min_exclusive ? "exclusiveMinimum" : "minimum"] = p.min;
   s[p.max_exclusive ? "exclusiveMaximum" : "maximum"] = p.max;
   if (!p.unit.empty()) s["unit"] = p.unit;
@@ -41,7 +42,10 @@ nlohmann::json methods_info_json() {
   for (const md::MethodSpec* m : md::all_methods()) {
     nlohmann::json params = nlohmann::json::object();
     for (const md::ParamSpec& p : m->params) params[p.name] = param_schema(p);
-    list.push_back({{"name", m->name}, {"default", m->is_default}, {"description", m->summary}, {"parameters", params},
+    list.push_back({{"name", m->name},
+                    {"default", m->is_default},
+                    {"description", m->summary},
+                    {"parameters", params},
                     {"stages", m->stages}});
   }
   return list;
@@ -60,7 +64,10 @@ nlohmann::json method_schema_document() {
       required.push_back(p.name);
       fields.insert(p.name);
     }
-    by_method.push_back({{"type", "object"}, {"description", m->summary}, {"properties", properties}, {"required", required}});
+    by_method.push_back({{"type", "object"},
+                         {"description", m->summary},
+                         {"properties", properties},
+                         {"required", required}});
   }
   nlohmann::json query = nlohmann::json::object();
   for (const std::string& name : fields) query[name] = query_field_schema(name);
@@ -75,10 +82,12 @@ nlohmann::json method_schema_document() {
        {{"MethodName", {{"type", "string"}, {"enum", names}, {"default", md::default_method().name}}},
         {"QueryParameters",
          {{"type", "object"},
-          {"description", "Every parameter of any method, as query or form fields; a job takes those of its method."},
+          {"description",
+           "Every parameter of any method, as query or form fields; a job takes those of its method."},
           {"properties", query}}},
         {"MethodParameters",
-         {{"description", "The method of a job with the value of each of its parameters."}, {"oneOf", by_method}}}}}};
+         {{"description", "The method of a job with the value of each of its parameters."},
+          {"oneOf", by_method}}}}}};
 }
 
 }  // namespace mds

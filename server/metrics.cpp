@@ -14,7 +14,8 @@ std::string number(double v) {
 
 }  // namespace
 
-Histogram::Histogram(std::vector<double> bounds) : bounds_(std::move(bounds)), counts_(bounds_.size() + 1, 0) {}
+Histogram::Histogram(std::vector<double> bounds)
+    : bounds_(std::move(bounds)), counts_(bounds_.size() + 1, 0) {}
 
 void Histogram::observe(double value) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -52,22 +53,28 @@ std::string Metrics::render(const std::map<std::string, double>& gauges) const {
     out += name + " " + number(value) + "\n";
   }
   auto counter = [&](const char* name, const char* help, uint64_t v) {
-    out += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " counter\n" + name + " " + std::to_string(v) + "\n";
+    out += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " counter\n" + name + " " +
+           std::to_string(v) + "\n";
   };
   counter("meshdenoise_bytes_in_total", "Upload bytes received", bytes_in.load());
   counter("meshdenoise_bytes_out_total", "Result bytes sent", bytes_out.load());
   counter("meshdenoise_vertices_processed_total", "Vertices of finished jobs", vertices_processed.load());
-  out += "# HELP meshdenoise_jobs_finished_total Jobs that reached a terminal state\n# TYPE meshdenoise_jobs_finished_total counter\n";
-  out += "meshdenoise_jobs_finished_total{state=\"succeeded\"} " + std::to_string(jobs_finished_succeeded.load()) + "\n";
-  out += "meshdenoise_jobs_finished_total{state=\"failed\"} " + std::to_string(jobs_finished_failed.load()) + "\n";
-  out += "meshdenoise_jobs_finished_total{state=\"cancelled\"} " + std::to_string(jobs_finished_cancelled.load()) + "\n";
+  out +=
+      "# HELP meshdenoise_jobs_finished_total Jobs that reached a terminal state\n# TYPE meshdenoise_jobs_finished_total counter\n";
+  out += "meshdenoise_jobs_finished_total{state=\"succeeded\"} " +
+         std::to_string(jobs_finished_succeeded.load()) + "\n";
+  out += "meshdenoise_jobs_finished_total{state=\"failed\"} " + std::to_string(jobs_finished_failed.load()) +
+         "\n";
+  out += "meshdenoise_jobs_finished_total{state=\"cancelled\"} " +
+         std::to_string(jobs_finished_cancelled.load()) + "\n";
   job_seconds.render(out, "meshdenoise_job_duration_seconds", "Time from start to result of finished jobs");
   upload_bytes.render(out, "meshdenoise_upload_size_bytes", "Size of accepted uploads");
-  out += "# HELP meshdenoise_http_requests_total HTTP requests by route and status\n# TYPE meshdenoise_http_requests_total counter\n";
+  out +=
+      "# HELP meshdenoise_http_requests_total HTTP requests by route and status\n# TYPE meshdenoise_http_requests_total counter\n";
   std::lock_guard<std::mutex> lock(mutex_);
   for (const auto& [key, n] : requests_)
-    out += "meshdenoise_http_requests_total{route=\"" + key.first + "\",status=\"" + std::to_string(key.second) + "\"} " +
-           std::to_string(n) + "\n";
+    out += "meshdenoise_http_requests_total{route=\"" + key.first + "\",status=\"" +
+           std::to_string(key.second) + "\"} " + std::to_string(n) + "\n";
   return out;
 }
 

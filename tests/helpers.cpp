@@ -25,7 +25,9 @@ std::string read_file(const std::filesystem::path& path) {
   return bytes;
 }
 
-void write_file(const std::filesystem::path& path, const std::string& bytes) { write_file_bytes(path.string(), bytes); }
+void write_file(const std::filesystem::path& path, const std::string& bytes) {
+  write_file_bytes(path.string(), bytes);
+}
 
 int run_command(const std::string& command, std::string* output) {
   FILE* pipe = popen(command.c_str(), "r");
@@ -40,7 +42,8 @@ int run_command(const std::string& command, std::string* output) {
 
 double max_deviation_over_diagonal(const TriMesh& a, const TriMesh& b) {
   double worst = 0.0;
-  for (std::size_t i = 0; i < a.positions.size(); ++i) worst = std::max(worst, (a.positions[i] - b.positions[i]).norm());
+  for (std::size_t i = 0; i < a.positions.size(); ++i)
+    worst = std::max(worst, (a.positions[i] - b.positions[i]).norm());
   return worst / bounding_box_diagonal(a.positions);
 }
 

@@ -32,7 +32,8 @@ std::filesystem::path source_dir();
 
 }  // namespace md::test
 
-#define MD_SKIP_WITHOUT_SHARED()                                                               \
-  do {                                                                                         \
-    if (::md::test::shared_dir().empty()) GTEST_SKIP() << "../shared is absent: skipping a test that reads it"; \
+#define MD_SKIP_WITHOUT_SHARED()                                            \
+  do {                                                                      \
+    if (::md::test::shared_dir().empty())                                   \
+      GTEST_SKIP() << "../shared is absent: skipping a test that reads it"; \
   } while (0)

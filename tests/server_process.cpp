@@ -29,15 +29,21 @@ std::string noisy_octahedron_file(MeshFormat format, int levels, uint32_t seed) 
 }
 
 std::filesystem::path make_temp_dir(const std::string& name) {
-  std::string pattern = (std::filesystem::temp_directory_path() / ("meshdenoise_" + name + "_XXXXXX")).string();
+  std::string pattern =
+      (std::filesystem::temp_directory_path() / ("meshdenoise_" + name + "_XXXXXX")).string();
   return mkdtemp(pattern.data());
 }
 
 ServerProcess::ServerProcess(const std::filesystem::path& data_dir, std::vector<std::string> args) {
   log_path_ = data_dir.string() + ".log";
   out_path_ = data_dir.string() + ".out";
-  std::vector<std::string> argv = {(bin_dir() / "meshdenoise-server").string(), "--host", "127.0.0.1", "--port", "0",
-                                   "--data-dir", data_dir.string()};
+  std::vector<std::string> argv = {(bin_dir() / "meshdenoise-server").string(),
+                                   "--host",
+                                   "127.0.0.1",
+                                   "--port",
+                                   "0",
+                                   "--data-dir",
+                                   data_dir.string()};
   argv.insert(argv.end(), args.begin(), args.end());
   std::error_code ec;
   std::filesystem::remove(out_path_, ec);  // an earlier run's "listening" line must not be read
@@ -122,7 +128,8 @@ bool RawConnection::send(const std::string& bytes) {
 }
 
 bool RawConnection::fill(std::chrono::steady_clock::time_point deadline) {
-  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+  const auto left =
+      std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
   pollfd p{fd_, POLLIN, 0};
   if (fd_ < 0 || left.count() <= 0 || ::poll(&p, 1, static_cast<int>(left.count())) <= 0) return false;
   char buf[65536];

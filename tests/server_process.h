@@ -60,7 +60,7 @@ class RawConnection {
   };
   // Reads one answer: status line, headers, and a body of its Content-Length.
   Response read_response(int timeout_ms = 5000);
-  bool closed_by_server(int timeout_ms = 2000);  // true when the server closes within the timeout
+  bool closed_by_server(int timeout_ms = 2000);            // true when the server closes within the timeout
   const std::string& received() const { return buffer_; }  // read and not yet taken by read_response
   void close();
 

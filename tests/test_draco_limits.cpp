@@ -65,7 +65,8 @@ TEST(DracoDeclared, CountsAreReadAsDracoReadsThem) {
 TEST(DracoDeclared, ASmallStreamClaimingAHugeMeshIsRefusedBeforeDecoding) {
   // Bitstream 1.0, Edgebreaker, raw u32 counts: 858,993,459 faces in a 61-byte file (the shape
   // of google/draco#1169, which makes Draco itself take 20 GB).
-  std::string old_edgebreaker = std::string("DRACO") + '\x01' + '\x00' + '\x01' + '\x01' + std::string(2, '\0') + '\x00';
+  std::string old_edgebreaker =
+      std::string("DRACO") + '\x01' + '\x00' + '\x01' + '\x01' + std::string(2, '\0') + '\x00';
   append_u32(old_edgebreaker, 0);
   append_u32(old_edgebreaker, 1000);
   append_u32(old_edgebreaker, 858993459);
@@ -73,7 +74,8 @@ TEST(DracoDeclared, ASmallStreamClaimingAHugeMeshIsRefusedBeforeDecoding) {
   auto refused = read_mesh(old_edgebreaker, MeshFormat::kDrc);
   ASSERT_FALSE(refused.ok());
   EXPECT_EQ(refused.status().code(), StatusCode::kLimitExceeded);
-  EXPECT_NE(refused.status().message().find("858993459 triangles"), std::string::npos) << refused.status().message();
+  EXPECT_NE(refused.status().message().find("858993459 triangles"), std::string::npos)
+      << refused.status().message();
 
   // Bitstream 2.2, sequential, varint counts within the limits but far beyond what 20 bytes hold.
   std::string sequential = std::string("DRACO") + '\x02' + '\x02' + '\x01' + '\x00' + std::string(2, '\0');
@@ -90,7 +92,8 @@ TEST(DracoDeclared, ASmallStreamClaimingAHugeMeshIsRefusedBeforeDecoding) {
   small.max_triangles = 100;
   refused = read_mesh(drc_of(test::subdivided_octahedron(3), 7), MeshFormat::kDrc, small);
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.status().message().find("512 triangles; the limit is 100"), std::string::npos) << refused.status().message();
+  EXPECT_NE(refused.status().message().find("512 triangles; the limit is 100"), std::string::npos)
+      << refused.status().message();
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "helpers.h"
+#include "io/draco_codec.h"
 #include "io/gltf_model.h"
 #include "io/mesh_io.h"
 #include "io/simple_formats.h"
@@ -40,7 +41,9 @@ const RawAttribute* find_attribute(const MeshDocument& doc, std::size_t part, co
 TEST(SimpleFormats, OffObjPlyRoundTripExactly) {
   const TriMesh mesh = test::add_noise(test::subdivided_octahedron(2), 0.3, 1);
   for (MeshFormat f : {MeshFormat::kOff, MeshFormat::kObj, MeshFormat::kPly}) {
-    const std::string bytes = f == MeshFormat::kOff ? write_off(mesh) : f == MeshFormat::kObj ? write_obj(mesh) : write_ply(mesh);
+    const std::string bytes = f == MeshFormat::kOff   ? write_off(mesh)
+                              : f == MeshFormat::kObj ? write_obj(mesh)
+                                                      : write_ply(mesh);
     auto back = read_mesh(bytes, f);
     ASSERT_TRUE(back.ok()) << format_name(f) << ": " << back.status().message();
     EXPECT_EQ(back.value().parts[0].positions, mesh.positions) << format_name(f);
@@ -67,9 +70,14 @@ TEST(SimpleFormats, PolygonsAreFanTriangulatedAndExtraPropertiesIgnored) {
 TEST(SimpleFormats, LyingCountsAreRefusedBeforeAllocating) {
   EXPECT_EQ(read_off("OFF\n1000000000 1 0\n0 0 0\n").status().code(), StatusCode::kLimitExceeded);
   EXPECT_EQ(read_off("OFF\n1000 1000 0\n0 0 0\n").status().code(), StatusCode::kInvalidInput);
-  EXPECT_EQ(read_ply("ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\nend_header\n")
-                .status().code(), StatusCode::kInvalidInput);
-  EXPECT_EQ(read_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n").status().code(), StatusCode::kInvalidInput);
+  EXPECT_EQ(
+      read_ply(
+          "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\nend_header\n")
+          .status()
+          .code(),
+      StatusCode::kInvalidInput);
+  EXPECT_EQ(read_off("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n").status().code(),
+            StatusCode::kInvalidInput);
   EXPECT_EQ(read_obj("v 0 0 0\nf 1 2 3\n").status().code(), StatusCode::kInvalidInput);
   EXPECT_EQ(read_mesh("nonsense", MeshFormat::kGlb).status().code(), StatusCode::kInvalidInput);
   EXPECT_EQ(read_mesh("nonsense", MeshFormat::kDrc).status().code(), StatusCode::kInvalidInput);
@@ -182,7 +190,8 @@ TEST(Gltf, SplitVertexCubeComesBackWithoutCracksAndWithItsUvs) {
   ASSERT_NE(uv_out, nullptr);
   EXPECT_EQ(uv_out->bytes, uv_in->bytes);
   double moved = 0;
-  for (std::size_t i = 0; i < out.vertex_count(); ++i) moved += (out.positions[i] - input.positions[i]).norm();
+  for (std::size_t i = 0; i < out.vertex_count(); ++i)
+    moved += (out.positions[i] - input.positions[i]).norm();
   EXPECT_GT(moved, 0.0);
 }
 
@@ -237,7 +246,8 @@ std::string rewrite_glb(const std::string& glb, const TriMesh& mesh) {
   for (std::size_t i = 0; i < read.vertex_count() && i < mesh.vertex_count(); ++i)  // float32 storage
     EXPECT_NEAR((read.positions[i] - result.outputs[0].positions[i]).norm(), 0.0, 1e-6) << "vertex " << i;
   const RawAttribute* cls = find_attribute(back.value(), 0, "_FEATURE_CLASS");
-  EXPECT_TRUE(cls && cls->count == mesh.vertex_count() && cls->bytes[7] == static_cast<uint8_t>(result.outputs[0].saliency.classes[7]));
+  EXPECT_TRUE(cls && cls->count == mesh.vertex_count() &&
+              cls->bytes[7] == static_cast<uint8_t>(result.outputs[0].saliency.classes[7]));
   return bytes.value();
 }
 
@@ -286,8 +296,8 @@ TEST(Readers, EveryTruncationOfSmallFilesIsRefusedOrReadWithoutCrash) {
   const TriMesh mesh = test::add_noise(test::subdivided_octahedron(1), 0.2, 4);
   const MeshDocument doc = document_of(mesh);
   const DocumentResult result = denoise(doc, 2);
-  for (MeshFormat f : {MeshFormat::kGlb, MeshFormat::kGltf, MeshFormat::kDrc, MeshFormat::kOff, MeshFormat::kPly,
-                       MeshFormat::kObj}) {
+  for (MeshFormat f : {MeshFormat::kGlb, MeshFormat::kGltf, MeshFormat::kDrc, MeshFormat::kOff,
+                       MeshFormat::kPly, MeshFormat::kObj}) {
     WriteOptions w;
     w.format = f;
     auto bytes = write_mesh(doc, result.outputs, w);

@@ -75,7 +75,9 @@ TEST(Adjacency, SameForOneAndTwoThreads) {
 TEST(Parallel, SumIsTheSameToTheLastBitForAnyThreadCount) {
   // Terms of mixed magnitude, so that a different summation order would change the last bits.
   const std::size_t count = 100003;  // 98 blocks, the last one partial
-  const auto term = [](std::size_t i) { return 1.0 / (1.0 + static_cast<double>(i % 977)) + 1e6 * (i % 3 == 0); };
+  const auto term = [](std::size_t i) {
+    return 1.0 / (1.0 + static_cast<double>(i % 977)) + 1e6 * (i % 3 == 0);
+  };
   const double one = parallel_sum(count, 1, term), two = parallel_sum(count, 2, term);
   EXPECT_EQ(one, two);
   double expected = 0.0;
@@ -103,9 +105,9 @@ TEST(Validate, RefusesNanOutOfRangeAndEmptyWithMessages) {
 
 TEST(Validate, CountsDegenerateFacesAndIsolatedVertices) {
   TriMesh m = test::subdivided_octahedron(0);
-  m.positions.push_back({5, 5, 5});                     // isolated
-  m.positions.push_back({1, 0, 0});                     // duplicate of vertex 0
-  m.triangles.push_back({0, 7, 2});                     // zero area: 0 and 7 coincide
+  m.positions.push_back({5, 5, 5});  // isolated
+  m.positions.push_back({1, 0, 0});  // duplicate of vertex 0
+  m.triangles.push_back({0, 7, 2});  // zero area: 0 and 7 coincide
   MeshReport r;
   ASSERT_TRUE(validate_mesh(m, &r).ok());
   EXPECT_EQ(r.isolated_vertices, 1u);

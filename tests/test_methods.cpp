@@ -23,7 +23,8 @@ namespace md {
 namespace {
 
 TEST(Methods, NamesRoundTrip) {
-  for (const char* name : {"ntf", "laplacian", "taubin", "amcf", "fnf", "bilateral-normal", "guided-normal", "adaptive"})
+  for (const char* name :
+       {"ntf", "laplacian", "taubin", "amcf", "fnf", "bilateral-normal", "guided-normal", "adaptive"})
     EXPECT_NE(find_method(name), nullptr) << name;
   for (const MethodSpec* m : all_methods()) EXPECT_EQ(find_method(m->name), m);
   EXPECT_EQ(find_method("median"), nullptr);
@@ -104,13 +105,17 @@ TEST(MethodTable, EveryEntryIsComplete) {
     defaults += m->is_default;
     EXPECT_FALSE(m->summary.empty()) << m->name;
     EXPECT_TRUE(m->run) << m->name;
-    ASSERT_NE(find_param(*m, "crease_angle"), nullptr) << m->name << ": the §5 saliency of its output needs it";
+    ASSERT_NE(find_param(*m, "crease_angle"), nullptr)
+        << m->name << ": the §5 saliency of its output needs it";
     std::set<std::string> names;
     for (const ParamSpec& p : m->params) {
       EXPECT_TRUE(names.insert(p.name).second) << m->name << " lists " << p.name << " twice";
-      EXPECT_TRUE(std::all_of(p.name.begin(), p.name.end(), [](char c) { return std::islower(c) || c == '_'; })) << p.name;
+      EXPECT_TRUE(std::all_of(p.name.begin(), p.name.end(), [](char c) {
+        return std::islower(c) || c == '_';
+      })) << p.name;
       EXPECT_FALSE(p.description.empty()) << m->name << " " << p.name;
-      EXPECT_TRUE(check_param(p, p.default_value).ok()) << m->name << " " << p.name << ": default out of its range";
+      EXPECT_TRUE(check_param(p, p.default_value).ok())
+          << m->name << " " << p.name << ": default out of its range";
     }
     for (const std::string& stage : m->stages) {  // the statistics' "seconds" holds these beside its own
       EXPECT_TRUE(stage != "saliency" && stage != "denoise" && stage != "queued" && stage != "run") << stage;
@@ -124,7 +129,8 @@ TEST(MethodTable, EveryEntryIsComplete) {
 
 TEST(MethodTable, ValuesAreParsedCheckedAndRefusedWithTheReason) {
   const MethodSpec& ntf = *find_method("ntf");
-  auto ok = resolve_params(ntf, std::map<std::string, std::string, std::less<>>{{"iterations", "7"}, {"crease_angle", "25.5"}});
+  auto ok = resolve_params(
+      ntf, std::map<std::string, std::string, std::less<>>{{"iterations", "7"}, {"crease_angle", "25.5"}});
   ASSERT_TRUE(ok.ok()) << ok.status().message();
   EXPECT_EQ(ok.value().at("iterations"), 7);
   EXPECT_EQ(ok.value().at("crease_angle"), 25.5);
@@ -135,17 +141,25 @@ TEST(MethodTable, ValuesAreParsedCheckedAndRefusedWithTheReason) {
     EXPECT_EQ(r.status().code(), StatusCode::kUnprocessable);
     return r.status().message();
   };
-  EXPECT_EQ(message(ntf, "iterations", "5000"), "parameter iterations must be an integer in [0, 1000], got 5000");
-  EXPECT_EQ(message(ntf, "iterations", "2.5"), "parameter iterations must be an integer in [0, 1000], got 2.5");
-  EXPECT_EQ(message(ntf, "crease_angle", "180"), "parameter crease_angle must be a number in (0, 180), got 180");
+  EXPECT_EQ(message(ntf, "iterations", "5000"),
+            "parameter iterations must be an integer in [0, 1000], got 5000");
+  EXPECT_EQ(message(ntf, "iterations", "2.5"),
+            "parameter iterations must be an integer in [0, 1000], got 2.5");
+  EXPECT_EQ(message(ntf, "crease_angle", "180"),
+            "parameter crease_angle must be a number in (0, 180), got 180");
   EXPECT_EQ(message(ntf, "crease_angle", "nan"), "parameter crease_angle must be a number, got 'nan'");
   EXPECT_EQ(message(ntf, "crease_angle", "1e999"), "parameter crease_angle must be a number, got '1e999'");
   EXPECT_EQ(message(ntf, "crease_angle", "10 "), "parameter crease_angle must be a number, got '10 '");
-  EXPECT_NE(message(ntf, "sigma_s", "0.3").find("sigma_s is one of adaptive, bilateral-normal, fnf, guided-normal, not "
-                                                "of method ntf"), std::string::npos);
-  EXPECT_NE(message(ntf, "sigma", "1").find("unknown parameter 'sigma' for method ntf; its parameters are crease_angle, "
-                                            "iterations, tensor_iterations, stop_tolerance"), std::string::npos);
-  EXPECT_NE(message(*find_method("taubin"), "mu", "-0.1").find("taubin needs mu < -lambda"), std::string::npos);
+  EXPECT_NE(message(ntf, "sigma_s", "0.3")
+                .find("sigma_s is one of adaptive, bilateral-normal, fnf, guided-normal, not "
+                      "of method ntf"),
+            std::string::npos);
+  EXPECT_NE(message(ntf, "sigma", "1")
+                .find("unknown parameter 'sigma' for method ntf; its parameters are crease_angle, "
+                      "iterations, tensor_iterations, stop_tolerance"),
+            std::string::npos);
+  EXPECT_NE(message(*find_method("taubin"), "mu", "-0.1").find("taubin needs mu < -lambda"),
+            std::string::npos);
 }
 
 // The table runs each method with exactly the options its typed function takes by default.
@@ -186,7 +200,8 @@ TEST(MethodTable, EveryParameterAtEitherEndOfItsRangeRuns) {
           continue;
         }
         auto r = denoise(noisy, *m, values.value());
-        ASSERT_TRUE(r.ok()) << m->name << " " << p.name << "=" << given.begin()->second << ": " << r.status().message();
+        ASSERT_TRUE(r.ok()) << m->name << " " << p.name << "=" << given.begin()->second << ": "
+                            << r.status().message();
         for (const Vec3& v : r.value().mesh.positions) ASSERT_TRUE(v.allFinite()) << m->name << " " << p.name;
         ++runs;
       }

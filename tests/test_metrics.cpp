@@ -30,7 +30,8 @@ TEST(Metrics, TreeDistanceEqualsBruteForce) {
     const Vec3 p(u(rng), u(rng), u(rng) * 0.5);
     double brute = INFINITY;
     for (const Triangle& t : m.triangles)
-      brute = std::min(brute, point_triangle_distance_sq(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]));
+      brute = std::min(
+          brute, point_triangle_distance_sq(p, m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]));
     EXPECT_NEAR(tree.distance(p), std::sqrt(brute), 1e-14);
   }
 }
@@ -42,12 +43,12 @@ TEST(Metrics, ScaledOctahedronByHand) {
   const QualityFigures q = evaluate_quality(result, truth);
   const double diag = 2.0 * std::sqrt(3.0);
   EXPECT_NEAR(q.ea_deg, 0.0, 1e-6);
-  EXPECT_NEAR(q.ev, 0.01 / diag, 1e-12);                       // result vertices: 0.01 to the truth's vertices
+  EXPECT_NEAR(q.ev, 0.01 / diag, 1e-12);  // result vertices: 0.01 to the truth's vertices
   EXPECT_NEAR(q.ev_gt2res, 0.01 / std::sqrt(3.0) / diag, 1e-12);  // truth vertices: to the face planes
   EXPECT_NEAR(q.hd_sym, 0.01 / diag, 1e-12);
-  EXPECT_EQ(q.frac_gt_within, 0.0);                            // 0.0058 > 0.001 x scale (2)
+  EXPECT_EQ(q.frac_gt_within, 0.0);  // 0.0058 > 0.001 x scale (2)
   EXPECT_NEAR(q.volume_change_pct, (1.01 * 1.01 * 1.01 - 1) * 100, 1e-9);
-  EXPECT_NEAR(q.crease_mae_deg, 0.0, 1e-6);                    // all 12 edges are 70.5-degree creases
+  EXPECT_NEAR(q.crease_mae_deg, 0.0, 1e-6);  // all 12 edges are 70.5-degree creases
   EXPECT_EQ(q.noncrease_mae_deg, 0.0);
   EXPECT_EQ(q.flipped_faces, 0u);
 }
@@ -64,9 +65,9 @@ TEST(Metrics, FlippedFaceAndHingeByHand) {
   EXPECT_NEAR(q.noncrease_mae_deg, 20.0, 1e-9);  // the one interior edge, flat in the truth
   EXPECT_NEAR(q.ea_deg, 10.0, 1e-9);             // one face 0, one face 20
   EXPECT_NEAR(q.ea_max_deg, 20.0, 1e-9);
-  EXPECT_TRUE(std::isnan(q.volume_change_pct));   // open mesh: no volume
+  EXPECT_TRUE(std::isnan(q.volume_change_pct));  // open mesh: no volume
   TriMesh flipped = truth;
-  flipped.positions[3] = Vec3(0.2, 0.2, 0);       // across edge 1-2: the face's normal points down
+  flipped.positions[3] = Vec3(0.2, 0.2, 0);  // across edge 1-2: the face's normal points down
   const QualityFigures f = evaluate_quality(flipped, truth);
   EXPECT_EQ(f.flipped_faces, 1u);
   EXPECT_NEAR(f.ea_max_deg, 180.0, 1e-6);

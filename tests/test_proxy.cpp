@@ -9,11 +9,11 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <netinet/in.h>
-#include <nlohmann/json.hpp>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <fcntl.h>
 #include <thread>
@@ -55,15 +55,17 @@ class NginxFront {
     replace_once(conf, "server meshdenoise:8080;", "server 127.0.0.1:" + std::to_string(upstream_port) + ";");
     replace_once(conf, "listen 8080;", "listen 127.0.0.1:" + std::to_string(port_) + ";");
     replace_once(conf, "pid /tmp/meshdenoise-nginx.pid;", "pid " + (prefix_ / "nginx.pid").string() + ";");
-    for (std::size_t at; (at = conf.find("/tmp/nginx-")) != std::string::npos;) conf.replace(at, 11, prefix_.string() + "/");
+    for (std::size_t at; (at = conf.find("/tmp/nginx-")) != std::string::npos;)
+      conf.replace(at, 11, prefix_.string() + "/");
     test::write_file(prefix_ / "nginx.conf", conf);
     pid_ = fork();
     if (pid_ == 0) {
       const int log = ::open((prefix_ / "stderr.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       dup2(log, 2);
-      const std::string conf_path = (prefix_ / "nginx.conf").string(), error_log = (prefix_ / "error.log").string();
-      execl("/usr/sbin/nginx", "nginx", "-c", conf_path.c_str(), "-p", prefix_.c_str(), "-e", error_log.c_str(), "-g",
-            "daemon off;", static_cast<char*>(nullptr));
+      const std::string conf_path = (prefix_ / "nginx.conf").string(),
+                        error_log = (prefix_ / "error.log").string();
+      execl("/usr/sbin/nginx", "nginx", "-c", conf_path.c_str(), "-p", prefix_.c_str(), "-e",
+            error_log.c_str(), "-g", "daemon off;", static_cast<char*>(nullptr));
       _exit(127);
     }
     for (int i = 0; i < 200; ++i, std::this_thread::sleep_for(std::chrono::milliseconds(20))) {
@@ -81,7 +83,9 @@ class NginxFront {
     if (!prefix_.empty()) fs::remove_all(prefix_, ec);
   }
   int port() const { return port_; }
-  std::string log() const { return test::read_file(prefix_ / "stderr.log") + test::read_file(prefix_ / "error.log"); }
+  std::string log() const {
+    return test::read_file(prefix_ / "stderr.log") + test::read_file(prefix_ / "error.log");
+  }
 
  private:
   fs::path prefix_;
@@ -116,14 +120,17 @@ TEST_F(Proxy, SlowAndIdleClientsCostNoProbeItsAnswerThroughTheProxyOrDirectly) {
     }
   }
   std::vector<std::unique_ptr<test::RawConnection>> trickle;
-  for (int i = 0; i < 40; ++i) trickle.push_back(std::make_unique<test::RawConnection>(i % 2 ? nginx_.port() : server_->port()));
+  for (int i = 0; i < 40; ++i)
+    trickle.push_back(std::make_unique<test::RawConnection>(i % 2 ? nginx_.port() : server_->port()));
   for (int step = 0; step < 10; ++step) {
     for (auto& c : trickle) c->send("G");
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   const double via_proxy = healthz_seconds(nginx_.port()), direct = healthz_seconds(server_->port());
-  std::printf("/healthz with 200 half-sent connections and 20 trickling on each of nginx and the server: %.3f s through "
-              "nginx, %.3f s directly\n", via_proxy, direct);
+  std::printf(
+      "/healthz with 200 half-sent connections and 20 trickling on each of nginx and the server: %.3f s through "
+      "nginx, %.3f s directly\n",
+      via_proxy, direct);
   EXPECT_LT(via_proxy, 1.0) << nginx_.log();
   EXPECT_LT(direct, 1.0);
 }
@@ -150,7 +157,8 @@ TEST_F(Proxy, AJobThroughTheProxyStreamsItsEventsAndReturnsTheServersBytes) {
   // A chunked upload through the proxy (nginx buffers it and passes it on whole).
   httplib::Client chunked("127.0.0.1", nginx_.port());
   auto streamed = chunked.Post(
-      "/v1/jobs", [&](size_t offset, httplib::DataSink& sink) {
+      "/v1/jobs",
+      [&](size_t offset, httplib::DataSink& sink) {
         const std::size_t n = std::min<std::size_t>(4096, mesh.size() - offset);
         sink.write(mesh.data() + offset, n);
         if (offset + n == mesh.size()) sink.done();

@@ -4,6 +4,7 @@
 // (md headers first: httplib.h's <resolv.h> breaks Eigen when included before it.)
 #include "denoise/method_registry.h"
 #include "helpers.h"
+#include "io/draco_codec.h"
 #include "io/gltf_model.h"
 #include "io/mesh_io.h"
 #include "server_fixture.h"
@@ -29,7 +30,8 @@ const char* type_of(MeshFormat f) { return content_type(f); }
 // Responses and results the tests save for the schema and validator checks: one folder per run,
 // emptied before the first test and removed after the last.
 fs::path samples_dir() {
-  static const fs::path dir = fs::temp_directory_path() / ("meshdenoise_api_samples_" + std::to_string(getpid()));
+  static const fs::path dir =
+      fs::temp_directory_path() / ("meshdenoise_api_samples_" + std::to_string(getpid()));
   return dir;
 }
 struct SamplesFolder : ::testing::Environment {
@@ -101,7 +103,8 @@ class ServerTest : public test::ServerFixture {
   }
   // An upload that passes the connection thread's look at its first bytes but that the worker
   // cannot read: the job fails with the problem, and POST /v1/denoise answers with it.
-  void expect_job_fails(const std::string& body, const std::string& type, int status, const std::string& words) {
+  void expect_job_fails(const std::string& body, const std::string& type, int status,
+                        const std::string& words) {
     auto res = client_->Post("/v1/jobs", body, type);
     ASSERT_TRUE(res);
     ASSERT_EQ(res->status, 202) << res->body;
@@ -111,7 +114,6 @@ class ServerTest : public test::ServerFixture {
     EXPECT_NE(done["error"]["detail"].get<std::string>().find(words), std::string::npos) << done.dump();
     expect_problem(client_->Post("/v1/denoise", body, type), status, words);
   }
-
 };
 
 TEST_F(ServerTest, UploadsInEveryFormatFinishWithSaliencyAndTheSameVertexCount) {
@@ -153,8 +155,10 @@ TEST_F(ServerTest, UploadsInEveryFormatFinishWithSaliencyAndTheSameVertexCount) 
 
 TEST_F(ServerTest, MultipartUploadWithFormParametersAndDracoOutput) {
   ASSERT_NO_FATAL_FAILURE(start());
-  httplib::MultipartFormDataItems items = {{"file", test::noisy_octahedron_file(MeshFormat::kGlb), "scan.glb", "application/octet-stream"},
-                                           {"iterations", "7", "", ""}, {"draco", "true", "", ""}};
+  httplib::MultipartFormDataItems items = {
+      {"file", test::noisy_octahedron_file(MeshFormat::kGlb), "scan.glb", "application/octet-stream"},
+      {"iterations", "7", "", ""},
+      {"draco", "true", "", ""}};
   auto res = client_->Post("/v1/jobs", items);
   ASSERT_TRUE(res);
   ASSERT_EQ(res->status, 202) << res->body;
@@ -177,42 +181,51 @@ TEST_F(ServerTest, ErrorsAreProblemDocumentsThatSayWhatToFix) {
   expect_problem(client_->Post("/v1/jobs?crease_angle=abc", glb, "model/gltf-binary"), 422, "crease_angle");
   expect_problem(client_->Post("/v1/jobs?colour=red", glb, "model/gltf-binary"), 422, "unknown parameter");
   expect_problem(client_->Post("/v1/jobs?method=median", glb, "model/gltf-binary"), 422, "bilateral-normal");
-  expect_problem(client_->Post("/v1/jobs", "not glTF at all", "model/gltf-binary"), 400, "magic 'glTF' is missing");
+  expect_problem(client_->Post("/v1/jobs", "not glTF at all", "model/gltf-binary"), 400,
+                 "magic 'glTF' is missing");
   expect_job_fails("glTF but not really", "model/gltf-binary", 400, "GLB");
-  expect_problem(client_->Post("/v1/jobs", std::string(300000, 'x'), "model/gltf-binary"), 413, "larger than the limit");
+  expect_problem(client_->Post("/v1/jobs", std::string(300000, 'x'), "model/gltf-binary"), 413,
+                 "larger than the limit");
   expect_problem(client_->Get("/v1/jobs/0123456789abcdef0123456789abcdef"), 404, "no job");
   expect_problem(client_->Get("/v1/jobs/..%2F..%2Fetc"), 404, "no ");  // never a path from client text
   expect_problem(client_->Get("/v1/nothing"), 404, "no route");
   const std::string lines = "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
-  const std::string pointless = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n";
+  const std::string pointless =
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n";
   expect_job_fails(pointless, "model/x-ply", 422, "no triangle");
   EXPECT_EQ(submit(lines, MeshFormat::kOff)["parameters"]["output"], "glb");
   // A job still running (1000 iterations on 2k triangles take a second) has no result yet.
-  const json job = submit(test::noisy_octahedron_file(MeshFormat::kGlb, 4), MeshFormat::kGlb, "?iterations=1000");
+  const json job =
+      submit(test::noisy_octahedron_file(MeshFormat::kGlb, 4), MeshFormat::kGlb, "?iterations=1000");
   expect_problem(client_->Get(("/v1/jobs/" + job["id"].get<std::string>() + "/result").c_str()), 409, "");
   EXPECT_EQ(status_of(client_->Delete(("/v1/jobs/" + job["id"].get<std::string>()).c_str())), 202);
   // Chunked and gzip bodies meet the same limit, counted after decoding.
   httplib::Client raw("127.0.0.1", server_->port());
-  auto chunked = raw.Post("/v1/jobs", [](size_t offset, httplib::DataSink& sink) {
-    static const std::string block(50000, 'y');
-    if (offset < 400000) {
-      sink.write(block.data(), block.size());
-    } else {
-      sink.done();
-    }
-    return true;
-  }, "model/gltf-binary");
+  auto chunked = raw.Post(
+      "/v1/jobs",
+      [](size_t offset, httplib::DataSink& sink) {
+        static const std::string block(50000, 'y');
+        if (offset < 400000) {
+          sink.write(block.data(), block.size());
+        } else {
+          sink.done();
+        }
+        return true;
+      },
+      "model/gltf-binary");
   expect_problem(chunked, 413, "larger than");
   httplib::Client gzip("127.0.0.1", server_->port());
   gzip.set_compress(true);  // 400 kB of zeros travel as ~400 bytes
-  expect_problem(gzip.Post("/v1/jobs", std::string(400000, '\0'), "model/gltf-binary"), 413, "after decompression");
+  expect_problem(gzip.Post("/v1/jobs", std::string(400000, '\0'), "model/gltf-binary"), 413,
+                 "after decompression");
 }
 
 TEST_F(ServerTest, EveryMethodRunsAsAJob) {
   ASSERT_NO_FATAL_FAILURE(start());
   for (const MethodSpec* spec : all_methods()) {
     const std::string& method = spec->name;
-    const json job = submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb, "?method=" + method);
+    const json job =
+        submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb, "?method=" + method);
     EXPECT_EQ(job["parameters"]["method"], method);
     const json done = wait_done(job["id"]);
     EXPECT_EQ(done["state"], "succeeded") << method << done.dump();
@@ -222,7 +235,8 @@ TEST_F(ServerTest, EveryMethodRunsAsAJob) {
 
 // A value of `p` other than its default, inside its range: a step towards the middle.
 double other_value(const ParamSpec& p) {
-  if (p.type == ParamType::kInteger) return p.default_value + 1 <= p.max ? p.default_value + 1 : p.default_value - 1;
+  if (p.type == ParamType::kInteger)
+    return p.default_value + 1 <= p.max ? p.default_value + 1 : p.default_value - 1;
   const double v = p.default_value == 0 ? 0.5 * (p.min + p.max) : 0.9 * p.default_value;
   return check_param(p, v).ok() ? v : 0.5 * (p.min + p.max);
 }
@@ -251,20 +265,26 @@ TEST_F(ServerTest, EveryParameterOfEveryMethodIsSetOverHttpAndTheResultIsTheCliO
       flags += " --" + flag + " " + number(chosen[p.name]);
     }
     const json job = submit(mesh, MeshFormat::kGlb, query);
-    for (const auto& [name, value] : chosen) EXPECT_DOUBLE_EQ(job["parameters"][name].get<double>(), value) << m->name << " " << name;
+    for (const auto& [name, value] : chosen)
+      EXPECT_DOUBLE_EQ(job["parameters"][name].get<double>(), value) << m->name << " " << name;
     const json done = wait_done(job["id"]);
     ASSERT_EQ(done["state"], "succeeded") << m->name << " " << done.dump();
-    for (const std::string& stage : m->stages) EXPECT_TRUE(done["statistics"]["seconds"].contains(stage)) << stage;
+    for (const std::string& stage : m->stages)
+      EXPECT_TRUE(done["statistics"]["seconds"].contains(stage)) << stage;
     auto res = client_->Get(("/v1/jobs/" + job["id"].get<std::string>() + "/result").c_str());
     ASSERT_TRUE(res && res->status == 200);
     const fs::path out = dir / (m->name + ".glb");
-    ASSERT_EQ(test::run_command((test::bin_dir() / "meshdenoise").string() + " -q" + flags + " " + (dir / "in.glb").string() +
-                                " " + out.string()), 0) << flags;
-    EXPECT_TRUE(test::read_file(out) == res->body) << m->name << ": the server's result differs from the CLI's output";
+    ASSERT_EQ(test::run_command((test::bin_dir() / "meshdenoise").string() + " -q" + flags + " " +
+                                (dir / "in.glb").string() + " " + out.string()),
+              0)
+        << flags;
+    EXPECT_TRUE(test::read_file(out) == res->body)
+        << m->name << ": the server's result differs from the CLI's output";
   }
   expect_problem(client_->Post("/v1/jobs?method=ntf&sigma_s=0.3", mesh, "model/gltf-binary"), 422,
                  "sigma_s is one of adaptive, bilateral-normal, fnf, guided-normal, not of method ntf");
-  expect_problem(client_->Post("/v1/jobs?method=taubin&mu=-0.1", mesh, "model/gltf-binary"), 422, "mu < -lambda");
+  expect_problem(client_->Post("/v1/jobs?method=taubin&mu=-0.1", mesh, "model/gltf-binary"), 422,
+                 "mu < -lambda");
   fs::remove_all(dir);
 }
 
@@ -349,7 +369,8 @@ TEST_F(ServerTest, ApiKeyIsRequiredExceptOnProbes) {
 
 TEST_F(ServerTest, CancelStopsARunningJobAndDeleteRemovesAFinishedOne) {
   ASSERT_NO_FATAL_FAILURE(start({"--workers", "1"}));
-  const std::string big = test::noisy_octahedron_file(MeshFormat::kGlb, 6, 3);  // 16,386 vertices, 1000 iterations
+  const std::string big =
+      test::noisy_octahedron_file(MeshFormat::kGlb, 6, 3);  // 16,386 vertices, 1000 iterations
   const json job = submit(big, MeshFormat::kGlb, "?iterations=1000");
   const std::string id = job["id"];
   for (int i = 0; i < 500; ++i) {
@@ -372,7 +393,10 @@ TEST_F(ServerTest, AFullQueueAnswers503WithRetryAfter) {
   ASSERT_NO_FATAL_FAILURE(start({"--workers", "1", "--queue-size", "1"}));
   const std::string big = test::noisy_octahedron_file(MeshFormat::kGlb, 6, 4);
   const json running = submit(big, MeshFormat::kGlb, "?iterations=1000");
-  for (int i = 0; i < 500 && json::parse(body_of(client_->Get(("/v1/jobs/" + running["id"].get<std::string>()).c_str())))["state"] != "running"; ++i)
+  for (int i = 0;
+       i < 500 && json::parse(body_of(client_->Get(
+                      ("/v1/jobs/" + running["id"].get<std::string>()).c_str())))["state"] != "running";
+       ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   const json queued = submit(big, MeshFormat::kGlb);
   EXPECT_EQ(queued["queue_position"], 0);
@@ -423,10 +447,15 @@ TEST_F(ServerTest, RestartAfterKill9ServesFinishedResultsAndRecordsInterruptedJo
   ASSERT_NO_FATAL_FAILURE(start({"--workers", "1"}));
   const json finished = submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb);
   ASSERT_EQ(wait_done(finished["id"])["state"], "succeeded");
-  const std::string result_before = body_of(client_->Get(("/v1/jobs/" + finished["id"].get<std::string>() + "/result").c_str()));
-  const json running = submit(test::noisy_octahedron_file(MeshFormat::kGlb, 6, 5), MeshFormat::kGlb, "?iterations=1000");
+  const std::string result_before =
+      body_of(client_->Get(("/v1/jobs/" + finished["id"].get<std::string>() + "/result").c_str()));
+  const json running =
+      submit(test::noisy_octahedron_file(MeshFormat::kGlb, 6, 5), MeshFormat::kGlb, "?iterations=1000");
   const json queued = submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb);
-  for (int i = 0; i < 500 && json::parse(body_of(client_->Get(("/v1/jobs/" + running["id"].get<std::string>()).c_str())))["state"] != "running"; ++i)
+  for (int i = 0;
+       i < 500 && json::parse(body_of(client_->Get(
+                      ("/v1/jobs/" + running["id"].get<std::string>()).c_str())))["state"] != "running";
+       ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   server_->stop(SIGKILL);
 
@@ -436,10 +465,12 @@ TEST_F(ServerTest, RestartAfterKill9ServesFinishedResultsAndRecordsInterruptedJo
   auto again = client_->Get(("/v1/jobs/" + finished["id"].get<std::string>() + "/result").c_str());
   ASSERT_EQ(again->status, 200);
   EXPECT_EQ(again->body, result_before);  // byte-identical
-  const json interrupted = json::parse(body_of(client_->Get(("/v1/jobs/" + running["id"].get<std::string>()).c_str())));
+  const json interrupted =
+      json::parse(body_of(client_->Get(("/v1/jobs/" + running["id"].get<std::string>()).c_str())));
   EXPECT_EQ(interrupted["state"], "failed");
   EXPECT_NE(interrupted["error"]["detail"].get<std::string>().find("interrupted"), std::string::npos);
-  EXPECT_EQ(status_of(client_->Get(("/v1/jobs/" + running["id"].get<std::string>() + "/result").c_str())), 409);
+  EXPECT_EQ(status_of(client_->Get(("/v1/jobs/" + running["id"].get<std::string>() + "/result").c_str())),
+            409);
   EXPECT_EQ(wait_done(queued["id"])["state"], "succeeded");  // re-queued and run
 }
 
@@ -449,8 +480,10 @@ TEST_F(ServerTest, SigtermDrainsAndExitsZero) {
   const json job = submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb);
   EXPECT_EQ(server_->stop(SIGTERM, 40), 0);
   // Every job that was accepted is finished or recorded, never lost.
-  const json record = json::parse(test::read_file(data_ / "jobs" / job["id"].get<std::string>() / "job.json"));
-  EXPECT_TRUE(record["state"] == "succeeded" || record["state"] == "queued" || record["state"] == "failed") << record;
+  const json record =
+      json::parse(test::read_file(data_ / "jobs" / job["id"].get<std::string>() / "job.json"));
+  EXPECT_TRUE(record["state"] == "succeeded" || record["state"] == "queued" || record["state"] == "failed")
+      << record;
 }
 
 TEST_F(ServerTest, EveryRouteIsInTheOpenApiDescriptionAndResponsesMatchItsSchemas) {
@@ -461,13 +494,17 @@ TEST_F(ServerTest, EveryRouteIsInTheOpenApiDescriptionAndResponsesMatchItsSchema
   save_sample("Health", body_of(client_->Get("/readyz")));
   const fs::path node_modules = test::source_dir() / "node_modules";
   if (test::run_command("command -v node > /dev/null") != 0 || !fs::exists(node_modules / "ajv"))
-    GTEST_SKIP() << "node or node_modules (npm ci) missing: cannot check responses against proto/openapi.yaml";
+    GTEST_SKIP()
+        << "node or node_modules (npm ci) missing: cannot check responses against proto/openapi.yaml";
   const fs::path routes = samples_dir() / "routes.txt";
-  ASSERT_EQ(test::run_command((test::bin_dir() / "meshdenoise-server").string() + " --print-routes > " + routes.string()), 0);
+  ASSERT_EQ(test::run_command((test::bin_dir() / "meshdenoise-server").string() + " --print-routes > " +
+                              routes.string()),
+            0);
   std::string out;
-  const int rc = test::run_command("node " + (test::source_dir() / "tests/tools/check_openapi.mjs").string() + " " +
-                                       (test::source_dir() / "proto/openapi.yaml").string() + " " + routes.string() + " " +
-                                       samples_dir().string() + " 2>&1", &out);
+  const int rc = test::run_command("node " + (test::source_dir() / "tests/tools/check_openapi.mjs").string() +
+                                       " " + (test::source_dir() / "proto/openapi.yaml").string() + " " +
+                                       routes.string() + " " + samples_dir().string() + " 2>&1",
+                                   &out);
   EXPECT_EQ(rc, 0) << out;
   std::printf("%s", out.c_str());
 }
@@ -476,7 +513,9 @@ TEST_F(ServerTest, EveryRouteIsInTheOpenApiDescriptionAndResponsesMatchItsSchema
 // changed, fails here until the schema is written again.
 TEST(ApiDescription, ProtoMethodsSchemaIsTheMethodTable) {
   std::string out;
-  ASSERT_EQ(test::run_command((test::bin_dir() / "meshdenoise-server").string() + " --print-method-schema", &out), 0);
+  ASSERT_EQ(
+      test::run_command((test::bin_dir() / "meshdenoise-server").string() + " --print-method-schema", &out),
+      0);
   const json generated = json::parse(out);
   const json checked_in = json::parse(test::read_file(test::source_dir() / "proto" / "methods.schema.json"));
   EXPECT_TRUE(generated == checked_in)
@@ -487,17 +526,24 @@ TEST(ApiDescription, ProtoMethodsSchemaIsTheMethodTable) {
 TEST(ServerResults, PassTheKhronosValidatorAndDraco3d) {
   const fs::path dir = samples_dir();
   const fs::path tools = test::source_dir() / "tests" / "tools";
-  if (test::run_command("command -v node > /dev/null") != 0 || !fs::exists(test::source_dir() / "node_modules" / "gltf-validator"))
+  if (test::run_command("command -v node > /dev/null") != 0 ||
+      !fs::exists(test::source_dir() / "node_modules" / "gltf-validator"))
     GTEST_SKIP() << "node or node_modules (npm ci) missing: cannot validate the server's results";
   for (const char* name : {"result.glb", "result.gltf", "result_draco.glb"}) {
     ASSERT_TRUE(fs::exists(dir / name)) << name << " was not saved by the upload tests";
     std::string out;
-    EXPECT_EQ(test::run_command("node " + (tools / "validate_gltf.mjs").string() + " " + (dir / name).string(), &out), 0) << out;
+    EXPECT_EQ(test::run_command(
+                  "node " + (tools / "validate_gltf.mjs").string() + " " + (dir / name).string(), &out),
+              0)
+        << out;
     EXPECT_NE(out.find("\"errors\":0"), std::string::npos) << out;
   }
   for (const char* name : {"result.drc", "result_draco.glb"}) {
     std::string out;
-    EXPECT_EQ(test::run_command("node " + (tools / "check_draco.mjs").string() + " " + (dir / name).string(), &out), 0) << out;
+    EXPECT_EQ(
+        test::run_command("node " + (tools / "check_draco.mjs").string() + " " + (dir / name).string(), &out),
+        0)
+        << out;
     EXPECT_NE(out.find("\"name\":\"_FEATURE_CLASS\""), std::string::npos) << out;
   }
 }

@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 #include <httplib.h>
-#include <nlohmann/json.hpp>
 #include <sys/mount.h>
+#include <nlohmann/json.hpp>
 
 #include <cerrno>
 #include <cstring>
@@ -43,15 +43,17 @@ struct TmpfsMount {
     std::error_code ec;
     fs::remove_all(dir, ec);
   }
-  bool make_read_only() const { return ::mount("tmpfs", dir.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, nullptr) == 0; }
+  bool make_read_only() const {
+    return ::mount("tmpfs", dir.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, nullptr) == 0;
+  }
 };
 
 class ServerFaults : public test::ServerFixture {
  protected:
   // POSTs a small noisy mesh; returns the status and the job id (empty unless 202).
   std::pair<int, std::string> submit(const std::string& query = "", int levels = 3) {
-    auto res = client_->Post(("/v1/jobs" + query).c_str(), test::noisy_octahedron_file(MeshFormat::kGlb, levels),
-                             "model/gltf-binary");
+    auto res = client_->Post(("/v1/jobs" + query).c_str(),
+                             test::noisy_octahedron_file(MeshFormat::kGlb, levels), "model/gltf-binary");
     if (!res) return {-1, ""};
     return {res->status, res->status == 202 ? json::parse(res->body)["id"].get<std::string>() : ""};
   }
@@ -69,11 +71,11 @@ class ServerFaults : public test::ServerFixture {
   std::vector<fs::path> temporary_files() const {
     std::vector<fs::path> found;
     std::error_code ec;
-    for (auto it = fs::recursive_directory_iterator(data_, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    for (auto it = fs::recursive_directory_iterator(data_, ec);
+         !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
       if (it->path().extension() == ".tmp") found.push_back(it->path());
     return found;
   }
-
 };
 
 TEST_F(ServerFaults, RefusedBodiesAreReadSoTheConnectionStaysInStep) {
@@ -87,7 +89,8 @@ TEST_F(ServerFaults, RefusedBodiesAreReadSoTheConnectionStaysInStep) {
   ASSERT_TRUE(c.send(kHealthz));
   EXPECT_EQ(c.read_response().status, 200);
   // Over the limit in chunks.
-  std::string chunked = "POST /v1/jobs HTTP/1.1\r\nHost: t\r\nContent-Type: model/gltf-binary\r\nTransfer-Encoding: chunked\r\n\r\n";
+  std::string chunked =
+      "POST /v1/jobs HTTP/1.1\r\nHost: t\r\nContent-Type: model/gltf-binary\r\nTransfer-Encoding: chunked\r\n\r\n";
   for (int i = 0; i < 6; ++i) chunked += "c350\r\n" + std::string(50000, 'y') + "\r\n";
   ASSERT_TRUE(c.send(chunked + "0\r\n\r\n"));
   EXPECT_EQ(c.read_response().status, 413);
@@ -130,7 +133,8 @@ TEST_F(ServerFaults, UploadsWithoutTheKeyAreReadAndRefused) {
 
 TEST_F(ServerFaults, AFullDiskGives507AndLosesNoJob) {
   TmpfsMount disk(512 * 1024);
-  if (!disk.mounted) GTEST_SKIP() << "cannot mount a tmpfs here (" << disk.why << "): needs root or CAP_SYS_ADMIN";
+  if (!disk.mounted)
+    GTEST_SKIP() << "cannot mount a tmpfs here (" << disk.why << "): needs root or CAP_SYS_ADMIN";
   ASSERT_NO_FATAL_FAILURE(start({}, disk.dir));
   std::vector<std::string> accepted;
   int refused = 0;
@@ -157,8 +161,9 @@ TEST_F(ServerFaults, AFullDiskGives507AndLosesNoJob) {
     }
   }
   EXPECT_FALSE(succeeded.empty());
-  std::printf("full disk: %zu uploads accepted (%zu succeeded, %zu failed 507 storing the result), then 507\n",
-              accepted.size(), succeeded.size(), accepted.size() - succeeded.size());
+  std::printf(
+      "full disk: %zu uploads accepted (%zu succeeded, %zu failed 507 storing the result), then 507\n",
+      accepted.size(), succeeded.size(), accepted.size() - succeeded.size());
   EXPECT_EQ(client_->Get("/healthz")->status, 200);
   EXPECT_TRUE(temporary_files().empty()) << temporary_files()[0];
   // Space freed: the service takes work again.
@@ -170,7 +175,8 @@ TEST_F(ServerFaults, AFullDiskGives507AndLosesNoJob) {
 
 TEST_F(ServerFaults, AReadOnlyDataDirectoryGives503AndKeepsServingResults) {
   TmpfsMount disk(8u << 20);
-  if (!disk.mounted) GTEST_SKIP() << "cannot mount a tmpfs here (" << disk.why << "): needs root or CAP_SYS_ADMIN";
+  if (!disk.mounted)
+    GTEST_SKIP() << "cannot mount a tmpfs here (" << disk.why << "): needs root or CAP_SYS_ADMIN";
   ASSERT_NO_FATAL_FAILURE(start({}, disk.dir));
   const auto [first_status, first] = submit();
   ASSERT_EQ(first_status, 202);
@@ -181,7 +187,8 @@ TEST_F(ServerFaults, AReadOnlyDataDirectoryGives503AndKeepsServingResults) {
   EXPECT_EQ(res->status, 503) << res->body;
   EXPECT_EQ(res->get_header_value("Content-Type"), "application/problem+json");
   EXPECT_NE(res->body.find("cannot store the upload"), std::string::npos) << res->body;
-  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // the store's write probe is cached for a second
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(1100));  // the store's write probe is cached for a second
   auto ready = client_->Get("/readyz");
   ASSERT_TRUE(ready);
   EXPECT_EQ(ready->status, 503) << "a server whose store cannot write must not take traffic";

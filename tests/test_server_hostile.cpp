@@ -37,8 +37,8 @@ class Hostile : public test::ServerFixture {
     return seconds_since(t);
   }
   std::string submit(const std::string& query, int levels = 3) {
-    auto res = client_->Post(("/v1/jobs" + query).c_str(), test::noisy_octahedron_file(MeshFormat::kGlb, levels),
-                             "model/gltf-binary");
+    auto res = client_->Post(("/v1/jobs" + query).c_str(),
+                             test::noisy_octahedron_file(MeshFormat::kGlb, levels), "model/gltf-binary");
     EXPECT_TRUE(res && res->status == 202) << (res ? res->body : "no answer");
     return res && res->status == 202 ? json::parse(res->body)["id"].get<std::string>() : "";
   }
@@ -62,8 +62,10 @@ class ServerWithoutQuarantine {
     setenv("ASAN_OPTIONS", (saved_.empty() ? mine : saved_ + ":" + mine).c_str(), 1);
   }
   ~ServerWithoutQuarantine() {
-    if (had_) setenv("ASAN_OPTIONS", saved_.c_str(), 1);
-    else unsetenv("ASAN_OPTIONS");
+    if (had_)
+      setenv("ASAN_OPTIONS", saved_.c_str(), 1);
+    else
+      unsetenv("ASAN_OPTIONS");
   }
 
  private:
@@ -98,10 +100,13 @@ int every_byte_everywhere(int port, const std::string& auth) {
     check("POST /" + percent(b) + " HTTP/1.1\r\n" + host + "Content-Length: 3\r\n\r\nabc");
     check("GET /x" + raw + "y HTTP/1.1\r\n" + host + "\r\n");
     check("GET /v1/info?iterations=" + percent(b) + "&m" + raw + "=1 HTTP/1.1\r\n" + host + "\r\n");
-    check("GET /healthz HTTP/1.1\r\n" + host + "X-Request-Id: a" + raw + "b\r\nX-Probe: " + raw + percent(b) + "\r\n\r\n");
+    check("GET /healthz HTTP/1.1\r\n" + host + "X-Request-Id: a" + raw + "b\r\nX-Probe: " + raw + percent(b) +
+          "\r\n\r\n");
     const std::string form = "--XyZ\r\nContent-Disposition: form-data; name=\"iterations\"\r\n\r\n" + raw +
-                             "\r\n--XyZ\r\nContent-Disposition: form-data; name=\"m" + raw + "\"\r\n\r\n1\r\n--XyZ--\r\n";
-    check("POST /v1/jobs HTTP/1.1\r\n" + host + "Content-Type: multipart/form-data; boundary=XyZ\r\nContent-Length: " +
+                             "\r\n--XyZ\r\nContent-Disposition: form-data; name=\"m" + raw +
+                             "\"\r\n\r\n1\r\n--XyZ--\r\n";
+    check("POST /v1/jobs HTTP/1.1\r\n" + host +
+          "Content-Type: multipart/form-data; boundary=XyZ\r\nContent-Length: " +
           std::to_string(form.size()) + "\r\n\r\n" + form);
   }
   return bad;
@@ -133,7 +138,8 @@ TEST_F(Hostile, AmbiguousFramingIsRefusedAndClosesTheConnection) {
   const std::string next = "GET /v1/info HTTP/1.1\r\nHost: t\r\n\r\n";
   const std::string post = "POST /v1/jobs HTTP/1.1\r\nHost: t\r\nContent-Type: model/gltf-binary\r\n";
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"Content-Length with Transfer-Encoding", post + "Content-Length: 5\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n"},
+      {"Content-Length with Transfer-Encoding",
+       post + "Content-Length: 5\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n"},
       {"two different Content-Lengths", post + "Content-Length: 5\r\nContent-Length: 6\r\n\r\nabcdef"},
       {"Content-Length 5abc", post + "Content-Length: 5abc\r\n\r\nabcde"},
       {"Content-Length -1", post + "Content-Length: -1\r\n\r\n"},
@@ -160,15 +166,16 @@ TEST_F(Hostile, AmbiguousFramingIsRefusedAndClosesTheConnection) {
   }
   // A body is never a request: GET with a body made of a request gets one answer, then a close.
   test::RawConnection smuggle(server_->port());
-  ASSERT_TRUE(smuggle.send("GET /healthz HTTP/1.1\r\nHost: t\r\nContent-Length: " + std::to_string(next.size()) +
-                           "\r\n\r\n" + next));
+  ASSERT_TRUE(smuggle.send("GET /healthz HTTP/1.1\r\nHost: t\r\nContent-Length: " +
+                           std::to_string(next.size()) + "\r\n\r\n" + next));
   auto r = smuggle.read_response();
   EXPECT_EQ(r.status, 200);
   EXPECT_NE(r.head.find("Connection: close"), std::string::npos) << r.head;
   EXPECT_EQ(smuggle.read_response(500).status, 0) << "the body was answered as a request";
   // Pipelined requests in one write are all answered, in order.
   test::RawConnection pipelined(server_->port());
-  ASSERT_TRUE(pipelined.send("GET /healthz HTTP/1.1\r\nHost: t\r\n\r\nGET /readyz HTTP/1.1\r\nHost: t\r\n\r\n" + next));
+  ASSERT_TRUE(pipelined.send(
+      "GET /healthz HTTP/1.1\r\nHost: t\r\n\r\nGET /readyz HTTP/1.1\r\nHost: t\r\n\r\n" + next));
   EXPECT_EQ(pipelined.read_response().body, R"({"status":"ok"})");
   EXPECT_EQ(pipelined.read_response().body, R"({"status":"ready"})");
   EXPECT_NE(pipelined.read_response().body.find("\"methods\""), std::string::npos);
@@ -193,20 +200,25 @@ TEST_F(Hostile, SmallerRulesGetTheRightStatus) {
     c.send(request);
     return c.read_response(3000);
   };
-  EXPECT_EQ(r("POST /nowhere HTTP/1.1\r\nHost: t\r\nContent-Length: 3\r\n\r\nabc").status, 401) << "401 before 404";
+  EXPECT_EQ(r("POST /nowhere HTTP/1.1\r\nHost: t\r\nContent-Length: 3\r\n\r\nabc").status, 401)
+      << "401 before 404";
   EXPECT_EQ(r("POST /nowhere HTTP/1.1\r\nHost: t\r\n" + key + "Content-Length: 3\r\n\r\nabc").status, 404);
-  auto compress = r("POST /v1/jobs HTTP/1.1\r\nHost: t\r\n" + key + "Content-Encoding: compress\r\nContent-Length: 3\r\n\r\nabc");
+  auto compress = r("POST /v1/jobs HTTP/1.1\r\nHost: t\r\n" + key +
+                    "Content-Encoding: compress\r\nContent-Length: 3\r\n\r\nabc");
   EXPECT_EQ(compress.status, 415);
   EXPECT_NE(compress.body.find("compress"), std::string::npos) << compress.body;
   auto repeated = r("POST /v1/jobs?iterations=1&iterations=1000 HTTP/1.1\r\nHost: t\r\n" + key +
-                    "Content-Type: model/gltf-binary\r\nContent-Length: " + std::to_string(mesh.size()) + "\r\n\r\n" + mesh);
+                    "Content-Type: model/gltf-binary\r\nContent-Length: " + std::to_string(mesh.size()) +
+                    "\r\n\r\n" + mesh);
   EXPECT_EQ(repeated.status, 400);
   EXPECT_NE(repeated.body.find("more than once"), std::string::npos) << repeated.body;
-  const std::string two_files = "--B\r\nContent-Disposition: form-data; name=\"file\"; filename=\"a.glb\"\r\n\r\n" + mesh +
-                                "\r\n--B\r\nContent-Disposition: form-data; name=\"file\"; filename=\"b.glb\"\r\n\r\n" + mesh +
-                                "\r\n--B--\r\n";
-  auto several = r("POST /v1/jobs HTTP/1.1\r\nHost: t\r\n" + key + "Content-Type: multipart/form-data; boundary=B\r\n" +
-                   "Content-Length: " + std::to_string(two_files.size()) + "\r\n\r\n" + two_files);
+  const std::string two_files =
+      "--B\r\nContent-Disposition: form-data; name=\"file\"; filename=\"a.glb\"\r\n\r\n" + mesh +
+      "\r\n--B\r\nContent-Disposition: form-data; name=\"file\"; filename=\"b.glb\"\r\n\r\n" + mesh +
+      "\r\n--B--\r\n";
+  auto several =
+      r("POST /v1/jobs HTTP/1.1\r\nHost: t\r\n" + key + "Content-Type: multipart/form-data; boundary=B\r\n" +
+        "Content-Length: " + std::to_string(two_files.size()) + "\r\n\r\n" + two_files);
   EXPECT_EQ(several.status, 400);
   EXPECT_NE(several.body.find("several 'file' parts"), std::string::npos) << several.body;
   auto long_target = r("GET /" + std::string(20000, 'a') + " HTTP/1.1\r\nHost: t\r\n\r\n");
@@ -276,9 +288,10 @@ TEST_F(Hostile, HeaderFloodsAndHugeRequestLinesAreRefusedBeforeTheMemoryIsSpent)
   const FloodMemory first = flood_round(server_->port(), pid);
   const long warm = test::rss_kib(pid);
   const FloodMemory second = flood_round(server_->port(), pid);
-  std::printf("RSS: %ld KiB at start, peak %ld in a first round of floods (a 10,000-header flood, 8 at once, a 200 MB "
-              "request line), %ld after; in a second round %ld after one flood, peak %ld, %ld after\n",
-              start_rss, first.peak, warm, second.after_one, second.peak, second.after);
+  std::printf(
+      "RSS: %ld KiB at start, peak %ld in a first round of floods (a 10,000-header flood, 8 at once, a 200 MB "
+      "request line), %ld after; in a second round %ld after one flood, peak %ld, %ld after\n",
+      start_rss, first.peak, warm, second.after_one, second.peak, second.after);
   EXPECT_LT(first.peak - start_rss, 8192);
   EXPECT_LT(warm - start_rss, 8192);
   EXPECT_LT(second.after_one - warm, 4096);
@@ -312,8 +325,10 @@ TEST_F(Hostile, IdleAndSlowClientsCostNoProbeItsAnswer) {
   }
   int trickle_closed = 0;
   for (auto& c : trickle) trickle_closed += c->closed_by_server(100);
-  std::printf("/healthz: %.3f s with 200 half-sent connections, %.3f s with 40 trickling; %d of 200 got 408, %d of 40 "
-              "trickling closed after %.1f s\n", with_half_sent, with_trickle, timed_out, trickle_closed, seconds_since(t));
+  std::printf(
+      "/healthz: %.3f s with 200 half-sent connections, %.3f s with 40 trickling; %d of 200 got 408, %d of 40 "
+      "trickling closed after %.1f s\n",
+      with_half_sent, with_trickle, timed_out, trickle_closed, seconds_since(t));
   EXPECT_LT(with_half_sent, 1.0);
   EXPECT_LT(with_trickle, 1.0);
   EXPECT_EQ(timed_out, 200);
@@ -323,7 +338,8 @@ TEST_F(Hostile, IdleAndSlowClientsCostNoProbeItsAnswer) {
 TEST_F(Hostile, ConnectionLimitsRefuseFastPerClientAndInAll) {
   ASSERT_NO_FATAL_FAILURE(start({"--max-connections-per-client", "20", "--max-connections", "60"}));
   std::vector<std::unique_ptr<test::RawConnection>> held;
-  for (int i = 0; i < 20; ++i) held.push_back(std::make_unique<test::RawConnection>(server_->port(), "127.0.0.2"));
+  for (int i = 0; i < 20; ++i)
+    held.push_back(std::make_unique<test::RawConnection>(server_->port(), "127.0.0.2"));
   test::RawConnection over(server_->port(), "127.0.0.2");
   const auto t = SteadyClock::now();
   const auto r = over.read_response(2000);
@@ -331,8 +347,10 @@ TEST_F(Hostile, ConnectionLimitsRefuseFastPerClientAndInAll) {
   EXPECT_LT(seconds_since(t), 1.0);
   EXPECT_NE(r.body.find("limit per client"), std::string::npos) << r.body;
   EXPECT_LT(healthz_seconds(), 1.0) << "another address is still served";
-  for (int i = 0; i < 20; ++i) held.push_back(std::make_unique<test::RawConnection>(server_->port(), "127.0.0.3"));
-  for (int i = 0; i < 20; ++i) held.push_back(std::make_unique<test::RawConnection>(server_->port(), "127.0.0.4"));
+  for (int i = 0; i < 20; ++i)
+    held.push_back(std::make_unique<test::RawConnection>(server_->port(), "127.0.0.3"));
+  for (int i = 0; i < 20; ++i)
+    held.push_back(std::make_unique<test::RawConnection>(server_->port(), "127.0.0.4"));
   // The server accepts them one by one: within a few seconds a further connection is past the limit.
   int past_limit = 0;
   for (const auto t = SteadyClock::now(); past_limit != 503 && seconds_since(t) < 5;)
@@ -351,7 +369,8 @@ TEST_F(Hostile, EventStreamsCannotTakeEveryThreadAndEndAtShutdown) {
   std::vector<std::unique_ptr<test::RawConnection>> streams;
   for (int i = 0; i < 200; ++i) {
     streams.push_back(std::make_unique<test::RawConnection>(server_->port()));
-    streams.back()->send("GET /v1/jobs/" + (i % 2 ? running : queued) + "/events HTTP/1.1\r\nHost: t\r\n\r\n");
+    streams.back()->send("GET /v1/jobs/" + (i % 2 ? running : queued) +
+                         "/events HTTP/1.1\r\nHost: t\r\n\r\n");
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const double latency = healthz_seconds();
@@ -364,8 +383,8 @@ TEST_F(Hostile, EventStreamsCannotTakeEveryThreadAndEndAtShutdown) {
     refused += status == 503;
     open += status == 200;
   }
-  std::printf("200 event streams: %d open, %d refused with 503; /healthz %.3f s, a status poll %.3f s\n", open, refused,
-              latency, poll);
+  std::printf("200 event streams: %d open, %d refused with 503; /healthz %.3f s, a status poll %.3f s\n",
+              open, refused, latency, poll);
   EXPECT_EQ(open, 48);
   EXPECT_EQ(refused, 200 - 48);
   EXPECT_LT(latency, 1.0);
@@ -379,12 +398,16 @@ TEST_F(Hostile, EventStreamsCannotTakeEveryThreadAndEndAtShutdown) {
   for (auto& s : streams) {
     s->closed_by_server(100);
     const std::string& got = s->received();
-    const bool ended = got.find("event: shutdown") != std::string::npos || got.find("event: failed") != std::string::npos;
+    const bool ended =
+        got.find("event: shutdown") != std::string::npos || got.find("event: failed") != std::string::npos;
     final_events += ended;
-    if (!ended && !got.empty()) ADD_FAILURE() << "a stream ended without a final event:\n" << got.substr(got.size() > 600 ? got.size() - 600 : 0);
+    if (!ended && !got.empty())
+      ADD_FAILURE() << "a stream ended without a final event:\n"
+                    << got.substr(got.size() > 600 ? got.size() - 600 : 0);
   }
-  std::printf("SIGTERM with 48 open streams: exited after %.2f s (grace 2 s); %d streams ended with a final event\n",
-              exit_seconds, final_events);
+  std::printf(
+      "SIGTERM with 48 open streams: exited after %.2f s (grace 2 s); %d streams ended with a final event\n",
+      exit_seconds, final_events);
   EXPECT_LT(exit_seconds, 3.5);
   EXPECT_EQ(final_events, 48);
 }
@@ -401,14 +424,16 @@ TEST_F(Hostile, A204ForDeleteIsFinalEvenAgainstAConcurrentDeleteAndARestart) {
       httplib::Client c("127.0.0.1", server_->port());
       auto res = c.Delete(("/v1/jobs/" + id).c_str());
       if (res && res->status == 204) ++no_content;
-      if (!res || (res->status != 202 && res->status != 204 && res->status != 404)) ADD_FAILURE() << "DELETE answered " << (res ? res->status : 0);
+      if (!res || (res->status != 202 && res->status != 204 && res->status != 404))
+        ADD_FAILURE() << "DELETE answered " << (res ? res->status : 0);
     };
     std::thread a(del), b(del);
     a.join();
     b.join();
     if (no_content == 0) del();  // both saw it queued: a DELETE of the cancelled job removes it
     with_204 += no_content > 0;
-    EXPECT_EQ(client_->Get(("/v1/jobs/" + id).c_str())->status, 404) << "after a 204, job " << id << " is still there";
+    EXPECT_EQ(client_->Get(("/v1/jobs/" + id).c_str())->status, 404)
+        << "after a 204, job " << id << " is still there";
     EXPECT_FALSE(fs::exists(data_ / "jobs" / id)) << "its folder survived the 204";
     deleted.push_back(id);
   }
@@ -420,7 +445,8 @@ TEST_F(Hostile, A204ForDeleteIsFinalEvenAgainstAConcurrentDeleteAndARestart) {
   client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
   int came_back = 0;
   for (const std::string& id : deleted) came_back += client_->Get(("/v1/jobs/" + id).c_str())->status != 404;
-  std::printf("%zu jobs deleted under concurrent DELETEs, %d came back after a restart\n", deleted.size(), came_back);
+  std::printf("%zu jobs deleted under concurrent DELETEs, %d came back after a restart\n", deleted.size(),
+              came_back);
   EXPECT_EQ(came_back, 0);
   EXPECT_EQ(with_204, 40) << "every trial ends with a 204";
 }
@@ -431,7 +457,8 @@ TEST_F(Hostile, ResultsAreStreamedFromDiskInBoundedMemory) {
     ASSERT_NO_FATAL_FAILURE(start());
   }
   const std::string id = submit("?method=laplacian&iterations=1", 8);  // 524,288 triangles
-  for (int i = 0; i < 2400 && state_of(id) != "succeeded"; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  for (int i = 0; i < 2400 && state_of(id) != "succeeded"; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_EQ(state_of(id), "succeeded");
   auto whole = client_->Get(("/v1/jobs/" + id + "/result").c_str());
   ASSERT_TRUE(whole && whole->status == 200);
@@ -452,16 +479,19 @@ TEST_F(Hostile, ResultsAreStreamedFromDiskInBoundedMemory) {
     downloads.emplace_back([&] {
       test::RawConnection c(server_->port());
       c.send("GET /v1/jobs/" + id + "/result HTTP/1.1\r\nHost: t\r\n\r\n");
-      std::this_thread::sleep_for(std::chrono::milliseconds(300));  // slow readers: the server must not buffer for them
+      std::this_thread::sleep_for(
+          std::chrono::milliseconds(300));  // slow readers: the server must not buffer for them
       identical += c.read_response(30000).body == whole->body;
     });
   for (auto& t : downloads) t.join();
   done = true;
   sampler.join();
-  std::printf("6 concurrent downloads of a %zu-byte result: RSS %ld -> peak %ld KiB\n", size, before, peak.load());
+  std::printf("6 concurrent downloads of a %zu-byte result: RSS %ld -> peak %ld KiB\n", size, before,
+              peak.load());
   EXPECT_EQ(identical.load(), 6);
   EXPECT_GT(size, 8u << 20);
-  EXPECT_LT((peak.load() - before) * 1024, static_cast<long>(size)) << "six downloads held more than one result in memory";
+  EXPECT_LT((peak.load() - before) * 1024, static_cast<long>(size))
+      << "six downloads held more than one result in memory";
 }
 
 TEST_F(Hostile, SyncRequestsAreCancelledWhenTheirClientLeavesAndRefusedAtShutdown) {
@@ -469,8 +499,8 @@ TEST_F(Hostile, SyncRequestsAreCancelledWhenTheirClientLeavesAndRefusedAtShutdow
   const std::string mesh = test::noisy_octahedron_file(MeshFormat::kGlb, 6);  // 1000 iterations: many seconds
   auto sync_request = [&](int iterations) {
     return "POST /v1/denoise?iterations=" + std::to_string(iterations) +
-           " HTTP/1.1\r\nHost: t\r\nContent-Type: model/gltf-binary\r\nContent-Length: " + std::to_string(mesh.size()) +
-           "\r\n\r\n" + mesh;
+           " HTTP/1.1\r\nHost: t\r\nContent-Type: model/gltf-binary\r\nContent-Length: " +
+           std::to_string(mesh.size()) + "\r\n\r\n" + mesh;
   };
   auto jobs_in = [&](const char* state) {
     const std::string metrics = client_->Get("/metrics")->body;
@@ -507,8 +537,9 @@ TEST_F(Hostile, SyncRequestsAreCancelledWhenTheirClientLeavesAndRefusedAtShutdow
   EXPECT_NE(refused.head.find("Retry-After"), std::string::npos);
   EXPECT_NE(running.read_response(5000).status, 0) << "the running sync request got no answer";
   EXPECT_EQ(server_->stop(SIGTERM, 10), 0);
-  std::printf("SIGTERM with a running and a queued sync request: 503 for the queued one, exit after %.2f s (grace 1 s)\n",
-              seconds_since(t));
+  std::printf(
+      "SIGTERM with a running and a queued sync request: 503 for the queued one, exit after %.2f s (grace 1 s)\n",
+      seconds_since(t));
   EXPECT_LT(seconds_since(t), 2.5);
 }
 

@@ -18,9 +18,9 @@ namespace {
 const char* kTriangleOff = "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0.1\n3 0 1 2\n3 1 3 2\n";
 
 std::shared_ptr<Job> add_job(JobStore& store, JobQueue& queue) {
-  StoreError error;
-  auto job = store.create(JobParams{}, md::MeshFormat::kOff, kTriangleOff, error);
-  EXPECT_TRUE(job) << error.message;
+  auto created = store.create(JobParams{}, md::MeshFormat::kOff, kTriangleOff);
+  EXPECT_TRUE(created.ok()) << created.status().message();
+  auto job = created.value();
   EXPECT_TRUE(queue.submit(job));
   return job;
 }
@@ -46,10 +46,14 @@ TEST(JobQueue, ACoreThatThrowsOrRunsOutOfMemoryFailsOnlyItsJob) {
   std::atomic<int> calls{0};
   options.process = [&](std::string input, const md::ProcessOptions& process, const md::RunControl& control) {
     switch (calls++) {
-      case 0: throw std::bad_alloc();
-      case 1: throw std::runtime_error("a bug in the core");
-      case 2: throw 42;  // not even an exception type
-      default: return md::process(std::move(input), process, control);
+      case 0:
+        throw std::bad_alloc();
+      case 1:
+        throw std::runtime_error("a bug in the core");
+      case 2:
+        throw 42;  // not even an exception type
+      default:
+        return md::process(std::move(input), process, control);
     }
   };
   JobQueue queue(options, store, metrics);

@@ -51,15 +51,17 @@ TEST(Corpus, EveryNoisyMeshIsDenoisedWithoutShrinkageAndWithMuchLowerNormalError
     const fs::path dir = corpus / c["dir"].get<std::string>();
     const auto& files = c["files"];
     const TriMesh truth = read_off_file(dir / files["ground_truth"].get<std::string>());
-    std::vector<std::tuple<std::string, MeshFormat, TriMesh>> variants = {{"noisy_off", MeshFormat::kOff, truth}};
+    std::vector<std::tuple<std::string, MeshFormat, TriMesh>> variants = {
+        {"noisy_off", MeshFormat::kOff, truth}};
     if (files.contains("noisy_glb")) variants.emplace_back("noisy_glb", MeshFormat::kGlb, truth);
     if (files.contains("noisy_drc"))
-      variants.emplace_back("noisy_drc", MeshFormat::kDrc, read_off_file(dir / files["drc_ground_truth"].get<std::string>()));
+      variants.emplace_back("noisy_drc", MeshFormat::kDrc,
+                            read_off_file(dir / files["drc_ground_truth"].get<std::string>()));
     for (const auto& [key, format, gt] : variants) {
       const CaseFigures f = run_case(dir / files[key].get<std::string>(), format, gt);
       ++runs;
-      std::printf("| %s | %s | %.2f | %.2f | %+.3f | %.3f |\n", c["name"].get<std::string>().c_str(), format_name(format),
-                  f.ea_in, f.ea_out, f.volume_pct, f.seconds);
+      std::printf("| %s | %s | %.2f | %.2f | %+.3f | %.3f |\n", c["name"].get<std::string>().c_str(),
+                  format_name(format), f.ea_in, f.ea_out, f.volume_pct, f.seconds);
       if (c["name"] == "bunny/noisy_gauss_s0.10") {
         // The spec's own behaviour, not a defect: the coarse bunny is 63 % crease/corner at
         // phi = 10 degrees (ALGORITHM.md §3.2 caveat), so at low noise NTF keeps its
@@ -75,8 +77,10 @@ TEST(Corpus, EveryNoisyMeshIsDenoisedWithoutShrinkageAndWithMuchLowerNormalError
   EXPECT_EQ(runs, 33 + 7 + 3);
   // ALGORITHM.md's reference implementation of the spec (issue 2): Ea degrees, volume %.
   const std::map<std::string, std::pair<double, double>> reference = {
-      {"fandisk/noisy_gauss_s0.10", {1.14, -0.03}}, {"fandisk/noisy_gauss_s0.20", {3.07, -0.10}},
-      {"cube/noisy_gauss_s0.20", {2.27, -0.22}},    {"octahedron/noisy_gauss_s0.20", {2.43, -0.27}},
+      {"fandisk/noisy_gauss_s0.10", {1.14, -0.03}},
+      {"fandisk/noisy_gauss_s0.20", {3.07, -0.10}},
+      {"cube/noisy_gauss_s0.20", {2.27, -0.22}},
+      {"octahedron/noisy_gauss_s0.20", {2.43, -0.27}},
       {"bunny/noisy_gauss_s0.20", {7.79, 0.36}}};
   for (const auto& [name, ref] : reference) {
     ASSERT_TRUE(off_figures.count(name)) << name;
@@ -114,34 +118,41 @@ TEST(Corpus, OptimisedNtfStaysWithin1e9OfTheStraightforwardVersion) {
     double sensitivity = 0.0, ea_lo = ea_ref, ea_hi = ea_ref;
     for (int pattern = 0; pattern < 3; ++pattern) {
       TriMesh nudged = noisy;
-      for (std::size_t i = 0; i < nudged.positions.size(); ++i) nudged.positions[i][(i + pattern) % 3] += 1e-15;
+      for (std::size_t i = 0; i < nudged.positions.size(); ++i)
+        nudged.positions[i][(i + pattern) % 3] += 1e-15;
       const TriMesh moved = denoise_ntf_reference(nudged).value().mesh;
       sensitivity = std::max(sensitivity, test::max_deviation_over_diagonal(reference.value().mesh, moved));
       const double ea = evaluate_quality(moved, truth).ea_deg;
       ea_lo = std::min(ea_lo, ea), ea_hi = std::max(ea_hi, ea);
     }
     const double ea_fast = evaluate_quality(fast.value().mesh, truth).ea_deg;
-    std::printf("%s: optimised deviates %.3g x diagonal, Ea %.4f; the straightforward version moves up to %.3g when its "
-                "input moves 1e-15, Ea %.4f..%.4f\n", c["name"].get<std::string>().c_str(), deviation, ea_fast, sensitivity,
-                ea_lo, ea_hi);
-    EXPECT_GT(sensitivity, 1e-6) << c["name"] << ": the straightforward version is stable here, the optimised one is not";
+    std::printf(
+        "%s: optimised deviates %.3g x diagonal, Ea %.4f; the straightforward version moves up to %.3g when its "
+        "input moves 1e-15, Ea %.4f..%.4f\n",
+        c["name"].get<std::string>().c_str(), deviation, ea_fast, sensitivity, ea_lo, ea_hi);
+    EXPECT_GT(sensitivity, 1e-6) << c["name"]
+                                 << ": the straightforward version is stable here, the optimised one is not";
     EXPECT_LE(ea_fast, ea_ref + 0.1) << c["name"];
     ++unstable;
   }
   EXPECT_EQ(cases, 33);
   EXPECT_LE(unstable, 3) << "more than a few cases disagree";
-  std::printf("optimised vs straightforward ntf, %d corpus cases: %d within %.3g x diagonal, %d where the spec itself "
-              "amplifies round-off\n", cases, cases - unstable, worst_stable, unstable);
+  std::printf(
+      "optimised vs straightforward ntf, %d corpus cases: %d within %.3g x diagonal, %d where the spec itself "
+      "amplifies round-off\n",
+      cases, cases - unstable, worst_stable, unstable);
 }
 
 TEST(Corpus, CleanCubeAndFanDiskClassifyAsTheReference) {
   MD_SKIP_WITHOUT_SHARED();
   const fs::path corpus = test::shared_dir() / "data" / "corpus";
-  const std::map<std::string, std::array<int, 3>> expected = {{"cube", {1350, 180, 8}}, {"fandisk", {5521, 932, 22}}};
+  const std::map<std::string, std::array<int, 3>> expected = {{"cube", {1350, 180, 8}},
+                                                              {"fandisk", {5521, 932, 22}}};
   for (const auto& [shape, counts] : expected) {
     const VertexSaliency s = compute_saliency(read_off_file(corpus / shape / "clean.off"), 10.0);
     for (int k = 0; k < 3; ++k)
-      EXPECT_EQ(std::count(s.classes.begin(), s.classes.end(), static_cast<FeatureClass>(k)), counts[k]) << shape << k;
+      EXPECT_EQ(std::count(s.classes.begin(), s.classes.end(), static_cast<FeatureClass>(k)), counts[k])
+          << shape << k;
   }
 }
 

@@ -1,6 +1,6 @@
 // meshdenoise IN OUT: denoise one mesh file with any method of the table (the normal-tensor one by default).
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -56,12 +56,15 @@ std::string param_help(const std::string& name) {
   for (const md::MethodSpec* m : md::all_methods()) {
     const md::ParamSpec* p = md::find_param(*m, name);
     if (!p) continue;
-    const std::string text = p->description + " (" + number_text(p->default_value) + (p->unit.empty() ? "" : " " + p->unit) +
-                             ", " + (p->min_exclusive ? "(" : "[") + number_text(p->min) + ", " + number_text(p->max) +
+    const std::string text = p->description + " (" + number_text(p->default_value) +
+                             (p->unit.empty() ? "" : " " + p->unit) + ", " + (p->min_exclusive ? "(" : "[") +
+                             number_text(p->min) + ", " + number_text(p->max) +
                              (p->max_exclusive ? ")" : "]") + ")";
     auto same = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == text; });
-    if (same == groups.end()) groups.push_back({text, m->name});
-    else same->second += ", " + m->name;
+    if (same == groups.end())
+      groups.push_back({text, m->name});
+    else
+      same->second += ", " + m->name;
   }
   std::string help;
   for (const auto& [text, methods] : groups) help += (help.empty() ? "" : "; ") + methods + ": " + text;
@@ -73,16 +76,19 @@ void add_param_options(CLI::App& app, CliArgs& args) {
   for (const md::MethodSpec* m : md::all_methods())
     for (const md::ParamSpec& p : m->params) {
       if (args.param_options.count(p.name)) continue;
-      args.param_options[p.name] = app.add_option(flag_of(p.name), args.param_texts[p.name], param_help(p.name))
-                                       ->type_name(p.type == md::ParamType::kInteger ? "INT" : "NUMBER");
+      args.param_options[p.name] =
+          app.add_option(flag_of(p.name), args.param_texts[p.name], param_help(p.name))
+              ->type_name(p.type == md::ParamType::kInteger ? "INT" : "NUMBER");
     }
 }
 
 int run(const CliArgs& args) {
   const auto in_format = md::format_from_extension(args.input);
   const auto out_format = md::format_from_extension(args.output);
-  if (!in_format) return fail("cannot tell the format of '" + args.input + "' (use .glb .gltf .drc .off .ply .obj)");
-  if (!out_format) return fail("cannot tell the format of '" + args.output + "' (use .glb .gltf .drc .off .ply .obj)");
+  if (!in_format)
+    return fail("cannot tell the format of '" + args.input + "' (use .glb .gltf .drc .off .ply .obj)");
+  if (!out_format)
+    return fail("cannot tell the format of '" + args.output + "' (use .glb .gltf .drc .off .ply .obj)");
   md::ProcessOptions options;
   options.input_format = *in_format;
   const md::MethodSpec* method = args.method.empty() ? &md::default_method() : md::find_method(args.method);
@@ -108,16 +114,19 @@ int run(const CliArgs& args) {
   auto result = md::process(std::move(bytes), options, control);
   if (show_progress) std::fprintf(stderr, "\n");
   if (!result.ok()) return fail(args.input + ": " + result.status().message());
-  if (!md::write_file_bytes(args.output, result.value().bytes)) return fail("cannot write '" + args.output + "'");
-  if (!args.saliency_csv.empty() && !md::write_file_bytes(args.saliency_csv, md::saliency_csv(result.value().outputs)))
+  if (!md::write_file_bytes(args.output, result.value().bytes))
+    return fail("cannot write '" + args.output + "'");
+  if (!args.saliency_csv.empty() &&
+      !md::write_file_bytes(args.saliency_csv, md::saliency_csv(result.value().outputs)))
     return fail("cannot write '" + args.saliency_csv + "'");
 
   const md::DocumentSummary& s = result.value().summary;
   if (!args.quiet)
-    std::printf("%s: %zu vertices (%zu welded), %zu faces, %zu crease, %zu corner, %d iterations, %.3f s, "
-                "mean displacement %.6g\n",
-                args.output.c_str(), s.vertices, s.welded_vertices, s.faces, s.crease, s.corner, s.iterations,
-                s.seconds, s.mean_displacement);
+    std::printf(
+        "%s: %zu vertices (%zu welded), %zu faces, %zu crease, %zu corner, %d iterations, %.3f s, "
+        "mean displacement %.6g\n",
+        args.output.c_str(), s.vertices, s.welded_vertices, s.faces, s.crease, s.corner, s.iterations,
+        s.seconds, s.mean_displacement);
   return 0;
 }
 
@@ -126,7 +135,8 @@ int run(const CliArgs& args) {
 int main(int argc, char** argv) {
   md::reexec_with_huge_pages(argv);
   CliArgs args;
-  CLI::App app{"meshdenoise: feature-preserving mesh denoising (normal tensor framework, Tsuchie & Higashi 2012)"};
+  CLI::App app{
+      "meshdenoise: feature-preserving mesh denoising (normal tensor framework, Tsuchie & Higashi 2012)"};
   app.add_option("input", args.input, "input mesh (.glb .gltf .drc .off .ply .obj)")->required();
   app.add_option("output", args.output, "output mesh; the format follows the extension")->required();
   std::vector<std::string> names;
@@ -137,11 +147,15 @@ int main(int argc, char** argv) {
   }
   app.add_option("--method", args.method, methods_help)->check(CLI::IsMember(names));
   add_param_options(app, args);
-  app.add_option("--threads", args.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024))->capture_default_str();
-  app.add_option("--saliency-csv", args.saliency_csv, "write per-vertex saliency, class and direction as CSV");
+  app.add_option("--threads", args.threads, "worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  app.add_option("--saliency-csv", args.saliency_csv,
+                 "write per-vertex saliency, class and direction as CSV");
   app.add_flag("--draco", args.draco, "compress glTF output with KHR_draco_mesh_compression");
   app.add_option("--draco-position-bits", args.draco_bits, "Draco position quantisation bits (0 = lossless)")
-      ->check(CLI::Range(0, 30))->capture_default_str();
+      ->check(CLI::Range(0, 30))
+      ->capture_default_str();
   app.add_flag("-q,--quiet", args.quiet, "no progress bar and no summary line");
   CLI11_PARSE(app, argc, argv);
   return run(args);

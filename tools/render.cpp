@@ -2,8 +2,8 @@
 // Flat shading, a fixed camera from the first mesh's bounding box (so tiles are comparable),
 // and an optional colouring: by feature class (surface grey, crease blue, corner red, computed
 // as ALGORITHM.md §5 does) or by face-normal error against a ground truth (--truth).
-#include <CLI/CLI.hpp>
 #include <stb_image_write.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -40,15 +40,20 @@ struct Image {
   int width, height;
   std::vector<unsigned char> rgb;
   std::vector<double> depth;
-  Image(int w, int h) : width(w), height(h), rgb(3 * w * h, 255), depth(w * h, std::numeric_limits<double>::infinity()) {}
+  Image(int w, int h)
+      : width(w), height(h), rgb(3 * w * h, 255), depth(w * h, std::numeric_limits<double>::infinity()) {}
 };
 
 Vec3 class_colour(md::FeatureClass c) {
   switch (c) {
-    case md::FeatureClass::kSurface: return {0.78, 0.78, 0.78};
-    case md::FeatureClass::kCrease: return {0.20, 0.40, 0.95};
-    case md::FeatureClass::kCorner: return {0.95, 0.15, 0.10};
-    default: return {0.2, 0.9, 0.2};
+    case md::FeatureClass::kSurface:
+      return {0.78, 0.78, 0.78};
+    case md::FeatureClass::kCrease:
+      return {0.20, 0.40, 0.95};
+    case md::FeatureClass::kCorner:
+      return {0.95, 0.15, 0.10};
+    default:
+      return {0.2, 0.9, 0.2};
   }
 }
 
@@ -69,7 +74,8 @@ void draw(const md::TriMesh& mesh, const Camera& cam, Image& img, int x0, int ti
   }
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     const md::Triangle& t = mesh.triangles[f];
-    const Vec3 n = (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
+    const Vec3 n =
+        (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
     if (n.squaredNorm() == 0.0) continue;
     const double shade = 0.25 + 0.75 * std::abs(n.normalized().dot(light));  // two-sided flat shading
     const Eigen::Vector3d &a = screen[t[0]], &b = screen[t[1]], &c = screen[t[2]];
@@ -91,7 +97,8 @@ void draw(const md::TriMesh& mesh, const Camera& cam, Image& img, int x0, int ti
         if (z >= img.depth[at]) continue;
         img.depth[at] = z;
         const Vec3 rgb = shade * colour(f, Vec3(w0, w1, w2));
-        for (int k = 0; k < 3; ++k) img.rgb[3 * at + k] = static_cast<unsigned char>(std::clamp(rgb[k], 0.0, 1.0) * 255);
+        for (int k = 0; k < 3; ++k)
+          img.rgb[3 * at + k] = static_cast<unsigned char>(std::clamp(rgb[k], 0.0, 1.0) * 255);
       }
     }
   }
@@ -108,7 +115,8 @@ md::TriMesh load(const std::string& path) {
   for (const md::TriMesh& part : doc.value().parts) {
     const uint32_t base = static_cast<uint32_t>(all.positions.size());
     all.positions.insert(all.positions.end(), part.positions.begin(), part.positions.end());
-    for (const md::Triangle& t : part.triangles) all.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    for (const md::Triangle& t : part.triangles)
+      all.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
   }
   return all;
 }
@@ -124,7 +132,8 @@ int main(int argc, char** argv) {
   app.add_option("output", output, "PNG file")->required();
   app.add_option("inputs", inputs, "meshes, drawn left to right")->required();
   app.add_option("--color", colouring, "none, class (feature class) or error (needs --truth)")
-      ->check(CLI::IsMember({"none", "class", "error"}))->capture_default_str();
+      ->check(CLI::IsMember({"none", "class", "error"}))
+      ->capture_default_str();
   app.add_option("--truth", truth_path, "ground truth with the same triangles, for --color error");
   app.add_option("--size", size, "tile size in pixels")->check(CLI::Range(64, 4096))->capture_default_str();
   app.add_option("--crease-angle", crease_angle, "for --color class")->capture_default_str();
@@ -134,7 +143,8 @@ int main(int argc, char** argv) {
     std::vector<md::TriMesh> meshes;
     for (const std::string& p : inputs) meshes.push_back(load(p));
     const md::TriMesh truth = truth_path.empty() ? md::TriMesh{} : load(truth_path);
-    if (colouring == "error" && truth.face_count() == 0) throw std::runtime_error("--color error needs --truth");
+    if (colouring == "error" && truth.face_count() == 0)
+      throw std::runtime_error("--color error needs --truth");
     const Camera cam = camera_for(meshes[0]);
     Image img(size * static_cast<int>(meshes.size()), size);
     for (std::size_t i = 0; i < meshes.size(); ++i) {
@@ -142,14 +152,16 @@ int main(int argc, char** argv) {
       const int x0 = static_cast<int>(i) * size;
       if (colouring == "class") {
         const md::WeldedMesh welded = md::weld_by_position(m);
-        const auto classes = md::scatter_to_original(md::compute_saliency(welded.mesh, crease_angle).classes, welded.to_welded);
+        const auto classes = md::scatter_to_original(md::compute_saliency(welded.mesh, crease_angle).classes,
+                                                     welded.to_welded);
         draw(m, cam, img, x0, size, [&](std::size_t f, const Vec3& w) {
           int corner;
           w.maxCoeff(&corner);  // the class of the nearest vertex
           return class_colour(classes[m.triangles[f][corner]]);
         });
       } else if (colouring == "error") {
-        if (truth.face_count() != m.face_count()) throw std::runtime_error("--truth has other triangles than " + inputs[i]);
+        if (truth.face_count() != m.face_count())
+          throw std::runtime_error("--truth has other triangles than " + inputs[i]);
         const std::vector<Vec3> nm = md::face_normals(m), nt = md::face_normals(truth);
         draw(m, cam, img, x0, size, [&](std::size_t f, const Vec3&) {
           return error_colour(std::acos(std::clamp(nm[f].dot(nt[f]), -1.0, 1.0)) * 180 / M_PI, max_error);

@@ -31,17 +31,20 @@ double median_of(std::vector<double>& values) {
 
 // Per vertex, the sum of area x unit normal over its faces: three times the gradient of the
 // enclosed volume at the vertex (restore_volume), and, normalised, its area-weighted normal.
-void area_normal_sums(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g, int threads, std::vector<Vec3>& out) {
+void area_normal_sums(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g, int threads,
+                      std::vector<Vec3>& out) {
   out.resize(mesh.vertex_count());
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
     Vec3 sum = Vec3::Zero();
-    for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s) sum += g.areas[adj.face_ids[s]] * g.normals[adj.face_ids[s]];
+    for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s)
+      sum += g.areas[adj.face_ids[s]] * g.normals[adj.face_ids[s]];
     out[v] = sum;
   });
 }
 
 // Area-weighted unit vertex normals (0 where the faces cancel or are degenerate).
-void vertex_normals(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g, int threads, std::vector<Vec3>& out) {
+void vertex_normals(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g, int threads,
+                    std::vector<Vec3>& out) {
   area_normal_sums(mesh, adj, g, threads, out);
   for (Vec3& n : out) {
     const double len = n.norm();
@@ -84,8 +87,8 @@ double rms_movement(const std::vector<Vec3>& from, const std::vector<Vec3>& to, 
 // The last step overshot the discrepancy target: go back along it to the point whose RMS
 // movement from `input` is the target. Along the step p(t) = before + t (after - before), the
 // mean squared movement over the free vertices is a t^2 + b t + c; its root in (0, 1] is t.
-void land_on_target(const std::vector<Vec3>& input, const std::vector<Vec3>& before, double target, const Adjacency& adj,
-                    std::vector<Vec3>& positions) {
+void land_on_target(const std::vector<Vec3>& input, const std::vector<Vec3>& before, double target,
+                    const Adjacency& adj, std::vector<Vec3>& positions) {
   double a = 0.0, b = 0.0, c = 0.0;
   std::size_t count = 0;
   for (std::size_t v = 0; v < positions.size(); ++v) {
@@ -99,7 +102,8 @@ void land_on_target(const std::vector<Vec3>& input, const std::vector<Vec3>& bef
   if (count == 0 || !(a > 0.0)) return;
   c -= target * target * static_cast<double>(count);  // c < 0: `before` was still short of the target
   const double t = std::clamp((-b + std::sqrt(std::max(b * b - 4.0 * a * c, 0.0))) / (2.0 * a), 0.0, 1.0);
-  for (std::size_t v = 0; v < positions.size(); ++v) positions[v] = before[v] + t * (positions[v] - before[v]);
+  for (std::size_t v = 0; v < positions.size(); ++v)
+    positions[v] = before[v] + t * (positions[v] - before[v]);
 }
 
 // MAD of values about their median, scaled to a Gaussian's sigma.
@@ -113,9 +117,10 @@ double robust_sigma(std::vector<double>& values) {
 // z_v = r_v - mean_j r_j over the 1-ring of v, divided by the norm of row v of L L (L x =
 // x_v - mean_j x_j), so that i.i.d. noise of deviation s gives every z deviation s. The row is
 // accumulated exactly over the mesh's own rings. Vertices with an unusable ring are skipped.
-std::vector<double> second_differences(const Adjacency& adj, const std::vector<double>& r, const std::vector<uint8_t>& usable) {
+std::vector<double> second_differences(const Adjacency& adj, const std::vector<double>& r,
+                                       const std::vector<uint8_t>& usable) {
   const std::size_t n = r.size();
-  std::vector<double> z, row;     // row: coefficients of L L at the current vertex, by `slot`
+  std::vector<double> z, row;  // row: coefficients of L L at the current vertex, by `slot`
   std::vector<uint32_t> touched, slot(n, UINT32_MAX);
   auto add = [&](uint32_t u, double c) {
     if (slot[u] == UINT32_MAX) {
@@ -132,7 +137,8 @@ std::vector<double> second_differences(const Adjacency& adj, const std::vector<d
   };
   for (std::size_t v = 0; v < n; ++v) {
     const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
-    if (!usable[v] || !std::all_of(adj.neighbors.begin() + b, adj.neighbors.begin() + e, [&](uint32_t j) { return usable[j] != 0; }))
+    if (!usable[v] || !std::all_of(adj.neighbors.begin() + b, adj.neighbors.begin() + e,
+                                   [&](uint32_t j) { return usable[j] != 0; }))
       continue;
     touched.clear();
     row.clear();
@@ -153,7 +159,7 @@ std::vector<double> second_differences(const Adjacency& adj, const std::vector<d
 // The two noise estimates of estimate_normal_noise: from r = L x along the normal (inflated by
 // curvature) and from L r (inflated near creases).
 std::pair<double, double> first_and_second_difference_noise(const TriMesh& mesh, const Adjacency& adj,
-                                                             const FaceGeometry& g, int threads) {
+                                                            const FaceGeometry& g, int threads) {
   std::vector<Vec3> normals;
   vertex_normals(mesh, adj, g, threads, normals);
   const std::size_t n = mesh.vertex_count();
@@ -167,15 +173,16 @@ std::pair<double, double> first_and_second_difference_noise(const TriMesh& mesh,
     mean /= static_cast<double>(e - b);
     r[v] = normals[v].dot(mesh.positions[v] - mean);
     usable[v] = 1;
-    first.push_back(r[v] / std::sqrt(1.0 + 1.0 / static_cast<double>(e - b)));  // divided by the row norm of L
+    first.push_back(r[v] /
+                    std::sqrt(1.0 + 1.0 / static_cast<double>(e - b)));  // divided by the row norm of L
   }
   std::vector<double> second = second_differences(adj, r, usable);
   return {robust_sigma(first), robust_sigma(second)};
 }
 
 // estimate_normal_noise with the mesh's face geometry already at hand.
-double noise_from_geometry(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g, bool use_second_difference,
-                           int threads) {
+double noise_from_geometry(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g,
+                           bool use_second_difference, int threads) {
   const auto [first, second] = first_and_second_difference_noise(mesh, adj, g, threads);
   if (!use_second_difference) return first;
   return std::min(first, second);  // each errs only upwards (curvature, creases): take the lower
@@ -212,7 +219,8 @@ std::pair<Vec3, Vec3> fit_plane(const std::vector<Vec3>& points) {
   return {centre, solver.eigenvectors().col(0)};
 }
 
-double median_distance(const std::vector<Vec3>& points, const Vec3& centre, const Vec3& normal, std::vector<double>& scratch) {
+double median_distance(const std::vector<Vec3>& points, const Vec3& centre, const Vec3& normal,
+                       std::vector<double>& scratch) {
   scratch.clear();
   for (const Vec3& p : points) scratch.push_back(std::abs(normal.dot(p - centre)));
   return median_of(scratch);
@@ -230,24 +238,29 @@ Vec3 spike_correction(const TriMesh& mesh, const Adjacency& adj, std::size_t v, 
   for (uint32_t s = b; s < e; ++s) {
     const uint32_t j = adj.neighbors[s];
     ring.push_back(mesh.positions[j]);
-    for (uint32_t t = adj.neighbor_offsets[j]; t < adj.neighbor_offsets[j + 1]; ++t) outer_ids.push_back(adj.neighbors[t]);
+    for (uint32_t t = adj.neighbor_offsets[j]; t < adj.neighbor_offsets[j + 1]; ++t)
+      outer_ids.push_back(adj.neighbors[t]);
   }
   std::sort(outer_ids.begin(), outer_ids.end());
   outer_ids.erase(std::unique(outer_ids.begin(), outer_ids.end()), outer_ids.end());
   outer.clear();
   for (uint32_t u : outer_ids)
-    if (u != v && !std::binary_search(adj.neighbors.begin() + b, adj.neighbors.begin() + e, u)) outer.push_back(mesh.positions[u]);
+    if (u != v && !std::binary_search(adj.neighbors.begin() + b, adj.neighbors.begin() + e, u))
+      outer.push_back(mesh.positions[u]);
   if (outer.size() < 3) return Vec3::Zero();
   const auto [centre, normal] = fit_plane(ring);
   double ring_sq = 0.0;
   for (const Vec3& p : ring) ring_sq += normal.dot(p - centre) * normal.dot(p - centre);
   const double limit = kOnPlaneSigmas * noise;
-  if (std::sqrt(ring_sq / static_cast<double>(ring.size())) > limit) return Vec3::Zero();  // the ring bends: a crease
+  if (std::sqrt(ring_sq / static_cast<double>(ring.size())) > limit)
+    return Vec3::Zero();  // the ring bends: a crease
   const auto [outer_centre, outer_normal] = fit_plane(outer);
-  if (median_distance(ring, outer_centre, outer_normal, scratch) > limit) return Vec3::Zero();  // a corner's apex
+  if (median_distance(ring, outer_centre, outer_normal, scratch) > limit)
+    return Vec3::Zero();  // a corner's apex
   const double offset = normal.dot(mesh.positions[v] - centre);
   const double k = static_cast<double>(ring.size());
-  return std::abs(offset) > kSpikeSigmas * noise * std::sqrt(1.0 + 1.0 / k) ? Vec3(-offset * normal) : Vec3::Zero();
+  return std::abs(offset) > kSpikeSigmas * noise * std::sqrt(1.0 + 1.0 / k) ? Vec3(-offset * normal)
+                                                                            : Vec3::Zero();
 }
 
 // Moves every spike onto its surroundings' plane: a median-type filter for impulse noise, which
@@ -257,7 +270,8 @@ std::size_t remove_spikes(TriMesh& mesh, const Adjacency& adj, double noise, int
   std::vector<Vec3> correction(mesh.vertex_count());
   std::size_t moved_total = 0;
   for (int pass = 0; pass < kSpikePasses; ++pass) {
-    parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) { correction[v] = spike_correction(mesh, adj, v, noise); });
+    parallel_for(mesh.vertex_count(), threads,
+                 [&](std::size_t v) { correction[v] = spike_correction(mesh, adj, v, noise); });
     std::size_t moved = 0;
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
       if (correction[v].isZero(0.0)) continue;
@@ -272,9 +286,11 @@ std::size_t remove_spikes(TriMesh& mesh, const Adjacency& adj, double noise, int
 
 }  // namespace
 
-StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOptions& o, const RunControl& control) {
+StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOptions& o,
+                                         const RunControl& control) {
   MD_RETURN_IF_ERROR(validate_mesh(input));
-  if (o.max_outer_iterations < 0 || o.normal_passes < 0 || o.vertex_passes < 0 || !(o.sigma_s > 0) || !(o.discrepancy > 0))
+  if (o.max_outer_iterations < 0 || o.normal_passes < 0 || o.vertex_passes < 0 || !(o.sigma_s > 0) ||
+      !(o.discrepancy > 0))
     return Unprocessable("adaptive: iterations and passes >= 0, sigma_s and discrepancy > 0");
   const auto start = Clock::now();
   const int threads = control.threads;
@@ -283,12 +299,14 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   // The floor (a millionth of the face spacing) keeps the rules below defined on a noise-free
   // mesh, whose estimate can be exactly 0; it moves nothing visible.
   const double noise =
-      std::max(noise_from_geometry(input, adj, setup.geometry, o.use_second_difference_noise, threads), kNoiseFloor * setup.unit);
+      std::max(noise_from_geometry(input, adj, setup.geometry, o.use_second_difference_noise, threads),
+               kNoiseFloor * setup.unit);
   const double target = o.discrepancy * noise;
   const double input_volume = signed_volume(input);
 
   TriMesh mesh = input;
-  if (o.use_spike_removal && remove_spikes(mesh, adj, noise, threads) > 0) compute_face_geometry(mesh, threads, setup.geometry);
+  if (o.use_spike_removal && remove_spikes(mesh, adj, noise, threads) > 0)
+    compute_face_geometry(mesh, threads, setup.geometry);
   const std::vector<Vec3> start_positions = mesh.positions;  // the discrepancy is measured from here
   FaceGeometry& g = setup.geometry;
   std::vector<Vec3> normals, next;
@@ -305,7 +323,8 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     }
     const std::vector<Vec3> before = mesh.positions;
     for (int p = 0; p < o.vertex_passes; ++p) vertex_update_from_normals(mesh, adj, normals, threads);
-    const bool reached = o.use_discrepancy_stop && rms_movement(start_positions, mesh.positions, adj) >= target;
+    const bool reached =
+        o.use_discrepancy_stop && rms_movement(start_positions, mesh.positions, adj) >= target;
     if (reached) land_on_target(start_positions, before, target, adj, mesh.positions);
     convergence.push_back(mean_displacement(before, mesh.positions));
     const bool fixed_point = o.use_discrepancy_stop && convergence.back() < kFixedPoint * noise;

@@ -21,16 +21,18 @@ namespace md {
 // The numbers are multiples of quantities measured on the mesh, so none depends on its size or
 // units. The use_* switches exist for the ablation (bench/quality --ablation); all on is the method.
 struct AdaptiveOptions {
-  int max_outer_iterations = 60;  // upper bound on filter+update rounds; the stopping rule ends most runs earlier
-  int normal_passes = 2;          // bilateral face-normal passes per round
-  int vertex_passes = 8;          // vertex updates per round, towards the filtered normals
-  double sigma_s = 0.35;          // range sigma on |n_f - n_g| (Zheng et al.'s value)
-  double discrepancy = 1.3;       // stop at an RMS movement of this x the estimated noise (Morozov's tau > 1:
-                                  // the movement also holds the filter's own error; swept in README)
-  bool use_discrepancy_stop = true;         // false: always run max_outer_iterations
-  bool use_second_difference_noise = true;  // false: noise from the first difference only (curvature inflates it)
-  bool use_spike_removal = true;            // false: no impulse pre-pass
-  bool use_volume_correction = true;        // false: no final volume restoration
+  int max_outer_iterations =
+      60;                    // upper bound on filter+update rounds; the stopping rule ends most runs earlier
+  int normal_passes = 2;     // bilateral face-normal passes per round
+  int vertex_passes = 8;     // vertex updates per round, towards the filtered normals
+  double sigma_s = 0.35;     // range sigma on |n_f - n_g| (Zheng et al.'s value)
+  double discrepancy = 1.3;  // stop at an RMS movement of this x the estimated noise (Morozov's tau > 1:
+                             // the movement also holds the filter's own error; swept in README)
+  bool use_discrepancy_stop = true;  // false: always run max_outer_iterations
+  bool use_second_difference_noise =
+      true;                           // false: noise from the first difference only (curvature inflates it)
+  bool use_spike_removal = true;      // false: no impulse pre-pass
+  bool use_volume_correction = true;  // false: no final volume restoration
 };
 
 // Robust estimate of the noise along the normal, in length units. Two estimates, each the
@@ -41,6 +43,7 @@ struct AdaptiveOptions {
 // upwards, so the lower is returned (the first alone when `use_second_difference` is false).
 double estimate_normal_noise(const TriMesh& mesh, const Adjacency& adj, bool use_second_difference = true);
 
-StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& mesh, const AdaptiveOptions& o, const RunControl& control);
+StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& mesh, const AdaptiveOptions& o,
+                                         const RunControl& control);
 
 }  // namespace md

@@ -67,8 +67,9 @@ double mean_adjacent_centroid_distance(const TriMesh& mesh, const FaceRing& ring
   return count ? sum / static_cast<double>(count) : 1.0;
 }
 
-void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const std::vector<Vec3>& guide, double sigma_c,
-                           double sigma_s, int threads, const std::vector<Vec3>& in, std::vector<Vec3>& out) {
+void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const std::vector<Vec3>& guide,
+                           double sigma_c, double sigma_s, int threads, const std::vector<Vec3>& in,
+                           std::vector<Vec3>& out) {
   const double inv_c = 1.0 / (2.0 * sigma_c * sigma_c), inv_s = 1.0 / (2.0 * sigma_s * sigma_s);
   parallel_for(in.size(), threads, [&](std::size_t f) {
     Vec3 sum = g.areas[f] * in[f];  // the face itself: distance 0, normal difference 0
@@ -83,7 +84,8 @@ void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const st
   });
 }
 
-void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& face_normals, int threads) {
+void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& face_normals,
+                                int threads) {
   std::vector<Vec3> next = mesh.positions;
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
     const uint32_t b = adj.face_offsets[v], e = adj.face_offsets[v + 1];

@@ -29,12 +29,14 @@ double mean_adjacent_centroid_distance(const TriMesh& mesh, const FaceRing& ring
 
 // n_f <- normalize(sum_g area_g Ws(|c_f - c_g|) Wr(|guide_f - guide_g|) n_g) over f and its
 // neighbours (Zheng et al. 2011 Eq. 3; with guide = normals it is the plain bilateral filter).
-void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const std::vector<Vec3>& guide, double sigma_c,
-                           double sigma_s, int threads, const std::vector<Vec3>& normals_in, std::vector<Vec3>& normals_out);
+void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const std::vector<Vec3>& guide,
+                           double sigma_c, double sigma_s, int threads, const std::vector<Vec3>& normals_in,
+                           std::vector<Vec3>& normals_out);
 
 // One vertex update towards the planes of the filtered normals (Sun et al. 2007):
 // V_i += (1/|F_i|) sum_{f in F_i} n_f (n_f . (c_f - V_i)); fixed vertices do not move.
-void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& face_normals, int threads);
+void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& face_normals,
+                                int threads);
 
 // What the normal filters set up once: adjacency, face ring, face geometry of the input, and
 // the mean distance between centroids of edge-adjacent faces (the unit of their sigmas).
@@ -49,8 +51,8 @@ FilterSetup prepare_filter(const TriMesh& mesh, int threads);
 // `iterations` explicit Jacobi steps: each recomputes the face geometry, sets
 // next[i] = moved(i, geometry) for every free vertex, records c_n and reports progress.
 template <typename Moved>
-Status explicit_steps(TriMesh& mesh, const Adjacency& adj, int iterations, const RunControl& control, int& step,
-                      int total, std::vector<double>& convergence, Moved moved);
+Status explicit_steps(TriMesh& mesh, const Adjacency& adj, int iterations, const RunControl& control,
+                      int& step, int total, std::vector<double>& convergence, Moved moved);
 
 // A DenoiseResult of a method other than ntf; denoise() adds the §5 saliency.
 DenoiseResult finish_result(TriMesh mesh, std::vector<double> convergence, double seconds);
@@ -62,16 +64,15 @@ namespace md {
 double mean_displacement(const std::vector<Vec3>& before, const std::vector<Vec3>& after);
 
 template <typename Moved>
-Status explicit_steps(TriMesh& mesh, const Adjacency& adj, int iterations, const RunControl& control, int& step,
-                      int total, std::vector<double>& convergence, Moved moved) {
+Status explicit_steps(TriMesh& mesh, const Adjacency& adj, int iterations, const RunControl& control,
+                      int& step, int total, std::vector<double>& convergence, Moved moved) {
   FaceGeometry g;
   std::vector<Vec3> next(mesh.vertex_count());
   for (int it = 0; it < iterations; ++it) {
     if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
     compute_face_geometry(mesh, control.threads, g);
-    parallel_for(mesh.vertex_count(), control.threads, [&](std::size_t i) {
-      next[i] = adj.fixed[i] ? mesh.positions[i] : moved(i, g);
-    });
+    parallel_for(mesh.vertex_count(), control.threads,
+                 [&](std::size_t i) { next[i] = adj.fixed[i] ? mesh.positions[i] : moved(i, g); });
     convergence.push_back(mean_displacement(mesh.positions, next));
     mesh.positions.swap(next);
     control.report("denoise", ++step, total);

@@ -26,8 +26,9 @@ std::string range_text(const ParamSpec& p) {
 }
 
 Status out_of_range(const ParamSpec& p, std::string_view got) {
-  return Unprocessable("parameter " + p.name + " must be " + (p.type == ParamType::kInteger ? "an integer" : "a number") +
-                       " in " + range_text(p) + ", got " + std::string(got.substr(0, 40)));
+  return Unprocessable("parameter " + p.name + " must be " +
+                       (p.type == ParamType::kInteger ? "an integer" : "a number") + " in " + range_text(p) +
+                       ", got " + std::string(got.substr(0, 40)));
 }
 
 // Which methods have a parameter called `name` ("" when none has).
@@ -46,7 +47,8 @@ Status not_a_param_of(const MethodSpec& method, std::string_view name) {
   if (!others.empty())
     return Unprocessable("parameter " + shown + " is one of " + others + ", not of method " + method.name +
                          "; its parameters are " + known);
-  return Unprocessable("unknown parameter '" + shown + "' for method " + method.name + "; its parameters are " + known);
+  return Unprocessable("unknown parameter '" + shown + "' for method " + method.name +
+                       "; its parameters are " + known);
 }
 
 template <typename Given, typename Parse>
@@ -84,7 +86,8 @@ std::string method_names() {
 }
 
 ParamSpec crease_angle_param(std::string description) {
-  return {"crease_angle", ParamType::kNumber, 10.0, 0.0, 180.0, true, true, "degrees", std::move(description)};
+  return {"crease_angle", ParamType::kNumber,    10.0, 0.0, 180.0, true, true,
+          "degrees",      std::move(description)};
 }
 
 const ParamSpec* find_param(const MethodSpec& method, std::string_view name) {
@@ -102,7 +105,8 @@ ParamValues default_params(const MethodSpec& method) {
 Status check_param(const ParamSpec& p, double v) {
   const bool below = p.min_exclusive ? !(v > p.min) : !(v >= p.min);
   const bool above = p.max_exclusive ? !(v < p.max) : !(v <= p.max);
-  if (below || above || (p.type == ParamType::kInteger && v != std::floor(v))) return out_of_range(p, number_text(v));
+  if (below || above || (p.type == ParamType::kInteger && v != std::floor(v)))
+    return out_of_range(p, number_text(v));
   return Status::Ok();
 }
 
@@ -111,13 +115,16 @@ StatusOr<double> parse_param(const ParamSpec& p, std::string_view text) {
   const char* end = text.data() + text.size();
   const auto r = std::from_chars(text.data(), end, v);
   if (r.ec != std::errc() || r.ptr != end || !std::isfinite(v))
-    return Unprocessable("parameter " + p.name + " must be a number, got '" + std::string(text.substr(0, 40)) + "'");
+    return Unprocessable("parameter " + p.name + " must be a number, got '" +
+                         std::string(text.substr(0, 40)) + "'");
   if (Status s = check_param(p, v); !s.ok()) return out_of_range(p, text);
   return v;
 }
 
-StatusOr<ParamValues> resolve_params(const MethodSpec& method, const std::map<std::string, std::string, std::less<>>& given) {
-  return resolve(method, given, [](const ParamSpec& p, const std::string& text) { return parse_param(p, text); });
+StatusOr<ParamValues> resolve_params(const MethodSpec& method,
+                                     const std::map<std::string, std::string, std::less<>>& given) {
+  return resolve(method, given,
+                 [](const ParamSpec& p, const std::string& text) { return parse_param(p, text); });
 }
 
 StatusOr<ParamValues> resolve_params(const MethodSpec& method, const ParamValues& given) {
@@ -129,12 +136,15 @@ StatusOr<ParamValues> resolve_params(const MethodSpec& method, const ParamValues
 
 StatusOr<MethodRequest> method_request(std::string_view name, const ParamValues& given) {
   const MethodSpec* method = name.empty() ? &default_method() : find_method(name);
-  if (!method) return Unprocessable("method must be one of: " + method_names() + "; got '" + std::string(name.substr(0, 40)) + "'");
+  if (!method)
+    return Unprocessable("method must be one of: " + method_names() + "; got '" +
+                         std::string(name.substr(0, 40)) + "'");
   MD_ASSIGN_OR_RETURN(ParamValues values, resolve_params(*method, given));
   return MethodRequest{method, std::move(values)};
 }
 
-StatusOr<DenoiseResult> add_saliency(StatusOr<DenoiseResult> r, double crease_angle_deg, const RunControl& control) {
+StatusOr<DenoiseResult> add_saliency(StatusOr<DenoiseResult> r, double crease_angle_deg,
+                                     const RunControl& control) {
   if (!r.ok()) return r;
   if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
   DenoiseResult& result = r.value();

@@ -33,7 +33,8 @@ struct ParamSpec {
 // A method's parameters by name, every one present once resolve_params has run.
 using ParamValues = std::map<std::string, double, std::less<>>;
 
-using MethodRun = std::function<StatusOr<DenoiseResult>(const TriMesh&, const ParamValues&, const RunControl&)>;
+using MethodRun =
+    std::function<StatusOr<DenoiseResult>(const TriMesh&, const ParamValues&, const RunControl&)>;
 // A rule between parameters that their ranges cannot say (taubin: mu < -lambda); may be empty.
 using ParamCheck = std::function<Status(const ParamValues&)>;
 
@@ -66,7 +67,8 @@ Status check_param(const ParamSpec& param, double value);
 // The values `method` runs with: each given one (as a user typed it) parsed and checked, the
 // others at their defaults, then the method's own rule. A name the method does not have is
 // refused, saying which methods do have it.
-StatusOr<ParamValues> resolve_params(const MethodSpec& method, const std::map<std::string, std::string, std::less<>>& given);
+StatusOr<ParamValues> resolve_params(const MethodSpec& method,
+                                     const std::map<std::string, std::string, std::less<>>& given);
 // The same for values already numbers (a stored job, a benchmark).
 StatusOr<ParamValues> resolve_params(const MethodSpec& method, const ParamValues& given);
 
@@ -83,10 +85,12 @@ StatusOr<MethodRequest> method_request(std::string_view name, const ParamValues&
 // fixed in every method (ALGORITHM.md §7 says so for ntf), so methods compare on equal terms.
 StatusOr<DenoiseResult> denoise(const TriMesh& mesh, const MethodSpec& method, const ParamValues& values,
                                 const RunControl& control = {});
-inline StatusOr<DenoiseResult> denoise(const TriMesh& mesh, const MethodRequest& request, const RunControl& control = {}) {
+inline StatusOr<DenoiseResult> denoise(const TriMesh& mesh, const MethodRequest& request,
+                                       const RunControl& control = {}) {
   return denoise(mesh, *request.method, request.values, control);
 }
 // The saliency pass of denoise() on a result a method function returned directly.
-StatusOr<DenoiseResult> add_saliency(StatusOr<DenoiseResult> result, double crease_angle_deg, const RunControl& control);
+StatusOr<DenoiseResult> add_saliency(StatusOr<DenoiseResult> result, double crease_angle_deg,
+                                     const RunControl& control);
 
 }  // namespace md

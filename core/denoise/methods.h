@@ -32,10 +32,10 @@ struct AmcfOptions {
 
 // Face-normal-field vertex update, Eq. 6, from normals pre-filtered once (ALGORITHM.md §6).
 struct FnfOptions {
-  int normal_passes = 10;     // bilateral face-normal filtering passes before the update
-  double sigma_s = 0.35;      // range sigma on |n_f - n_g|
-  double step = 0.5;          // k of Eq. 6
-  int iterations = 20;        // vertex updates with the filtered normals held fixed
+  int normal_passes = 10;  // bilateral face-normal filtering passes before the update
+  double sigma_s = 0.35;   // range sigma on |n_f - n_g|
+  double step = 0.5;       // k of Eq. 6
+  int iterations = 20;     // vertex updates with the filtered normals held fixed
 };
 
 // Bilateral normal filtering, Zheng et al., IEEE TVCG 17(10) 2011, local iterative scheme:
@@ -60,11 +60,14 @@ struct GuidedNormalOptions {
 };
 
 // The individual methods. They leave DenoiseResult::saliency empty (md::denoise computes it).
-StatusOr<DenoiseResult> denoise_laplacian(const TriMesh& mesh, const LaplacianOptions& o, const RunControl& c);
+StatusOr<DenoiseResult> denoise_laplacian(const TriMesh& mesh, const LaplacianOptions& o,
+                                          const RunControl& c);
 StatusOr<DenoiseResult> denoise_taubin(const TriMesh& mesh, const TaubinOptions& o, const RunControl& c);
 StatusOr<DenoiseResult> denoise_amcf(const TriMesh& mesh, const AmcfOptions& o, const RunControl& c);
 StatusOr<DenoiseResult> denoise_fnf(const TriMesh& mesh, const FnfOptions& o, const RunControl& c);
-StatusOr<DenoiseResult> denoise_bilateral_normal(const TriMesh& mesh, const BilateralNormalOptions& o, const RunControl& c);
-StatusOr<DenoiseResult> denoise_guided_normal(const TriMesh& mesh, const GuidedNormalOptions& o, const RunControl& c);
+StatusOr<DenoiseResult> denoise_bilateral_normal(const TriMesh& mesh, const BilateralNormalOptions& o,
+                                                 const RunControl& c);
+StatusOr<DenoiseResult> denoise_guided_normal(const TriMesh& mesh, const GuidedNormalOptions& o,
+                                              const RunControl& c);
 
 }  // namespace md

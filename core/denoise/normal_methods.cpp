@@ -16,8 +16,9 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // Repeated bilateral passes with the current normals as their own guide.
-std::vector<Vec3> bilateral_filter(const FaceRing& ring, const FaceGeometry& g, double sigma_c, double sigma_s, int passes,
-                                   int threads, const RunControl& control, int& step, int total) {
+std::vector<Vec3> bilateral_filter(const FaceRing& ring, const FaceGeometry& g, double sigma_c,
+                                   double sigma_s, int passes, int threads, const RunControl& control,
+                                   int& step, int total) {
   std::vector<Vec3> normals = g.normals, next(normals.size());
   for (int p = 0; p < passes && !control.cancelled(); ++p) {
     bilateral_normal_pass(ring, g, normals, sigma_c, sigma_s, threads, normals, next);
@@ -27,8 +28,9 @@ std::vector<Vec3> bilateral_filter(const FaceRing& ring, const FaceGeometry& g, 
   return normals;
 }
 
-StatusOr<DenoiseResult> vertex_updates(TriMesh mesh, const Adjacency& adj, const std::vector<Vec3>& normals, int iterations,
-                                       const RunControl& control, int step, int total, Clock::time_point start) {
+StatusOr<DenoiseResult> vertex_updates(TriMesh mesh, const Adjacency& adj, const std::vector<Vec3>& normals,
+                                       int iterations, const RunControl& control, int step, int total,
+                                       Clock::time_point start) {
   std::vector<double> convergence;
   for (int it = 0; it < iterations; ++it) {
     if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
@@ -50,25 +52,25 @@ StatusOr<DenoiseResult> denoise_fnf(const TriMesh& input, const FnfOptions& o, c
   const FilterSetup setup = prepare_filter(input, control.threads);
   int step = 0;
   const int total = o.normal_passes + o.iterations;
-  const std::vector<Vec3> filtered =
-      bilateral_filter(setup.ring, setup.geometry, setup.unit, o.sigma_s, o.normal_passes, control.threads, control, step, total);
+  const std::vector<Vec3> filtered = bilateral_filter(setup.ring, setup.geometry, setup.unit, o.sigma_s,
+                                                      o.normal_passes, control.threads, control, step, total);
   TriMesh mesh = input;
   std::vector<double> convergence;
   const Adjacency& adj = setup.adj;
   // Eq. 6: each face pulls its two edges at i onto its filtered plane, weighted by area.
-  MD_RETURN_IF_ERROR(explicit_steps(mesh, adj, o.iterations, control, step, total, convergence,
-                                    [&](std::size_t i, const FaceGeometry& g) {
-    Vec3 sum = Vec3::Zero();
-    double weight = 0.0;
-    for (uint32_t s = adj.face_offsets[i]; s < adj.face_offsets[i + 1]; ++s) {
-      const uint32_t f = adj.face_ids[s];
-      const Vec3& n = filtered[f];
-      for (uint32_t j : mesh.triangles[f])
-        if (j != i) sum += g.areas[f] * n * n.dot(mesh.positions[j] - mesh.positions[i]);
-      weight += g.areas[f];
-    }
-    return weight > 0.0 ? Vec3(mesh.positions[i] + (o.step / weight) * sum) : mesh.positions[i];
-  }));
+  MD_RETURN_IF_ERROR(explicit_steps(
+      mesh, adj, o.iterations, control, step, total, convergence, [&](std::size_t i, const FaceGeometry& g) {
+        Vec3 sum = Vec3::Zero();
+        double weight = 0.0;
+        for (uint32_t s = adj.face_offsets[i]; s < adj.face_offsets[i + 1]; ++s) {
+          const uint32_t f = adj.face_ids[s];
+          const Vec3& n = filtered[f];
+          for (uint32_t j : mesh.triangles[f])
+            if (j != i) sum += g.areas[f] * n * n.dot(mesh.positions[j] - mesh.positions[i]);
+          weight += g.areas[f];
+        }
+        return weight > 0.0 ? Vec3(mesh.positions[i] + (o.step / weight) * sum) : mesh.positions[i];
+      }));
   return finish_result(std::move(mesh), std::move(convergence), since(start));
 }
 
@@ -81,8 +83,9 @@ StatusOr<DenoiseResult> denoise_bilateral_normal(const TriMesh& input, const Bil
   const FilterSetup setup = prepare_filter(input, control.threads);
   int step = 0;
   const int total = o.normal_iterations + o.vertex_iterations;
-  const std::vector<Vec3> filtered = bilateral_filter(setup.ring, setup.geometry, o.sigma_c_multiple * setup.unit, o.sigma_s,
-                                                      o.normal_iterations, control.threads, control, step, total);
+  const std::vector<Vec3> filtered =
+      bilateral_filter(setup.ring, setup.geometry, o.sigma_c_multiple * setup.unit, o.sigma_s,
+                       o.normal_iterations, control.threads, control, step, total);
   if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
   return vertex_updates(input, setup.adj, filtered, o.vertex_iterations, control, step, total, start);
 }
@@ -125,8 +128,8 @@ bool share_edge(const Triangle& a, const Triangle& b) {
 // Zhang et al. 2015, guidance normals: patch P_j = face j and its ring; consistency
 // H = (max normal difference in P) x (max edge normal difference / (eps + sum of them));
 // each face takes the area-weighted mean normal of the most consistent patch containing it.
-void guidance_normals(const TriMesh& mesh, const FaceRing& ring, const FaceGeometry& g, const std::vector<Vec3>& normals,
-                      int threads, std::vector<Vec3>& guide) {
+void guidance_normals(const TriMesh& mesh, const FaceRing& ring, const FaceGeometry& g,
+                      const std::vector<Vec3>& normals, int threads, std::vector<Vec3>& guide) {
   const std::size_t m = normals.size();
   std::vector<double> consistency(m);
   std::vector<Vec3> mean_normal(m);
@@ -134,7 +137,9 @@ void guidance_normals(const TriMesh& mesh, const FaceRing& ring, const FaceGeome
     double max_diff = 0.0, max_edge = 0.0, sum_edge = 0.0;
     Vec3 mean = g.areas[j] * normals[j];
     const uint32_t b = ring.offsets[j], e = ring.offsets[j + 1];
-    auto face = [&](uint32_t k) { return k == e ? static_cast<uint32_t>(j) : ring.faces[k]; };  // slot e = j itself
+    auto face = [&](uint32_t k) {
+      return k == e ? static_cast<uint32_t>(j) : ring.faces[k];
+    };  // slot e = j itself
     for (uint32_t x = b; x <= e; ++x) {
       const uint32_t fx = face(x);
       if (x < e) mean += g.areas[fx] * normals[fx];
@@ -162,7 +167,8 @@ void guidance_normals(const TriMesh& mesh, const FaceRing& ring, const FaceGeome
 
 }  // namespace
 
-StatusOr<DenoiseResult> denoise_guided_normal(const TriMesh& input, const GuidedNormalOptions& o, const RunControl& control) {
+StatusOr<DenoiseResult> denoise_guided_normal(const TriMesh& input, const GuidedNormalOptions& o,
+                                              const RunControl& control) {
   MD_RETURN_IF_ERROR(validate_mesh(input));
   if (!(o.radius_multiple > 0) || !(o.sigma_c_multiple > 0) || !(o.sigma_s > 0) || o.normal_iterations < 0 ||
       o.vertex_iterations < 0)
@@ -178,7 +184,8 @@ StatusOr<DenoiseResult> denoise_guided_normal(const TriMesh& input, const Guided
   for (int it = 0; it < o.normal_iterations; ++it) {
     if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
     guidance_normals(input, setup.ring, g, normals, control.threads, guide);
-    bilateral_normal_pass(neighbourhood, g, guide, o.sigma_c_multiple * unit, o.sigma_s, control.threads, normals, next);
+    bilateral_normal_pass(neighbourhood, g, guide, o.sigma_c_multiple * unit, o.sigma_s, control.threads,
+                          normals, next);
     normals.swap(next);
     control.report("denoise", ++step, total);
   }

@@ -15,7 +15,7 @@ namespace md {
 
 namespace {
 
-constexpr double kDelta = DBL_EPSILON;  // δ of ALGORITHM.md
+constexpr double kDelta = DBL_EPSILON;      // δ of ALGORITHM.md
 const double kMinRho = std::sqrt(DBL_MIN);  // smallest ρ whose square is a normal double
 
 using Clock = std::chrono::steady_clock;
@@ -28,24 +28,28 @@ double seconds_since(Clock::time_point start) {
 template <typename T>
 struct Workspace {
   TensorField field;
-  UnfilledVector<T> smoothed;       // A^{t+1} during tensor smoothing (Jacobi double buffer)
-  UnfilledVector<double> rho;       // ρ_ij = l_ij l⊥_ij per directed edge; 0 = invalid edge (§7)
+  UnfilledVector<T> smoothed;  // A^{t+1} during tensor smoothing (Jacobi double buffer)
+  UnfilledVector<double> rho;  // ρ_ij = l_ij l⊥_ij per directed edge; 0 = invalid edge (§7)
 
-  UnfilledVector<T>& tensors();     // the field's A_i in storage T
+  UnfilledVector<T>& tensors();  // the field's A_i in storage T
   // ΔV_i, in the memory of the vertex normals: nothing reads N_i after ρ until the next
   // iteration's tensor stage writes it again (one array of |V| vectors less at the peak).
   std::vector<Vec3>& displacement() { return field.vertex_normals; }
 };
 template <>
-UnfilledVector<Mat3>& Workspace<Mat3>::tensors() { return field.tensors; }
+UnfilledVector<Mat3>& Workspace<Mat3>::tensors() {
+  return field.tensors;
+}
 template <>
-UnfilledVector<SymTensor>& Workspace<SymTensor>::tensors() { return field.sym_tensors; }
+UnfilledVector<SymTensor>& Workspace<SymTensor>::tensors() {
+  return field.sym_tensors;
+}
 
 // l, l⊥, ρ per directed edge (Eq. 16 text), from the current positions and normals at i.
 // kOneRoot: the optimised version's ρ = sqrt(l² l⊥²), one square root instead of two.
 template <bool kOneRoot>
-void compute_edge_rho(const TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& normals, int threads,
-                      UnfilledVector<double>& rho) {
+void compute_edge_rho(const TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& normals,
+                      int threads, UnfilledVector<double>& rho) {
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t i) {
     const Vec3& p = mesh.positions[i];
     const Vec3& n = normals[i];
@@ -138,7 +142,8 @@ void compute_displacements(const TriMesh& mesh, const Adjacency& adj, Workspace<
       const Vec3 a_j_d = a[j] * d;
       if constexpr (std::is_same_v<T, Mat3>) {  // straightforward: Eq. 22 as written
         const double w_ij = 1.0 / std::max(2.0 * d.dot(a_i_d) / rho_sq, kDelta * kDelta);  // Eq. 22
-        const double w_ji = 1.0 / std::max(2.0 * d.dot(a_j_d) / rho_sq, kDelta * kDelta);  // reverse edge, ρ_ij
+        const double w_ji =
+            1.0 / std::max(2.0 * d.dot(a_j_d) / rho_sq, kDelta * kDelta);  // reverse edge, ρ_ij
         numerator += (w_ij * a_i_d + w_ji * a_j_d) / rho_sq;
         denominator += w_ij + w_ji;
       } else {  // the same with two divisions: w / ρ² = 1 / max(2 d.A d, δ² ρ²)
@@ -176,13 +181,15 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
   const int threads = control.threads;
   const double epsilon = crease_epsilon(options.crease_angle_deg);
   Adjacency adj = build_adjacency(input, threads);
-  std::vector<uint32_t>().swap(adj.edge_face_count);  // 4 bytes per directed edge that ntf never reads (it reads `fixed`)
+  std::vector<uint32_t>().swap(
+      adj.edge_face_count);  // 4 bytes per directed edge that ntf never reads (it reads `fixed`)
   const double stop_distance = options.stop_tolerance * mean_edge_length(input);
 
   DenoiseResult result;
   TriMesh& mesh = result.mesh;  // the copy the iterations move
   mesh.triangles = input.triangles;
-  mesh.positions.resize(input.vertex_count());  // unwritten (Vec3's constructor leaves them): copied in parallel
+  mesh.positions.resize(
+      input.vertex_count());  // unwritten (Vec3's constructor leaves them): copied in parallel
   parallel_for(input.vertex_count(), threads, [&](std::size_t i) { mesh.positions[i] = input.positions[i]; });
   Workspace<T> ws;
   if constexpr (kOptimised) {
@@ -224,8 +231,12 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
   const auto t0 = Clock::now();
   std::vector<Vec3> face_normals = std::move(ws.field.face_normals);
   ws = Workspace<T>{};  // §5 needs none of it: its memory goes back before the saliency pass
-  result.saliency = compute_saliency(mesh, adj, epsilon, threads, face_normals);  // §5: raw tensor of the output
-  result.stages = {{"tensors", tensors}, {"edges", edges}, {"smoothing", smoothing}, {"update", update},
+  result.saliency =
+      compute_saliency(mesh, adj, epsilon, threads, face_normals);  // §5: raw tensor of the output
+  result.stages = {{"tensors", tensors},
+                   {"edges", edges},
+                   {"smoothing", smoothing},
+                   {"update", update},
                    {"saliency", seconds_since(t0)}};
   control.report("saliency", 1, 1);
   result.seconds = seconds_since(start);
@@ -234,11 +245,13 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
 
 }  // namespace
 
-StatusOr<DenoiseResult> denoise_ntf(const TriMesh& input, const NtfOptions& options, const RunControl& control) {
+StatusOr<DenoiseResult> denoise_ntf(const TriMesh& input, const NtfOptions& options,
+                                    const RunControl& control) {
   return run_ntf<SymTensor>(input, options, control);
 }
 
-StatusOr<DenoiseResult> denoise_ntf_reference(const TriMesh& input, const NtfOptions& options, const RunControl& control) {
+StatusOr<DenoiseResult> denoise_ntf_reference(const TriMesh& input, const NtfOptions& options,
+                                              const RunControl& control) {
   return run_ntf<Mat3>(input, options, control);
 }
 

@@ -13,7 +13,8 @@ double crease_epsilon(double crease_angle_deg) {
 
 Status validate_options(const NtfOptions& o) {
   if (!(o.crease_angle_deg > 0.0 && o.crease_angle_deg < 180.0))
-    return Unprocessable("crease_angle must be in (0, 180) degrees, got " + std::to_string(o.crease_angle_deg));
+    return Unprocessable("crease_angle must be in (0, 180) degrees, got " +
+                         std::to_string(o.crease_angle_deg));
   if (o.tensor_iterations < 0 || o.tensor_iterations > 100)
     return Unprocessable("tensor_iterations must be in [0, 100], got " + std::to_string(o.tensor_iterations));
   if (o.iterations < 0 || o.iterations > 10000)

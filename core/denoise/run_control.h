@@ -20,7 +20,7 @@ struct Progress {
 };
 
 struct RunControl {
-  int threads = 0;                                  // worker threads; 0 = all cores
+  int threads = 0;                                   // worker threads; 0 = all cores
   std::function<void(const Progress&)> on_progress;  // called at least once per iteration; may be empty
   const std::atomic<bool>* cancel = nullptr;         // checked at least once per iteration; may be null
 
@@ -52,8 +52,8 @@ struct DenoiseResult {
   VertexSaliency saliency;          // of `mesh`
   std::vector<double> convergence;  // c_n per iteration (Fig. 12): mean vertex displacement
   int iterations_run = 0;
-  std::vector<StageTime> stages;    // the method's own stages, then "saliency"
-  double seconds = 0;               // the whole run
+  std::vector<StageTime> stages;  // the method's own stages, then "saliency"
+  double seconds = 0;             // the whole run
 };
 
 }  // namespace md

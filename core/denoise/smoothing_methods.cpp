@@ -25,8 +25,8 @@ void umbrella_step(TriMesh& mesh, const Adjacency& adj, double step, int threads
   mesh.positions.swap(next);
 }
 
-StatusOr<DenoiseResult> umbrella_method(const TriMesh& input, const std::vector<double>& steps, int iterations,
-                                        const RunControl& control) {
+StatusOr<DenoiseResult> umbrella_method(const TriMesh& input, const std::vector<double>& steps,
+                                        int iterations, const RunControl& control) {
   MD_RETURN_IF_ERROR(validate_mesh(input));
   const auto start = Clock::now();
   const Adjacency adj = build_adjacency(input, control.threads);
@@ -40,13 +40,16 @@ StatusOr<DenoiseResult> umbrella_method(const TriMesh& input, const std::vector<
     convergence.push_back(mean_displacement(before, mesh.positions));
     control.report("denoise", it + 1, iterations);
   }
-  return finish_result(std::move(mesh), std::move(convergence), std::chrono::duration<double>(Clock::now() - start).count());
+  return finish_result(std::move(mesh), std::move(convergence),
+                       std::chrono::duration<double>(Clock::now() - start).count());
 }
 
 }  // namespace
 
-StatusOr<DenoiseResult> denoise_laplacian(const TriMesh& mesh, const LaplacianOptions& o, const RunControl& c) {
-  if (!(o.lambda > 0 && o.lambda <= 1) || o.iterations < 0) return Unprocessable("laplacian: lambda in (0, 1], iterations >= 0");
+StatusOr<DenoiseResult> denoise_laplacian(const TriMesh& mesh, const LaplacianOptions& o,
+                                          const RunControl& c) {
+  if (!(o.lambda > 0 && o.lambda <= 1) || o.iterations < 0)
+    return Unprocessable("laplacian: lambda in (0, 1], iterations >= 0");
   return umbrella_method(mesh, {o.lambda}, o.iterations, c);
 }
 
@@ -60,8 +63,8 @@ namespace {
 
 // H^A(V_i) of Eq. 5 summed over the edges of vertex i: for edge e = (p, q) with f1 holding
 // p->q and f2 holding q->p, H_e N_e = |e| (N1 x e^ - N2 x e^), damped by w(H_e).
-Vec3 anisotropic_curvature(const TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& normals, std::size_t i,
-                           double sin_half_phi) {
+Vec3 anisotropic_curvature(const TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& normals,
+                           std::size_t i, double sin_half_phi) {
   Vec3 sum = Vec3::Zero();
   for (uint32_t s = adj.neighbor_offsets[i]; s < adj.neighbor_offsets[i + 1]; ++s) {
     if (adj.edge_face_count[s] != 2) continue;
@@ -100,14 +103,18 @@ StatusOr<DenoiseResult> denoise_amcf(const TriMesh& input, const AmcfOptions& o,
   const double sin_half_phi = std::sin(0.5 * o.crease_angle_deg * M_PI / 180.0);
   std::vector<double> convergence;
   int step = 0;
-  MD_RETURN_IF_ERROR(explicit_steps(mesh, adj, o.iterations, control, step, o.iterations, convergence,
-                                    [&](std::size_t i, const FaceGeometry& g) {
-    double ring_area = 0.0;  // S: area of the 1-ring
-    for (uint32_t s = adj.face_offsets[i]; s < adj.face_offsets[i + 1]; ++s) ring_area += g.areas[adj.face_ids[s]];
-    if (!(ring_area > 0.0)) return mesh.positions[i];
-    return Vec3(mesh.positions[i] + (3.0 * k / ring_area) * anisotropic_curvature(mesh, adj, g.normals, i, sin_half_phi));
-  }));
-  return finish_result(std::move(mesh), std::move(convergence), std::chrono::duration<double>(Clock::now() - start).count());
+  MD_RETURN_IF_ERROR(explicit_steps(
+      mesh, adj, o.iterations, control, step, o.iterations, convergence,
+      [&](std::size_t i, const FaceGeometry& g) {
+        double ring_area = 0.0;  // S: area of the 1-ring
+        for (uint32_t s = adj.face_offsets[i]; s < adj.face_offsets[i + 1]; ++s)
+          ring_area += g.areas[adj.face_ids[s]];
+        if (!(ring_area > 0.0)) return mesh.positions[i];
+        return Vec3(mesh.positions[i] +
+                    (3.0 * k / ring_area) * anisotropic_curvature(mesh, adj, g.normals, i, sin_half_phi));
+      }));
+  return finish_result(std::move(mesh), std::move(convergence),
+                       std::chrono::duration<double>(Clock::now() - start).count());
 }
 
 }  // namespace md

@@ -23,7 +23,8 @@ struct SymTensor {
     return m;
   }
   Vec3 operator*(const Vec3& d) const {
-    return {xx * d[0] + xy * d[1] + xz * d[2], xy * d[0] + yy * d[1] + yz * d[2], xz * d[0] + yz * d[1] + zz * d[2]};
+    return {xx * d[0] + xy * d[1] + xz * d[2], xy * d[0] + yy * d[1] + yz * d[2],
+            xz * d[0] + yz * d[1] + zz * d[2]};
   }
   SymTensor& operator+=(const SymTensor& o) {
     xx += o.xx, yy += o.yy, zz += o.zz, xy += o.xy, xz += o.xz, yz += o.yz;

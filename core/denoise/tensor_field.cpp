@@ -37,7 +37,7 @@ void decompose_tensor(const Mat3& tensor, Vec3& eigenvalues, Mat3& frame) {
 }
 
 FeatureClass classify_eigenvalues(const Vec3& sigma, double epsilon) {
-  const double surface = sigma[0] - sigma[1];           // Eq. 9
+  const double surface = sigma[0] - sigma[1];  // Eq. 9
   const double crease = epsilon * (sigma[1] - sigma[2]);
   const double corner = epsilon * sigma[2];
   if (surface >= crease && surface >= corner) return FeatureClass::kSurface;
@@ -214,14 +214,15 @@ bool analyse_tensor_fast(double epsilon, const Vec3& normal, Mat3& tensor, Vec3&
   if (e3.isZero(0.0) || len < 1e-12) return false;
   const Vec3 e1 = projected / len;
   const Vec3 e2 = e3.cross(e1);
-  tensor.noalias() = sigma[0] * e1 * e1.transpose() + sigma[1] * e2 * e2.transpose() + sigma[2] * e3 * e3.transpose();
+  tensor.noalias() =
+      sigma[0] * e1 * e1.transpose() + sigma[1] * e2 * e2.transpose() + sigma[2] * e3 * e3.transpose();
   return true;
 }
 
 }  // namespace
 
-void compute_tensor_field_for_iterations(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
-                                         TensorField& field) {
+void compute_tensor_field_for_iterations(const TriMesh& mesh, const Adjacency& adj, double epsilon,
+                                         int threads, TensorField& field) {
   compute_face_normals_and_corner_weights(mesh, threads, field.face_normals, field.corner_weights);
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
     SymTensor& sym = field.sym_tensors[v];
@@ -255,7 +256,8 @@ void compute_tensor_field(const TriMesh& mesh, const Adjacency& adj, double epsi
       field.classes[v] = FeatureClass::kNone;
       return;
     }
-    field.classes[v] = analyse_tensor(epsilon, field.vertex_normals[v], tensor, field.eigenvalues[v], field.frames[v]);
+    field.classes[v] =
+        analyse_tensor(epsilon, field.vertex_normals[v], tensor, field.eigenvalues[v], field.frames[v]);
   });
 }
 
@@ -288,7 +290,8 @@ VertexSaliency compute_saliency(const TriMesh& mesh, const Adjacency& adj, doubl
 
 VertexSaliency compute_saliency(const TriMesh& mesh, double crease_angle_deg, int threads) {
   std::vector<Vec3> face_normals;
-  return compute_saliency(mesh, build_adjacency(mesh, threads), crease_epsilon(crease_angle_deg), threads, face_normals);
+  return compute_saliency(mesh, build_adjacency(mesh, threads), crease_epsilon(crease_angle_deg), threads,
+                          face_normals);
 }
 
 }  // namespace md

@@ -15,17 +15,19 @@ namespace md {
 
 // Flat per-element arrays, sized once and reused by every iteration (no allocation in the loop).
 struct TensorField {
-  std::vector<Vec3> face_normals;      // N^f_k, (0,0,0) for a degenerate face
-  UnfilledVector<double> corner_weights;  // Max weight of face f at its corner k in slot 3f + k, 0 = none (optimised only)
-  std::vector<Vec3> vertex_normals;    // N^v_i (Max-weighted), (0,0,0) for an invalid vertex
-  UnfilledVector<Mat3> tensors;        // A_i (Eq. 7, normalised, reconfigured by 3.3); 0 if invalid
+  std::vector<Vec3> face_normals;  // N^f_k, (0,0,0) for a degenerate face
+  UnfilledVector<double>
+      corner_weights;  // Max weight of face f at its corner k in slot 3f + k, 0 = none (optimised only)
+  std::vector<Vec3> vertex_normals;       // N^v_i (Max-weighted), (0,0,0) for an invalid vertex
+  UnfilledVector<Mat3> tensors;           // A_i (Eq. 7, normalised, reconfigured by 3.3); 0 if invalid
   UnfilledVector<SymTensor> sym_tensors;  // the same A_i, six entries each (the optimised iterations)
-  std::vector<Vec3> eigenvalues;       // sigma1 >= sigma2 >= sigma3 >= 0 (Eq. 8)
-  std::vector<Mat3> frames;            // columns E1 E2 E3 after reconfiguration (3.3)
-  std::vector<FeatureClass> classes;   // Eq. 10; kNone for an invalid vertex
+  std::vector<Vec3> eigenvalues;          // sigma1 >= sigma2 >= sigma3 >= 0 (Eq. 8)
+  std::vector<Mat3> frames;               // columns E1 E2 E3 after reconfiguration (3.3)
+  std::vector<FeatureClass> classes;      // Eq. 10; kNone for an invalid vertex
 
-  void resize(std::size_t vertices, std::size_t faces);                 // straightforward: not sym_tensors, corner_weights
-  void resize_for_iterations(std::size_t vertices, std::size_t faces);  // optimised: no tensors, eigenvalues, frames
+  void resize(std::size_t vertices, std::size_t faces);  // straightforward: not sym_tensors, corner_weights
+  void resize_for_iterations(std::size_t vertices,
+                             std::size_t faces);  // optimised: no tensors, eigenvalues, frames
 };
 
 // Eq. 7-11 and 3.3 for every vertex of `mesh` with classification weight `epsilon`.
@@ -37,8 +39,8 @@ void compute_tensor_field(const TriMesh& mesh, const Adjacency& adj, double epsi
 // vertex is surface, else in closed form (Eigen's computeDirect; not kept), and E3
 // only at crease vertices, where 3.3 rebuilds A; no frames. Several times faster than the full
 // iterative decomposition, within round-off of it (tested).
-void compute_tensor_field_for_iterations(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
-                                         TensorField& field);
+void compute_tensor_field_for_iterations(const TriMesh& mesh, const Adjacency& adj, double epsilon,
+                                         int threads, TensorField& field);
 
 // Eigen-decomposition of a symmetric 3x3 tensor, eigenvalues descending and clamped at 0;
 // the columns of `frame` are the matching unit eigenvectors E1 E2 E3.

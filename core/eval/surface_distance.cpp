@@ -77,8 +77,8 @@ double SurfaceDistance::distance(const Vec3& p) const {
     if (node.left < 0) {
       for (uint32_t k = node.first; k < node.first + node.count; ++k) {
         const Triangle& t = surface_.triangles[order_[k]];
-        best = std::min(best, point_triangle_distance_sq(p, surface_.positions[t[0]], surface_.positions[t[1]],
-                                                         surface_.positions[t[2]]));
+        best = std::min(best, point_triangle_distance_sq(p, surface_.positions[t[0]],
+                                                         surface_.positions[t[1]], surface_.positions[t[2]]));
       }
       continue;
     }

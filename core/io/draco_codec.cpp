@@ -12,10 +12,6 @@
 
 namespace md {
 
-bool is_saliency_semantic(std::string_view s) {
-  return s == "_SALIENCY" || s == "_FEATURE_CLASS" || s == "_PRINCIPAL_DIR";
-}
-
 StatusOr<std::unique_ptr<draco::Mesh>> decode_draco_mesh(std::string_view bytes, const ReadLimits& limits) {
   draco::DecoderBuffer buffer;
   buffer.Init(bytes.data(), bytes.size());
@@ -27,21 +23,24 @@ StatusOr<std::unique_ptr<draco::Mesh>> decode_draco_mesh(std::string_view bytes,
   MD_RETURN_IF_ERROR(check_draco_declared(bytes, limits));  // before Draco allocates for them
   draco::Decoder decoder;
   auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
-  if (!decoded.ok()) return InvalidInput("the Draco stream could not be decoded: " + decoded.status().error_msg_string());
+  if (!decoded.ok())
+    return InvalidInput("the Draco stream could not be decoded: " + decoded.status().error_msg_string());
   std::unique_ptr<draco::Mesh> mesh = std::move(decoded).value();
   if (mesh->num_points() > limits.max_vertices)
-    return LimitExceeded("the Draco mesh has " + std::to_string(mesh->num_points()) + " vertices; the limit is " +
-                         std::to_string(limits.max_vertices));
+    return LimitExceeded("the Draco mesh has " + std::to_string(mesh->num_points()) +
+                         " vertices; the limit is " + std::to_string(limits.max_vertices));
   if (mesh->num_faces() > limits.max_triangles)
-    return LimitExceeded("the Draco mesh has " + std::to_string(mesh->num_faces()) + " triangles; the limit is " +
-                         std::to_string(limits.max_triangles));
+    return LimitExceeded("the Draco mesh has " + std::to_string(mesh->num_faces()) +
+                         " triangles; the limit is " + std::to_string(limits.max_triangles));
   return mesh;
 }
 
 StatusOr<TriMesh> draco_positions_and_faces(const draco::Mesh& mesh) {
   const draco::PointAttribute* pos = mesh.GetNamedAttribute(draco::GeometryAttribute::POSITION);
-  if (pos == nullptr || pos->num_components() != 3) return InvalidInput("the Draco mesh has no 3-component POSITION");
-  if (pos->data_type() == draco::DT_BOOL || pos->data_type() == draco::DT_INVALID)  // Draco would load them as bool
+  if (pos == nullptr || pos->num_components() != 3)
+    return InvalidInput("the Draco mesh has no 3-component POSITION");
+  if (pos->data_type() == draco::DT_BOOL ||
+      pos->data_type() == draco::DT_INVALID)  // Draco would load them as bool
     return InvalidInput("the Draco POSITION attribute is not numeric");
   TriMesh out;
   out.positions.resize(mesh.num_points());
@@ -90,8 +89,8 @@ bool copy_bools(const draco::PointAttribute& att, std::size_t points, int compon
 
 }  // namespace
 
-StatusOr<RawAttribute> raw_from_draco(const draco::PointAttribute& att, std::size_t points, const std::string& semantic,
-                                      int component_type, int components) {
+StatusOr<RawAttribute> raw_from_draco(const draco::PointAttribute& att, std::size_t points,
+                                      const std::string& semantic, int component_type, int components) {
   if (components < 1 || components > 16 || att.num_components() != components)
     return InvalidInput("Draco attribute " + semantic + " has " + std::to_string(att.num_components()) +
                         " components where " + std::to_string(components) + " are declared");
@@ -103,17 +102,30 @@ StatusOr<RawAttribute> raw_from_draco(const draco::PointAttribute& att, std::siz
   raw.bytes.resize(points * components * component_size(component_type));
   bool ok = false;
   if (att.data_type() == draco::DT_BOOL) {
-    if (component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) return InvalidInput("Draco attribute " + semantic + " is boolean");
+    if (component_type != kUnsignedByte) return InvalidInput("Draco attribute " + semantic + " is boolean");
     ok = copy_bools(att, points, components, raw.bytes.data());
   } else {
     switch (component_type) {
-      case TINYGLTF_COMPONENT_TYPE_BYTE: ok = convert_all<int8_t>(att, points, components, raw.bytes.data()); break;
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: ok = convert_all<uint8_t>(att, points, components, raw.bytes.data()); break;
-      case TINYGLTF_COMPONENT_TYPE_SHORT: ok = convert_all<int16_t>(att, points, components, raw.bytes.data()); break;
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: ok = convert_all<uint16_t>(att, points, components, raw.bytes.data()); break;
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: ok = convert_all<uint32_t>(att, points, components, raw.bytes.data()); break;
-      case TINYGLTF_COMPONENT_TYPE_FLOAT: ok = convert_all<float>(att, points, components, raw.bytes.data()); break;
-      default: return InvalidInput("attribute " + semantic + " has an unsupported component type");
+      case kByte:
+        ok = convert_all<int8_t>(att, points, components, raw.bytes.data());
+        break;
+      case kUnsignedByte:
+        ok = convert_all<uint8_t>(att, points, components, raw.bytes.data());
+        break;
+      case kShort:
+        ok = convert_all<int16_t>(att, points, components, raw.bytes.data());
+        break;
+      case kUnsignedShort:
+        ok = convert_all<uint16_t>(att, points, components, raw.bytes.data());
+        break;
+      case kUnsignedInt:
+        ok = convert_all<uint32_t>(att, points, components, raw.bytes.data());
+        break;
+      case kFloat:
+        ok = convert_all<float>(att, points, components, raw.bytes.data());
+        break;
+      default:
+        return InvalidInput("attribute " + semantic + " has an unsupported component type");
     }
   }
   if (!ok) return InvalidInput("Draco attribute " + semantic + " could not be converted");
@@ -124,12 +136,18 @@ namespace {
 
 draco::DataType draco_type(int component_type) {
   switch (component_type) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: return draco::DT_INT8;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return draco::DT_UINT8;
-    case TINYGLTF_COMPONENT_TYPE_SHORT: return draco::DT_INT16;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return draco::DT_UINT16;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return draco::DT_UINT32;
-    default: return draco::DT_FLOAT32;
+    case kByte:
+      return draco::DT_INT8;
+    case kUnsignedByte:
+      return draco::DT_UINT8;
+    case kShort:
+      return draco::DT_INT16;
+    case kUnsignedShort:
+      return draco::DT_UINT16;
+    case kUnsignedInt:
+      return draco::DT_UINT32;
+    default:
+      return draco::DT_FLOAT32;
   }
 }
 
@@ -151,7 +169,8 @@ int add_attribute(draco::Mesh& mesh, const std::string& semantic, int component_
           static_cast<int64_t>(element), 0);
   const int id = mesh.AddAttribute(ga, true, mesh.num_points());
   draco::PointAttribute* att = mesh.attribute(id);
-  for (uint32_t i = 0; i < mesh.num_points(); ++i) att->SetAttributeValue(draco::AttributeValueIndex(i), bytes + i * element);
+  for (uint32_t i = 0; i < mesh.num_points(); ++i)
+    att->SetAttributeValue(draco::AttributeValueIndex(i), bytes + i * element);
   if (ga.attribute_type() == draco::GeometryAttribute::GENERIC) {
     auto metadata = std::make_unique<draco::AttributeMetadata>();
     metadata->AddEntryString("name", semantic);
@@ -185,22 +204,46 @@ int64_t value_range(const std::vector<uint8_t>& bytes, int64_t& largest) {
 Status check_integer_range(const RawAttribute& raw) {
   int64_t range = 0, largest = 0;
   switch (raw.component_type) {
-    case TINYGLTF_COMPONENT_TYPE_SHORT: range = value_range<int16_t>(raw.bytes, largest); break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: range = value_range<uint16_t>(raw.bytes, largest); break;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: range = value_range<uint32_t>(raw.bytes, largest); break;
-    default: return Status::Ok();  // bytes span at most 255; floats are not entropy-coded by range
+    case kShort:
+      range = value_range<int16_t>(raw.bytes, largest);
+      break;
+    case kUnsignedShort:
+      range = value_range<uint16_t>(raw.bytes, largest);
+      break;
+    case kUnsignedInt:
+      range = value_range<uint32_t>(raw.bytes, largest);
+      break;
+    default:
+      return Status::Ok();  // bytes span at most 255; floats are not entropy-coded by range
   }
   if (largest > INT32_MAX)  // Draco's integer coder works in int32: its encode fails (fuzzing)
-    return Unprocessable("attribute " + raw.semantic + " holds integers above 2^31 - 1, which Draco output cannot store; "
+    return Unprocessable("attribute " + raw.semantic +
+                         " holds integers above 2^31 - 1, which Draco output cannot store; "
                          "ask for glTF output without Draco");
   if (range <= kMaxDracoIntegerRange) return Status::Ok();
-  return Unprocessable("attribute " + raw.semantic + " holds integers spanning " + std::to_string(range) +
-                       " (more than 2^20), which Draco output cannot store; ask for glTF output without Draco");
+  return Unprocessable(
+      "attribute " + raw.semantic + " holds integers spanning " + std::to_string(range) +
+      " (more than 2^20), which Draco output cannot store; ask for glTF output without Draco");
 }
 
 }  // namespace
 
-StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions, const std::vector<Triangle>& triangles,
+DracoPartAttributes::DracoPartAttributes(const TriMesh& part, const std::vector<RawAttribute>& kept,
+                                         bool with_normals, const PartOutput& output)
+    : classes_(feature_class_attribute(output.saliency)) {
+  if (with_normals) {
+    normals_ = vertex_normals_by_index({output.positions, part.triangles});
+    list_.push_back({"NORMAL", nullptr, &normals_});
+  }
+  for (const RawAttribute& raw : kept)
+    if (!is_saliency_semantic(raw.semantic)) list_.push_back({raw.semantic, &raw, nullptr});
+  list_.push_back({"_SALIENCY", nullptr, &output.saliency.saliency});
+  list_.push_back({"_FEATURE_CLASS", &classes_, nullptr});
+  list_.push_back({"_PRINCIPAL_DIR", nullptr, &output.saliency.directions});
+}
+
+StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions,
+                                              const std::vector<Triangle>& triangles,
                                               const std::vector<DracoInputAttribute>& attributes,
                                               const WriteOptions& options) {
   draco::Mesh mesh;
@@ -216,7 +259,7 @@ StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions
     std::vector<float> floats(values.size() * 3);
     for (std::size_t i = 0; i < values.size(); ++i)
       for (int k = 0; k < 3; ++k) floats[3 * i + k] = static_cast<float>(values[i][k]);
-    const int id = add_attribute(mesh, semantic, TINYGLTF_COMPONENT_TYPE_FLOAT, 3, reinterpret_cast<uint8_t*>(floats.data()));
+    const int id = add_attribute(mesh, semantic, kFloat, 3, reinterpret_cast<uint8_t*>(floats.data()));
     out.attribute_ids.emplace_back(semantic, mesh.attribute(id)->unique_id());
   };
   add_vec3("POSITION", positions);
@@ -225,7 +268,8 @@ StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions
       add_vec3(a.semantic, *a.vec3);
     } else {
       MD_RETURN_IF_ERROR(check_integer_range(*a.raw));
-      const int id = add_attribute(mesh, a.semantic, a.raw->component_type, a.raw->components, a.raw->bytes.data());
+      const int id =
+          add_attribute(mesh, a.semantic, a.raw->component_type, a.raw->components, a.raw->bytes.data());
       out.attribute_ids.emplace_back(a.semantic, mesh.attribute(id)->unique_id());
     }
   }
@@ -235,7 +279,8 @@ StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions
   Vec3 lo = positions.empty() ? Vec3::Zero() : positions[0], hi = lo;
   for (const Vec3& p : positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   if (options.draco_position_bits > 0 && !((hi - lo).cast<float>().allFinite()))
-    return Unprocessable("the mesh is wider than the 32-bit float range along an axis; Draco cannot quantise it");
+    return Unprocessable(
+        "the mesh is wider than the 32-bit float range along an axis; Draco cannot quantise it");
   draco::Encoder encoder;
   if (options.draco_position_bits > 0)
     encoder.SetAttributeQuantization(draco::GeometryAttribute::POSITION, options.draco_position_bits);
@@ -243,7 +288,8 @@ StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions
   encoder.SetSpeedOptions(speed, speed);
   draco::EncoderBuffer buffer;
   const draco::Status status = encoder.EncodeMeshToBuffer(mesh, &buffer);
-  if (!status.ok()) return Status(StatusCode::kInternal, "Draco encoding failed: " + status.error_msg_string());
+  if (!status.ok())
+    return Status(StatusCode::kInternal, "Draco encoding failed: " + status.error_msg_string());
   out.bytes.assign(buffer.data(), buffer.size());
 
   // The glTF accessors must describe the decoded data: decode once to learn its count and bounds.

@@ -4,9 +4,13 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
-#include "io/gltf_model.h"
+#include "io/mesh_io.h"
+#include "io/raw_attribute.h"
 
 namespace draco {
 class Mesh;
@@ -25,7 +29,50 @@ StatusOr<TriMesh> draco_positions_and_faces(const draco::Mesh& mesh);
 StatusOr<RawAttribute> raw_from_draco(const draco::PointAttribute& attribute, std::size_t points,
                                       const std::string& semantic, int component_type, int components);
 
-// The saliency attributes meshdenoise writes; the writers replace any the input had.
-bool is_saliency_semantic(std::string_view semantic);
+// A .drc file's attributes besides POSITION (and NORMAL, which is recomputed).
+struct DracoState : DocumentState {
+  std::vector<RawAttribute> attributes;
+  bool had_normals = false;
+};
+
+// Encodes one primitive for KHR_draco_mesh_compression; returns the stream and, per semantic,
+// the Draco attribute unique id; `decoded_points` is the vertex count a decoder will produce.
+struct DracoEncoded {
+  std::string bytes;
+  std::vector<std::pair<std::string, int>> attribute_ids;
+  std::size_t decoded_points = 0;
+  Vec3 position_min, position_max;
+};
+struct DracoInputAttribute {
+  std::string semantic;
+  const RawAttribute* raw = nullptr;  // or:
+  const std::vector<Vec3>* vec3 = nullptr;
+};
+StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions,
+                                              const std::vector<Triangle>& triangles,
+                                              const std::vector<DracoInputAttribute>& attributes,
+                                              const WriteOptions& options);
+
+// The attributes a Draco-compressed part carries, in the order the encoder takes them:
+// [NORMAL of the new positions], the input's own (but old saliency), _SALIENCY, _FEATURE_CLASS,
+// _PRINCIPAL_DIR. Holds what list() points into, so it is neither copied nor moved.
+class DracoPartAttributes {
+ public:
+  DracoPartAttributes(const TriMesh& part, const std::vector<RawAttribute>& kept, bool with_normals,
+                      const PartOutput& output);
+  DracoPartAttributes(const DracoPartAttributes&) = delete;
+  DracoPartAttributes& operator=(const DracoPartAttributes&) = delete;
+  const std::vector<DracoInputAttribute>& list() const { return list_; }
+
+ private:
+  std::vector<Vec3> normals_;
+  RawAttribute classes_;
+  std::vector<DracoInputAttribute> list_;
+};
+
+// .drc reading and writing (drc_io.cpp).
+StatusOr<MeshDocument> read_drc(std::string_view bytes, const ReadLimits& limits);
+StatusOr<std::string> write_drc(const TriMesh& mesh, const std::vector<RawAttribute>& attributes,
+                                bool write_normals, const PartOutput& output, const WriteOptions& options);
 
 }  // namespace md

@@ -62,7 +62,8 @@ bool skip_metadata_record(ByteReader& in, bool named, uint32_t& sub_records) {
   if (!in.varint(entries)) return false;
   for (uint32_t e = 0; e < entries; ++e) {
     uint32_t data_size;
-    if (!in.u8(name_length) || !in.skip(name_length) || !in.varint(data_size) || data_size == 0 || !in.skip(data_size))
+    if (!in.u8(name_length) || !in.skip(name_length) || !in.varint(data_size) || data_size == 0 ||
+        !in.skip(data_size))
       return false;
   }
   return in.varint(sub_records) && sub_records <= in.remaining();
@@ -105,8 +106,11 @@ bool count(ByteReader& in, int version, int varint_from, uint64_t& out) {
 
 StatusOr<DracoDeclared> read_draco_declared(std::string_view bytes) {
   ByteReader in{bytes};
-  auto truncated = [] { return InvalidInput("the Draco stream ends or is malformed before its face and vertex counts"); };
-  if (bytes.size() < 5 || std::memcmp(bytes.data(), "DRACO", 5) != 0) return InvalidInput("not a Draco stream (no DRACO magic)");
+  auto truncated = [] {
+    return InvalidInput("the Draco stream ends or is malformed before its face and vertex counts");
+  };
+  if (bytes.size() < 5 || std::memcmp(bytes.data(), "DRACO", 5) != 0)
+    return InvalidInput("not a Draco stream (no DRACO magic)");
   in.at = 5;
   DracoDeclared d;
   uint8_t major, minor, type, method;
@@ -117,7 +121,8 @@ StatusOr<DracoDeclared> read_draco_declared(std::string_view bytes) {
   d.mesh = type == 1;
   d.edgebreaker = method == 1;
   if (major > 2 || (major == 2 && minor > 2) || major == 0)
-    return Unsupported("Draco bitstream version " + std::to_string(major) + "." + std::to_string(minor) + " is not supported");
+    return Unsupported("Draco bitstream version " + std::to_string(major) + "." + std::to_string(minor) +
+                       " is not supported");
   if (!d.mesh) return d;  // point clouds are refused by the caller
   if (method > 1) return InvalidInput("unknown Draco encoder method " + std::to_string(method));
   const int version = major * 256 + minor;  // DRACO_BITSTREAM_VERSION
@@ -141,9 +146,10 @@ Status check_draco_declared(std::string_view bytes, const ReadLimits& limits) {
   const uint64_t per_byte = limits.max_draco_elements_per_byte;
   const uint64_t room = per_byte == 0 ? UINT64_MAX : per_byte * (d.remaining + 1);
   auto refuse = [&](const char* what, uint64_t n, uint64_t limit, bool by_size) {
-    return LimitExceeded("the Draco stream declares " + std::to_string(n) + " " + what +
-                         (by_size ? " in " + std::to_string(d.remaining) + " bytes, more than such a stream can hold"
-                                  : "; the limit is " + std::to_string(limit)));
+    return LimitExceeded(
+        "the Draco stream declares " + std::to_string(n) + " " + what +
+        (by_size ? " in " + std::to_string(d.remaining) + " bytes, more than such a stream can hold"
+                 : "; the limit is " + std::to_string(limit)));
   };
   if (d.faces > limits.max_triangles) return refuse("triangles", d.faces, limits.max_triangles, false);
   if (d.vertices > limits.max_vertices) return refuse("vertices", d.vertices, limits.max_vertices, false);

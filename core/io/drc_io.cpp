@@ -13,13 +13,20 @@ namespace {
 
 int gltf_component_type(draco::DataType dt) {
   switch (dt) {
-    case draco::DT_INT8: return TINYGLTF_COMPONENT_TYPE_BYTE;
-    case draco::DT_UINT8: return TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-    case draco::DT_INT16: return TINYGLTF_COMPONENT_TYPE_SHORT;
-    case draco::DT_UINT16: return TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-    case draco::DT_UINT32: return TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-    case draco::DT_BOOL: return TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-    default: return TINYGLTF_COMPONENT_TYPE_FLOAT;  // int32, float64: stored as float
+    case draco::DT_INT8:
+      return kByte;
+    case draco::DT_UINT8:
+      return kUnsignedByte;
+    case draco::DT_INT16:
+      return kShort;
+    case draco::DT_UINT16:
+      return kUnsignedShort;
+    case draco::DT_UINT32:
+      return kUnsignedInt;
+    case draco::DT_BOOL:
+      return kUnsignedByte;
+    default:
+      return kFloat;  // int32, float64: stored as float
   }
 }
 
@@ -41,9 +48,12 @@ std::string semantic_name(const draco::Mesh& mesh, int att_id, int& texcoords, i
                           const std::vector<RawAttribute>& used) {
   const draco::PointAttribute* att = mesh.attribute(att_id);
   switch (att->attribute_type()) {
-    case draco::GeometryAttribute::TEX_COORD: return "TEXCOORD_" + std::to_string(texcoords++);
-    case draco::GeometryAttribute::COLOR: return "COLOR_" + std::to_string(colors++);
-    default: break;
+    case draco::GeometryAttribute::TEX_COORD:
+      return "TEXCOORD_" + std::to_string(texcoords++);
+    case draco::GeometryAttribute::COLOR:
+      return "COLOR_" + std::to_string(colors++);
+    default:
+      break;
   }
   const draco::AttributeMetadata* metadata = mesh.GetAttributeMetadataByAttributeId(att_id);
   std::string name;
@@ -72,8 +82,9 @@ StatusOr<MeshDocument> read_drc(std::string_view bytes, const ReadLimits& limits
       continue;
     }
     const std::string semantic = semantic_name(*mesh, id, texcoords, colors, generics, state->attributes);
-    MD_ASSIGN_OR_RETURN(RawAttribute raw, raw_from_draco(*att, part.vertex_count(), semantic,
-                                                         gltf_component_type(att->data_type()), att->num_components()));
+    MD_ASSIGN_OR_RETURN(RawAttribute raw,
+                        raw_from_draco(*att, part.vertex_count(), semantic,
+                                       gltf_component_type(att->data_type()), att->num_components()));
     state->attributes.push_back(std::move(raw));
   }
   doc.parts.push_back(std::move(part));
@@ -81,20 +92,11 @@ StatusOr<MeshDocument> read_drc(std::string_view bytes, const ReadLimits& limits
   return doc;
 }
 
-StatusOr<std::string> write_drc(const TriMesh& mesh, const std::vector<RawAttribute>& attributes, bool write_normals,
-                                const PartOutput& output, const WriteOptions& options) {
-  const std::vector<Vec3> normals = vertex_normals_by_index({output.positions, mesh.triangles});
-  std::vector<uint8_t> class_bytes(output.saliency.classes.size());
-  for (std::size_t i = 0; i < class_bytes.size(); ++i) class_bytes[i] = static_cast<uint8_t>(output.saliency.classes[i]);
-  const RawAttribute classes{"_FEATURE_CLASS", -1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, 1, class_bytes.size(), class_bytes};
-  std::vector<DracoInputAttribute> inputs;
-  if (write_normals) inputs.push_back({"NORMAL", nullptr, &normals});
-  for (const RawAttribute& raw : attributes)
-    if (!is_saliency_semantic(raw.semantic)) inputs.push_back({raw.semantic, &raw, nullptr});
-  inputs.push_back({"_SALIENCY", nullptr, &output.saliency.saliency});
-  inputs.push_back({"_FEATURE_CLASS", &classes, nullptr});
-  inputs.push_back({"_PRINCIPAL_DIR", nullptr, &output.saliency.directions});
-  MD_ASSIGN_OR_RETURN(DracoEncoded enc, encode_draco_primitive(output.positions, mesh.triangles, inputs, options));
+StatusOr<std::string> write_drc(const TriMesh& mesh, const std::vector<RawAttribute>& attributes,
+                                bool write_normals, const PartOutput& output, const WriteOptions& options) {
+  const DracoPartAttributes inputs(mesh, attributes, write_normals, output);
+  MD_ASSIGN_OR_RETURN(DracoEncoded enc,
+                      encode_draco_primitive(output.positions, mesh.triangles, inputs.list(), options));
   return std::move(enc.bytes);
 }
 

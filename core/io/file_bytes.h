@@ -6,7 +6,7 @@
 
 namespace md {
 
-bool read_file_bytes(const std::string& path, std::string& out);         // false if unreadable
+bool read_file_bytes(const std::string& path, std::string& out);           // false if unreadable
 bool write_file_bytes(const std::string& path, const std::string& bytes);  // false on any failure
 
 }  // namespace md

@@ -8,7 +8,9 @@ namespace md {
 
 namespace {
 
-bool starts_with(std::string_view bytes, std::string_view magic) { return bytes.substr(0, magic.size()) == magic; }
+bool starts_with(std::string_view bytes, std::string_view magic) {
+  return bytes.substr(0, magic.size()) == magic;
+}
 
 // Skips blanks and '#' comment lines, as the text readers do.
 std::string_view after_blanks_and_comments(std::string_view bytes) {
@@ -32,31 +34,35 @@ Status glb_signature(std::string_view b) {
 Status gltf_signature(std::string_view b) {
   if (starts_with(b, "\xEF\xBB\xBF")) b.remove_prefix(3);  // a UTF-8 byte order mark
   const std::size_t first = b.find_first_not_of(" \t\r\n");
-  return first != std::string_view::npos && b[first] == '{' ? Status::Ok()
-                                                            : InvalidInput("not a glTF file: the JSON must start with '{'");
+  return first != std::string_view::npos && b[first] == '{'
+             ? Status::Ok()
+             : InvalidInput("not a glTF file: the JSON must start with '{'");
 }
 Status drc_signature(std::string_view b) {
-  return starts_with(b, "DRACO") ? Status::Ok() : InvalidInput("not a Draco file: the magic 'DRACO' is missing");
+  return starts_with(b, "DRACO") ? Status::Ok()
+                                 : InvalidInput("not a Draco file: the magic 'DRACO' is missing");
 }
 Status off_signature(std::string_view b) {
-  return starts_with(after_blanks_and_comments(b), "OFF") ? Status::Ok()
-                                                           : InvalidInput("not an OFF file: it must start with 'OFF'");
+  return starts_with(after_blanks_and_comments(b), "OFF")
+             ? Status::Ok()
+             : InvalidInput("not an OFF file: it must start with 'OFF'");
 }
 Status ply_signature(std::string_view b) {
   return starts_with(b, "ply") ? Status::Ok() : InvalidInput("not a PLY file: it must start with 'ply'");
 }
 Status obj_signature(std::string_view b) {  // OBJ has no magic; it is text
-  return b.substr(0, 4096).find('\0') == std::string_view::npos ? Status::Ok()
-                                                                 : InvalidInput("not an OBJ file: it holds NUL bytes");
+  return b.substr(0, 4096).find('\0') == std::string_view::npos
+             ? Status::Ok()
+             : InvalidInput("not an OBJ file: it holds NUL bytes");
 }
 
 const std::vector<FormatSpec> kFormats = {
-    {MeshFormat::kGlb, "glb", "model/gltf-binary", true, "the whole glTF document; saliency as vertex attributes",
-     glb_signature},
-    {MeshFormat::kGltf, "gltf", "model/gltf+json", true, "the whole glTF document, buffers embedded; saliency as vertex attributes",
-     gltf_signature},
-    {MeshFormat::kDrc, "drc", "application/x-draco", true, "every Draco attribute; saliency as generic attributes",
-     drc_signature},
+    {MeshFormat::kGlb, "glb", "model/gltf-binary", true,
+     "the whole glTF document; saliency as vertex attributes", glb_signature},
+    {MeshFormat::kGltf, "gltf", "model/gltf+json", true,
+     "the whole glTF document, buffers embedded; saliency as vertex attributes", gltf_signature},
+    {MeshFormat::kDrc, "drc", "application/x-draco", true,
+     "every Draco attribute; saliency as generic attributes", drc_signature},
     {MeshFormat::kOff, "off", "model/x-off", false, "positions and triangles", off_signature},
     {MeshFormat::kPly, "ply", "model/x-ply", false, "positions and triangles", ply_signature},
     {MeshFormat::kObj, "obj", "model/obj", false, "positions and triangles", obj_signature},
@@ -100,7 +106,8 @@ const char* content_type(MeshFormat format) { return format_spec(format).content
 std::string format_names(bool keeping_saliency_only) {
   std::string names;
   for (const FormatSpec& f : kFormats)
-    if (f.keeps_saliency || !keeping_saliency_only) names += (names.empty() ? "" : ", ") + std::string(f.name);
+    if (f.keeps_saliency || !keeping_saliency_only)
+      names += (names.empty() ? "" : ", ") + std::string(f.name);
   return names;
 }
 

@@ -20,7 +20,7 @@ struct FormatSpec {
   // The writer stores the §5 saliency and keeps the rest of the input (the glTF scene, the Draco
   // attributes); the service offers these as outputs.
   bool keeps_saliency;
-  std::string_view keeps;         // what the writer keeps of the input, in words
+  std::string_view keeps;  // what the writer keeps of the input, in words
   // A quick look at the first bytes, cheap enough for an HTTP connection thread: kInvalidInput
   // when `bytes` cannot be this format. Reading the file is the real check.
   Status (*check_signature)(std::string_view bytes);

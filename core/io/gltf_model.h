@@ -1,4 +1,5 @@
-// Internal to the glTF reader and writer: the tinygltf model and what was extracted from it.
+// Internal to the glTF reader and writer: the tinygltf model and what was extracted from it
+// (Draco internals are in draco_codec.h, the format-neutral attribute in raw_attribute.h).
 // tinygltf is compiled once, in gltf_tinygltf.cpp, with the macros set on meshdenoise_io (no
 // Draco inside tinygltf, no image decoding, no file system): include it only through here.
 #pragma once
@@ -12,26 +13,16 @@
 #include <vector>
 
 #include "io/mesh_io.h"
+#include "io/raw_attribute.h"
 
 namespace md {
-
-// One vertex attribute of a primitive, dense, in its glTF component type (sparse applied,
-// Draco decoded). The writer writes these back unchanged in the primitive's vertex order.
-struct RawAttribute {
-  std::string semantic;         // "TEXCOORD_0", "COLOR_0", "_CUSTOM", ...
-  int accessor = -1;            // the input accessor (name, normalized flag, min/max come from it)
-  int component_type = 0;       // TINYGLTF_COMPONENT_TYPE_*
-  int components = 0;           // 1..16
-  std::size_t count = 0;
-  std::vector<uint8_t> bytes;   // count * components * component size, tightly packed
-};
 
 struct GltfPrimitiveRef {
   int mesh = -1;
   int primitive = -1;
   bool had_normals = false;
-  bool indexed = true;          // non-indexed TRIANGLES primitives stay non-indexed
-  bool rewrite_indices = false; // strips/fans (now triangles), Draco input, synthetic scenes
+  bool indexed = true;                   // non-indexed TRIANGLES primitives stay non-indexed
+  bool rewrite_indices = false;          // strips/fans (now triangles), Draco input, synthetic scenes
   std::vector<RawAttribute> attributes;  // every attribute but POSITION and NORMAL (saliency
                                          // ones from an earlier run are kept here, not rewritten)
 };
@@ -41,16 +32,11 @@ struct GltfState : DocumentState {
   std::vector<GltfPrimitiveRef> refs;  // one per MeshDocument part, same order
 };
 
-// A .drc file's attributes besides POSITION (and NORMAL, which is recomputed).
-struct DracoState : DocumentState {
-  std::vector<RawAttribute> attributes;
-  bool had_normals = false;
-};
-
 // The JSON of a .glb (its first chunk) or of a .gltf (all of it), bounds-checked.
 StatusOr<std::string_view> json_text(std::string_view bytes, bool binary);
 // The same container with `doc` as its JSON (GLB: a new JSON chunk, other chunks kept).
-std::string replace_json(std::string_view bytes, bool binary, std::string_view old_json, const nlohmann::json& doc);
+std::string replace_json(std::string_view bytes, bool binary, std::string_view old_json,
+                         const nlohmann::json& doc);
 
 // glTF reading and writing (gltf_reader.cpp, gltf_writer.cpp).
 StatusOr<MeshDocument> read_gltf(std::string_view bytes, bool binary, const ReadLimits& limits);
@@ -63,19 +49,13 @@ StatusOr<std::string> write_gltf(const GltfState& state, const std::vector<TriMe
 bool drop_unreferenced_data(tinygltf::Model& model);
 // A one-mesh scene around `mesh`, for writing OFF/PLY/OBJ/DRC input as glTF.
 GltfState make_single_mesh_state(std::vector<RawAttribute> attributes, bool had_normals);
-// .drc reading and writing (drc_io.cpp).
-StatusOr<MeshDocument> read_drc(std::string_view bytes, const ReadLimits& limits);
-StatusOr<std::string> write_drc(const TriMesh& mesh, const std::vector<RawAttribute>& attributes, bool write_normals,
-                                const PartOutput& output, const WriteOptions& options);
-
-std::size_t component_size(int component_type);
-
 // Bounds-checked accessor reading. Normalised integers are dequantised (KHR_mesh_quantization).
-StatusOr<std::vector<Vec3>> read_positions(const tinygltf::Model& model, int accessor, const ReadLimits& limits);
-StatusOr<std::vector<uint32_t>> read_indices(const tinygltf::Model& model, int accessor, std::size_t vertex_count,
-                                             const ReadLimits& limits);
-StatusOr<RawAttribute> read_raw_attribute(const tinygltf::Model& model, const std::string& semantic, int accessor,
-                                          const ReadLimits& limits);
+StatusOr<std::vector<Vec3>> read_positions(const tinygltf::Model& model, int accessor,
+                                           const ReadLimits& limits);
+StatusOr<std::vector<uint32_t>> read_indices(const tinygltf::Model& model, int accessor,
+                                             std::size_t vertex_count, const ReadLimits& limits);
+StatusOr<RawAttribute> read_raw_attribute(const tinygltf::Model& model, const std::string& semantic,
+                                          int accessor, const ReadLimits& limits);
 
 // KHR_draco_mesh_compression of one primitive: decoded with draco::Decoder after bounds checks.
 struct DracoPrimitive {
@@ -83,25 +63,8 @@ struct DracoPrimitive {
   std::vector<RawAttribute> attributes;  // all but POSITION and NORMAL, typed as their accessors say
   bool had_normals = false;
 };
-StatusOr<DracoPrimitive> decode_draco_primitive(const tinygltf::Model& model, const tinygltf::Primitive& primitive,
+StatusOr<DracoPrimitive> decode_draco_primitive(const tinygltf::Model& model,
+                                                const tinygltf::Primitive& primitive,
                                                 const ReadLimits& limits);
-
-// Encodes one primitive for KHR_draco_mesh_compression; returns the stream and, per semantic,
-// the Draco attribute unique id; `decoded_points` is the vertex count a decoder will produce.
-struct DracoEncoded {
-  std::string bytes;
-  std::vector<std::pair<std::string, int>> attribute_ids;
-  std::size_t decoded_points = 0;
-  Vec3 position_min, position_max;
-};
-struct DracoInputAttribute {
-  std::string semantic;
-  const RawAttribute* raw = nullptr;     // or:
-  const std::vector<Vec3>* vec3 = nullptr;
-};
-StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions,
-                                              const std::vector<Triangle>& triangles,
-                                              const std::vector<DracoInputAttribute>& attributes,
-                                              const WriteOptions& options);
 
 }  // namespace md

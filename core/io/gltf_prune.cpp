@@ -17,9 +17,15 @@ constexpr const char* kDraco = "KHR_draco_mesh_compression";
 // Extensions known to hold no accessor or bufferView index, or (Draco) one we follow. Anything
 // else might refer to an accessor or view by an index we would not renumber.
 bool holds_no_hidden_reference(const std::string& name) {
-  static const char* const kKnown[] = {kDraco, "KHR_mesh_quantization", "KHR_lights_punctual",
-                                       "KHR_materials_variants", "KHR_xmp_json_ld", "KHR_texture_transform",
-                                       "KHR_texture_basisu", "EXT_texture_webp", "EXT_texture_avif"};
+  static const char* const kKnown[] = {kDraco,
+                                       "KHR_mesh_quantization",
+                                       "KHR_lights_punctual",
+                                       "KHR_materials_variants",
+                                       "KHR_xmp_json_ld",
+                                       "KHR_texture_transform",
+                                       "KHR_texture_basisu",
+                                       "EXT_texture_webp",
+                                       "EXT_texture_avif"};
   for (const char* known : kKnown)
     if (name == known) return true;
   return name.rfind("KHR_materials_", 0) == 0;  // material parameters: textures, not accessors
@@ -166,7 +172,8 @@ void pack_buffer(tinygltf::Model& model, int b) {
 bool drop_unreferenced_data(tinygltf::Model& model) {
   if (!only_known_extensions(model)) return false;
   // Accessors first: the views only they used become unreferenced with them.
-  drop_unreferenced(model, model.accessors, [](tinygltf::Model& m, auto&& f) { for_each_accessor_ref(m, f); });
+  drop_unreferenced(model, model.accessors,
+                    [](tinygltf::Model& m, auto&& f) { for_each_accessor_ref(m, f); });
   drop_unreferenced(model, model.bufferViews, [](tinygltf::Model& m, auto&& f) { for_each_view_ref(m, f); });
   for (std::size_t b = 0; b < model.buffers.size(); ++b) pack_buffer(model, static_cast<int>(b));
   return true;

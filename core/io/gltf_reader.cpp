@@ -20,19 +20,25 @@ using nlohmann::json;
 // Extensions a loader may require that we can honour: we decode the first two and pass the
 // others (materials, textures, lights, instancing) through untouched.
 const std::set<std::string> kSupportedRequired = {
-    "KHR_draco_mesh_compression", "KHR_mesh_quantization", "KHR_texture_transform", "KHR_texture_basisu",
-    "KHR_materials_unlit", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_materials_specular",
-    "KHR_materials_transmission", "KHR_materials_volume", "KHR_materials_clearcoat", "KHR_materials_sheen",
-    "KHR_materials_iridescence", "KHR_materials_anisotropy", "KHR_materials_variants", "KHR_lights_punctual",
-    "EXT_texture_webp", "EXT_mesh_gpu_instancing"};
+    "KHR_draco_mesh_compression", "KHR_mesh_quantization",    "KHR_texture_transform",
+    "KHR_texture_basisu",         "KHR_materials_unlit",      "KHR_materials_emissive_strength",
+    "KHR_materials_ior",          "KHR_materials_specular",   "KHR_materials_transmission",
+    "KHR_materials_volume",       "KHR_materials_clearcoat",  "KHR_materials_sheen",
+    "KHR_materials_iridescence",  "KHR_materials_anisotropy", "KHR_materials_variants",
+    "KHR_lights_punctual",        "EXT_texture_webp",         "EXT_mesh_gpu_instancing"};
 
 }  // namespace
 
 // The JSON of a .glb (first chunk), or the whole text of a .gltf.
 StatusOr<std::string_view> json_text(std::string_view bytes, bool binary) {
   if (!binary) return bytes;
-  auto u32 = [&](std::size_t at) { uint32_t v; std::memcpy(&v, bytes.data() + at, 4); return v; };
-  if (bytes.size() < 20 || bytes.substr(0, 4) != "glTF") return InvalidInput("not a GLB file: the magic 'glTF' is missing");
+  auto u32 = [&](std::size_t at) {
+    uint32_t v;
+    std::memcpy(&v, bytes.data() + at, 4);
+    return v;
+  };
+  if (bytes.size() < 20 || bytes.substr(0, 4) != "glTF")
+    return InvalidInput("not a GLB file: the magic 'glTF' is missing");
   if (u32(4) != 2) return Unsupported("GLB version " + std::to_string(u32(4)) + " is not glTF 2.0");
   const uint32_t chunk = u32(12);
   if (u32(16) != 0x4E4F534Au) return InvalidInput("GLB: the first chunk is not JSON");
@@ -49,8 +55,9 @@ Status check_uris(const json& doc, const char* array) {
     if (!item["uri"].is_string()) return InvalidInput(std::string(array) + ": uri must be a string");
     const std::string& uri = item["uri"].get_ref<const std::string&>();
     if (uri.rfind("data:", 0) != 0)
-      return Unsupported(std::string(array) + " uri '" + uri.substr(0, 80) +
-                         "' is an external file; meshdenoise reads only the uploaded bytes: embed it (data: URI) or send a .glb");
+      return Unsupported(
+          std::string(array) + " uri '" + uri.substr(0, 80) +
+          "' is an external file; meshdenoise reads only the uploaded bytes: embed it (data: URI) or send a .glb");
   }
   return Status::Ok();
 }
@@ -69,10 +76,12 @@ Status check_buffer_views(const json& doc) {
     const double b = num(v, "buffer"), length = num(v, "byteLength");
     const double offset = v.is_object() && v.contains("byteOffset") ? num(v, "byteOffset") : 0.0;
     if (b < 0 || b >= static_cast<double>(buffers.size()) || length < 0 || offset < 0)
-      return InvalidInput("bufferView " + std::to_string(i) + " has a missing or invalid buffer, byteOffset or byteLength");
+      return InvalidInput("bufferView " + std::to_string(i) +
+                          " has a missing or invalid buffer, byteOffset or byteLength");
     const double buffer_length = num(buffers[static_cast<std::size_t>(b)], "byteLength");
     if (offset + length > buffer_length)
-      return InvalidInput("bufferView " + std::to_string(i) + " lies outside buffer " + std::to_string(static_cast<int>(b)));
+      return InvalidInput("bufferView " + std::to_string(i) + " lies outside buffer " +
+                          std::to_string(static_cast<int>(b)));
   }
   return Status::Ok();
 }
@@ -87,12 +96,15 @@ Status precheck_json(std::string_view text, const ReadLimits& limits, json& doc)
     return !too_deep;
   };
   doc = json::parse(text.begin(), text.end(), depth_guard, /*allow_exceptions=*/false);
-  if (too_deep) return LimitExceeded("the glTF JSON nests deeper than " + std::to_string(limits.max_json_depth) + " levels");
+  if (too_deep)
+    return LimitExceeded("the glTF JSON nests deeper than " + std::to_string(limits.max_json_depth) +
+                         " levels");
   if (doc.is_discarded() || !doc.is_object()) return InvalidInput("the glTF JSON is not a valid JSON object");
   if (doc.contains("extensionsRequired") && doc["extensionsRequired"].is_array()) {
     for (const json& e : doc["extensionsRequired"]) {
       if (!e.is_string() || !kSupportedRequired.count(e.get<std::string>()))
-        return Unsupported("the file requires glTF extension " + e.dump() + ", which meshdenoise does not support");
+        return Unsupported("the file requires glTF extension " + e.dump() +
+                           ", which meshdenoise does not support");
     }
   }
   MD_RETURN_IF_ERROR(check_uris(doc, "buffers"));
@@ -108,8 +120,8 @@ bool strip_draco_indices(json& doc) {
   for (json& mesh : doc["meshes"]) {
     if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
     for (json& prim : mesh["primitives"]) {
-      if (prim.is_object() && prim.contains("indices") && prim.contains("extensions") && prim["extensions"].is_object() &&
-          prim["extensions"].contains("KHR_draco_mesh_compression")) {
+      if (prim.is_object() && prim.contains("indices") && prim.contains("extensions") &&
+          prim["extensions"].is_object() && prim["extensions"].contains("KHR_draco_mesh_compression")) {
         prim.erase("indices");
         changed = true;
       }
@@ -120,7 +132,8 @@ bool strip_draco_indices(json& doc) {
 
 }  // namespace
 
-std::string replace_json(std::string_view bytes, bool binary, std::string_view old_json, const nlohmann::json& doc) {
+std::string replace_json(std::string_view bytes, bool binary, std::string_view old_json,
+                         const nlohmann::json& doc) {
   std::string text = doc.dump();
   if (!binary) return text;
   while (text.size() % 4 != 0) text += ' ';
@@ -163,15 +176,16 @@ StatusOr<std::vector<Triangle>> assemble_triangles(int mode, const std::vector<u
     for (std::size_t i = 0; i + 2 < idx.size(); i += 3) tris.push_back({idx[i], idx[i + 1], idx[i + 2]});
   } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
     for (std::size_t i = 0; i + 2 < idx.size(); ++i)
-      tris.push_back(i % 2 == 0 ? Triangle{idx[i], idx[i + 1], idx[i + 2]} : Triangle{idx[i + 1], idx[i], idx[i + 2]});
+      tris.push_back(i % 2 == 0 ? Triangle{idx[i], idx[i + 1], idx[i + 2]}
+                                : Triangle{idx[i + 1], idx[i], idx[i + 2]});
   } else {
     for (std::size_t i = 1; i + 1 < idx.size(); ++i) tris.push_back({idx[i], idx[i + 1], idx[0]});
   }
   return tris;
 }
 
-Status extract_plain_primitive(const tinygltf::Model& model, const tinygltf::Primitive& prim, const ReadLimits& limits,
-                               TriMesh& mesh, GltfPrimitiveRef& ref) {
+Status extract_plain_primitive(const tinygltf::Model& model, const tinygltf::Primitive& prim,
+                               const ReadLimits& limits, TriMesh& mesh, GltfPrimitiveRef& ref) {
   const auto pos = prim.attributes.find("POSITION");
   if (pos == prim.attributes.end()) return InvalidInput("a triangle primitive has no POSITION attribute");
   MD_ASSIGN_OR_RETURN(mesh.positions, read_positions(model, pos->second, limits));
@@ -220,7 +234,8 @@ StatusOr<DracoPrimitive> decode_draco_primitive(const tinygltf::Model& model, co
       view.byteLength > model.buffers[view.buffer].data.size() - view.byteOffset)
     return InvalidInput("the Draco bufferView lies outside its buffer");
   const char* start = reinterpret_cast<const char*>(model.buffers[view.buffer].data.data()) + view.byteOffset;
-  MD_ASSIGN_OR_RETURN(const std::unique_ptr<draco::Mesh> dmesh, decode_draco_mesh({start, view.byteLength}, limits));
+  MD_ASSIGN_OR_RETURN(const std::unique_ptr<draco::Mesh> dmesh,
+                      decode_draco_mesh({start, view.byteLength}, limits));
   DracoPrimitive out;
   MD_ASSIGN_OR_RETURN(out.mesh, draco_positions_and_faces(*dmesh));
   for (const std::string& semantic : attributes.Keys()) {
@@ -234,11 +249,13 @@ StatusOr<DracoPrimitive> decode_draco_primitive(const tinygltf::Model& model, co
     if (!id.IsInt() || acc == prim.attributes.end() || acc->second < 0 ||
         static_cast<std::size_t>(acc->second) >= model.accessors.size())
       return InvalidInput("Draco attribute " + semantic + " has no matching accessor");
-    const draco::PointAttribute* att = dmesh->GetAttributeByUniqueId(static_cast<uint32_t>(id.GetNumberAsInt()));
+    const draco::PointAttribute* att =
+        dmesh->GetAttributeByUniqueId(static_cast<uint32_t>(id.GetNumberAsInt()));
     if (att == nullptr) return InvalidInput("Draco attribute " + semantic + " is not in the Draco stream");
     const tinygltf::Accessor& a = model.accessors[acc->second];
-    MD_ASSIGN_OR_RETURN(RawAttribute raw, raw_from_draco(*att, out.mesh.vertex_count(), semantic, a.componentType,
-                                                         tinygltf::GetNumComponentsInType(a.type)));
+    MD_ASSIGN_OR_RETURN(RawAttribute raw,
+                        raw_from_draco(*att, out.mesh.vertex_count(), semantic, a.componentType,
+                                       tinygltf::GetNumComponentsInType(a.type)));
     raw.accessor = acc->second;
     out.attributes.push_back(std::move(raw));
   }
@@ -274,7 +291,8 @@ StatusOr<MeshDocument> read_gltf(std::string_view bytes, bool binary, const Read
     for (std::size_t p = 0; p < prims.size(); ++p) {
       const tinygltf::Primitive& prim = prims[p];
       const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+          mode != TINYGLTF_MODE_TRIANGLE_FAN) {
         ++doc.skipped_primitives;  // points and lines pass through untouched
         continue;
       }

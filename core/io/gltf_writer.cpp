@@ -35,7 +35,8 @@ class ModelAppender {
     view.byteLength = size;
     view.byteStride = static_cast<std::size_t>(stride);
     view.target = target;
-    buf.insert(buf.end(), static_cast<const unsigned char*>(data), static_cast<const unsigned char*>(data) + size);
+    buf.insert(buf.end(), static_cast<const unsigned char*>(data),
+               static_cast<const unsigned char*>(data) + size);
     model_.bufferViews.push_back(std::move(view));
     return static_cast<int>(model_.bufferViews.size() - 1);
   }
@@ -57,13 +58,20 @@ class ModelAppender {
 
 int type_for_components(int components) {
   switch (components) {
-    case 1: return TINYGLTF_TYPE_SCALAR;
-    case 2: return TINYGLTF_TYPE_VEC2;
-    case 3: return TINYGLTF_TYPE_VEC3;
-    case 4: return TINYGLTF_TYPE_VEC4;
-    case 9: return TINYGLTF_TYPE_MAT3;
-    case 16: return TINYGLTF_TYPE_MAT4;
-    default: return TINYGLTF_TYPE_SCALAR;
+    case 1:
+      return TINYGLTF_TYPE_SCALAR;
+    case 2:
+      return TINYGLTF_TYPE_VEC2;
+    case 3:
+      return TINYGLTF_TYPE_VEC3;
+    case 4:
+      return TINYGLTF_TYPE_VEC4;
+    case 9:
+      return TINYGLTF_TYPE_MAT3;
+    case 16:
+      return TINYGLTF_TYPE_MAT4;
+    default:
+      return TINYGLTF_TYPE_SCALAR;
   }
 }
 
@@ -79,12 +87,6 @@ void inherit_accessor(const tinygltf::Model& source, const RawAttribute& raw, ti
   out.maxValues = in.maxValues;
 }
 
-std::vector<uint8_t> feature_class_bytes(const VertexSaliency& s) {
-  std::vector<uint8_t> bytes(s.classes.size());
-  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<uint8_t>(s.classes[i]);
-  return bytes;
-}
-
 void bounds(const std::vector<Vec3>& p, std::vector<double>& lo, std::vector<double>& hi) {
   Eigen::Vector3f mn = Eigen::Vector3f::Constant(INFINITY), mx = Eigen::Vector3f::Constant(-INFINITY);
   for (const Vec3& v : p) {
@@ -98,7 +100,8 @@ void bounds(const std::vector<Vec3>& p, std::vector<double>& lo, std::vector<dou
 int write_index_accessor(ModelAppender& out, const std::vector<Triangle>& triangles) {
   const int view = out.add_view(triangles.data(), triangles.size() * sizeof(Triangle), 0,
                                 TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-  return out.add_accessor(view, 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, 3 * triangles.size());
+  return out.add_accessor(view, 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                          3 * triangles.size());
 }
 
 // One raw attribute as its own view, elements padded to 4 bytes (glTF vertex alignment rule).
@@ -106,10 +109,12 @@ int write_raw_attribute(ModelAppender& out, const tinygltf::Model& source, const
   const std::size_t element = component_size(raw.component_type) * raw.components;
   const std::size_t stride = (element + 3) & ~std::size_t{3};
   std::vector<uint8_t> bytes(raw.count * stride, 0);
-  for (std::size_t i = 0; i < raw.count; ++i) std::memcpy(&bytes[i * stride], &raw.bytes[i * element], element);
+  for (std::size_t i = 0; i < raw.count; ++i)
+    std::memcpy(&bytes[i * stride], &raw.bytes[i * element], element);
   const int view = out.add_view(bytes.data(), bytes.size(), stride != element ? static_cast<int>(stride) : 0,
                                 TINYGLTF_TARGET_ARRAY_BUFFER);
-  const int acc = out.add_accessor(view, 0, raw.component_type, type_for_components(raw.components), raw.count);
+  const int acc =
+      out.add_accessor(view, 0, raw.component_type, type_for_components(raw.components), raw.count);
   inherit_accessor(source, raw, out.accessor(acc));
   return acc;
 }
@@ -121,7 +126,7 @@ void write_plain_part(ModelAppender& out, const tinygltf::Model& source, const G
   const std::vector<Vec3> normals = vertex_normals_by_index({output.positions, part.triangles});
   const std::size_t stride = ref.had_normals ? 52 : 40;
   std::vector<uint8_t> block(n * stride, 0);
-  const std::vector<uint8_t> classes = feature_class_bytes(output.saliency);
+  const std::vector<uint8_t> classes = feature_class_attribute(output.saliency).bytes;
   auto put3 = [&](std::size_t i, std::size_t at, const Vec3& v) {
     const float f[3] = {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
     std::memcpy(&block[i * stride + at], f, 12);
@@ -134,14 +139,20 @@ void write_plain_part(ModelAppender& out, const tinygltf::Model& source, const G
     block[i * stride + sal_at + 12] = classes[i];
     put3(i, sal_at + 16, output.saliency.directions[i]);
   }
-  const int view = out.add_view(block.data(), block.size(), static_cast<int>(stride), TINYGLTF_TARGET_ARRAY_BUFFER);
+  const int view =
+      out.add_view(block.data(), block.size(), static_cast<int>(stride), TINYGLTF_TARGET_ARRAY_BUFFER);
   std::map<std::string, int> attributes;
   attributes["POSITION"] = out.add_accessor(view, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
-  bounds(output.positions, out.accessor(attributes["POSITION"]).minValues, out.accessor(attributes["POSITION"]).maxValues);
-  if (ref.had_normals) attributes["NORMAL"] = out.add_accessor(view, 12, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
-  attributes["_SALIENCY"] = out.add_accessor(view, sal_at, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
-  attributes["_FEATURE_CLASS"] = out.add_accessor(view, sal_at + 12, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_SCALAR, n);
-  attributes["_PRINCIPAL_DIR"] = out.add_accessor(view, sal_at + 16, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
+  bounds(output.positions, out.accessor(attributes["POSITION"]).minValues,
+         out.accessor(attributes["POSITION"]).maxValues);
+  if (ref.had_normals)
+    attributes["NORMAL"] = out.add_accessor(view, 12, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
+  attributes["_SALIENCY"] =
+      out.add_accessor(view, sal_at, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
+  attributes["_FEATURE_CLASS"] =
+      out.add_accessor(view, sal_at + 12, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_SCALAR, n);
+  attributes["_PRINCIPAL_DIR"] =
+      out.add_accessor(view, sal_at + 16, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, n);
   for (const RawAttribute& raw : ref.attributes)
     if (!is_saliency_semantic(raw.semantic)) attributes[raw.semantic] = write_raw_attribute(out, source, raw);
   if (ref.rewrite_indices) prim.indices = write_index_accessor(out, part.triangles);
@@ -153,25 +164,18 @@ void write_plain_part(ModelAppender& out, const tinygltf::Model& source, const G
 Status write_draco_part(ModelAppender& out, const tinygltf::Model& source, const GltfPrimitiveRef& ref,
                         const TriMesh& part, const PartOutput& output, const WriteOptions& options,
                         tinygltf::Primitive& prim) {
-  const std::vector<Vec3> normals = vertex_normals_by_index({output.positions, part.triangles});
-  RawAttribute classes{"_FEATURE_CLASS", -1, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, 1, output.positions.size(),
-                       feature_class_bytes(output.saliency)};
-  std::vector<DracoInputAttribute> inputs;
-  if (ref.had_normals) inputs.push_back({"NORMAL", nullptr, &normals});
-  for (const RawAttribute& raw : ref.attributes)
-    if (!is_saliency_semantic(raw.semantic)) inputs.push_back({raw.semantic, &raw, nullptr});
-  inputs.push_back({"_SALIENCY", nullptr, &output.saliency.saliency});
-  inputs.push_back({"_FEATURE_CLASS", &classes, nullptr});
-  inputs.push_back({"_PRINCIPAL_DIR", nullptr, &output.saliency.directions});
-  MD_ASSIGN_OR_RETURN(const DracoEncoded enc, encode_draco_primitive(output.positions, part.triangles, inputs, options));
+  const DracoPartAttributes inputs(part, ref.attributes, ref.had_normals, output);
+  MD_ASSIGN_OR_RETURN(const DracoEncoded enc,
+                      encode_draco_primitive(output.positions, part.triangles, inputs.list(), options));
 
   const int view = out.add_view(enc.bytes.data(), enc.bytes.size(), 0, 0);
   std::map<std::string, int> attributes;
   tinygltf::Value::Object ids;
   for (const auto& [semantic, id] : enc.attribute_ids) {
     ids[semantic] = tinygltf::Value(id);
-    const int acc = out.add_accessor(-1, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, enc.decoded_points);
-    for (const DracoInputAttribute& in : inputs) {
+    const int acc =
+        out.add_accessor(-1, 0, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, enc.decoded_points);
+    for (const DracoInputAttribute& in : inputs.list()) {
       if (in.semantic != semantic || in.raw == nullptr) continue;
       out.accessor(acc).componentType = in.raw->component_type;
       inherit_accessor(source, *in.raw, out.accessor(acc));
@@ -183,7 +187,8 @@ Status write_draco_part(ModelAppender& out, const tinygltf::Model& source, const
   tinygltf::Accessor& pos = out.accessor(attributes["POSITION"]);
   pos.minValues = {enc.position_min.x(), enc.position_min.y(), enc.position_min.z()};
   pos.maxValues = {enc.position_max.x(), enc.position_max.y(), enc.position_max.z()};
-  prim.indices = out.add_accessor(-1, 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, 3 * part.face_count());
+  prim.indices = out.add_accessor(-1, 0, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                                  3 * part.face_count());
   prim.mode = TINYGLTF_MODE_TRIANGLES;
   prim.attributes = std::move(attributes);
   tinygltf::Value::Object ext;
@@ -196,8 +201,8 @@ Status write_draco_part(ModelAppender& out, const tinygltf::Model& source, const
 // mesh.extras.meshdenoise: what the added attributes mean.
 void add_legend(tinygltf::Mesh& mesh, const WriteOptions& options) {
   if (!mesh.extras.IsObject() && mesh.extras.Type() != tinygltf::NULL_TYPE) return;  // not ours to replace
-  tinygltf::Value::Object extras = mesh.extras.IsObject() ? mesh.extras.Get<tinygltf::Value::Object>()
-                                                          : tinygltf::Value::Object{};
+  tinygltf::Value::Object extras =
+      mesh.extras.IsObject() ? mesh.extras.Get<tinygltf::Value::Object>() : tinygltf::Value::Object{};
   tinygltf::Value::Object classes;
   classes["0"] = tinygltf::Value(std::string("surface"));
   classes["1"] = tinygltf::Value(std::string("crease"));
@@ -206,7 +211,8 @@ void add_legend(tinygltf::Mesh& mesh, const WriteOptions& options) {
   tinygltf::Value::Object legend;
   legend["_SALIENCY"] = tinygltf::Value(std::string("surface, crease, corner saliency (s1-s2, s2-s3, s3)"));
   legend["_FEATURE_CLASS"] = tinygltf::Value(classes);
-  legend["_PRINCIPAL_DIR"] = tinygltf::Value(std::string("surface: unit normal; crease: crease direction; else 0"));
+  legend["_PRINCIPAL_DIR"] =
+      tinygltf::Value(std::string("surface: unit normal; crease: crease direction; else 0"));
   legend["method"] = tinygltf::Value(options.legend_method);
   legend["crease_angle_deg"] = tinygltf::Value(options.legend_crease_angle_deg);
   extras["meshdenoise"] = tinygltf::Value(legend);
@@ -218,8 +224,8 @@ void set_extension_listed(std::vector<std::string>& list, const std::string& nam
   if (listed) list.push_back(name);
 }
 
-bool embed_image_bytes(const std::string*, const std::string*, const tinygltf::Image* image, bool, std::string* out_uri,
-                       void*) {
+bool embed_image_bytes(const std::string*, const std::string*, const tinygltf::Image* image, bool,
+                       std::string* out_uri, void*) {
   if (image->image.empty()) return false;  // keeps the original uri
   *out_uri = "data:" + (image->mimeType.empty() ? std::string("image/png") : image->mimeType) + ";base64," +
              tinygltf::base64_encode(image->image.data(), static_cast<unsigned int>(image->image.size()));
@@ -235,8 +241,11 @@ bool embed_image_bytes(const std::string*, const std::string*, const tinygltf::I
 void drop_unwritable_bounds(tinygltf::Model& model) {
   for (tinygltf::Accessor& a : model.accessors) {
     const bool integer = a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT;
-    auto fits = [&](double v) { return std::isfinite(v) && (!integer || (v >= INT32_MIN && v <= INT32_MAX)); };
-    if (!std::all_of(a.minValues.begin(), a.minValues.end(), fits) || !std::all_of(a.maxValues.begin(), a.maxValues.end(), fits)) {
+    auto fits = [&](double v) {
+      return std::isfinite(v) && (!integer || (v >= INT32_MIN && v <= INT32_MAX));
+    };
+    if (!std::all_of(a.minValues.begin(), a.minValues.end(), fits) ||
+        !std::all_of(a.maxValues.begin(), a.maxValues.end(), fits)) {
       a.minValues.clear();
       a.maxValues.clear();
     }

@@ -3,7 +3,7 @@
 
 #include <limits>
 
-
+#include "io/draco_codec.h"
 #include "io/gltf_model.h"
 #include "io/simple_formats.h"
 
@@ -12,13 +12,15 @@ namespace md {
 namespace {
 
 // All parts as one mesh (indices offset), for formats that hold a single mesh.
-std::pair<TriMesh, PartOutput> concatenate(const std::vector<TriMesh>& parts, const std::vector<PartOutput>& outputs) {
+std::pair<TriMesh, PartOutput> concatenate(const std::vector<TriMesh>& parts,
+                                           const std::vector<PartOutput>& outputs) {
   TriMesh mesh;
   PartOutput out;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const uint32_t base = static_cast<uint32_t>(mesh.positions.size());
     mesh.positions.insert(mesh.positions.end(), outputs[i].positions.begin(), outputs[i].positions.end());
-    for (const Triangle& t : parts[i].triangles) mesh.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+    for (const Triangle& t : parts[i].triangles)
+      mesh.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
     const VertexSaliency& s = outputs[i].saliency;
     out.saliency.saliency.insert(out.saliency.saliency.end(), s.saliency.begin(), s.saliency.end());
     out.saliency.classes.insert(out.saliency.classes.end(), s.classes.begin(), s.classes.end());
@@ -47,10 +49,14 @@ const std::vector<RawAttribute>* single_part_attributes(const MeshDocument& doc,
 
 StatusOr<MeshDocument> read_mesh(std::string_view bytes, MeshFormat format, const ReadLimits& limits) {
   switch (format) {
-    case MeshFormat::kGlb: return read_gltf(bytes, true, limits);
-    case MeshFormat::kGltf: return read_gltf(bytes, false, limits);
-    case MeshFormat::kDrc: return read_drc(bytes, limits);
-    default: break;
+    case MeshFormat::kGlb:
+      return read_gltf(bytes, true, limits);
+    case MeshFormat::kGltf:
+      return read_gltf(bytes, false, limits);
+    case MeshFormat::kDrc:
+      return read_drc(bytes, limits);
+    default:
+      break;
   }
   StatusOr<TriMesh> mesh = format == MeshFormat::kOff   ? read_off(bytes, limits)
                            : format == MeshFormat::kPly ? read_ply(bytes, limits)
@@ -73,7 +79,8 @@ PartOutput unscored_output(std::vector<Vec3> positions) {
 
 StatusOr<std::string> write_mesh(const MeshDocument& doc, const std::vector<PartOutput>& outputs,
                                  const WriteOptions& options) {
-  if (outputs.size() != doc.parts.size()) return Status(StatusCode::kInternal, "one output per part is required");
+  if (outputs.size() != doc.parts.size())
+    return Status(StatusCode::kInternal, "one output per part is required");
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     if (outputs[i].positions.size() != doc.parts[i].vertex_count() ||
         outputs[i].saliency.classes.size() != doc.parts[i].vertex_count())
@@ -87,16 +94,20 @@ StatusOr<std::string> write_mesh(const MeshDocument& doc, const std::vector<Part
   switch (options.format) {
     case MeshFormat::kGlb:
     case MeshFormat::kGltf: {
-      if (const auto* g = dynamic_cast<const GltfState*>(doc.state.get())) return write_gltf(*g, doc.parts, outputs, options);
-      const GltfState state = make_single_mesh_state(attributes ? *attributes : std::vector<RawAttribute>{}, had_normals);
+      if (const auto* g = dynamic_cast<const GltfState*>(doc.state.get()))
+        return write_gltf(*g, doc.parts, outputs, options);
+      const GltfState state =
+          make_single_mesh_state(attributes ? *attributes : std::vector<RawAttribute>{}, had_normals);
       return write_gltf(state, doc.parts, outputs, options);
     }
     case MeshFormat::kDrc: {
-      if (attributes != nullptr) return write_drc(doc.parts[0], *attributes, had_normals, outputs[0], options);
+      if (attributes != nullptr)
+        return write_drc(doc.parts[0], *attributes, had_normals, outputs[0], options);
       const auto [mesh, output] = concatenate(doc.parts, outputs);
       return write_drc(mesh, {}, false, output, options);
     }
-    default: break;
+    default:
+      break;
   }
   const TriMesh mesh = concatenate(doc.parts, outputs).first;
   if (options.format == MeshFormat::kOff) return write_off(mesh);

@@ -9,10 +9,10 @@
 #include <string_view>
 #include <vector>
 
-#include "mesh/vertex_saliency.h"
 #include "io/formats.h"
 #include "io/read_limits.h"
 #include "mesh/tri_mesh.h"
+#include "mesh/vertex_saliency.h"
 #include "util/status.h"
 
 namespace md {
@@ -41,10 +41,10 @@ PartOutput unscored_output(std::vector<Vec3> positions);
 
 struct WriteOptions {
   MeshFormat format = MeshFormat::kGlb;
-  bool draco = false;               // glTF output: compress with KHR_draco_mesh_compression
-  int draco_position_bits = 14;     // quantisation of positions in Draco output (0 = lossless float)
-  int draco_compression_level = 7;  // 0 (fastest) .. 10 (smallest)
-  std::string legend_method = "ntf";       // recorded in mesh.extras next to the attribute legend
+  bool draco = false;                 // glTF output: compress with KHR_draco_mesh_compression
+  int draco_position_bits = 14;       // quantisation of positions in Draco output (0 = lossless float)
+  int draco_compression_level = 7;    // 0 (fastest) .. 10 (smallest)
+  std::string legend_method = "ntf";  // recorded in mesh.extras next to the attribute legend
   double legend_crease_angle_deg = 10.0;
 };
 

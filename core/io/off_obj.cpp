@@ -21,7 +21,8 @@ Status add_polygon(const std::vector<uint32_t>& polygon, const ReadLimits& limit
   if (polygon.size() < 3) return InvalidInput("a face has fewer than 3 vertices");
   if (mesh.triangles.size() + polygon.size() - 2 > limits.max_triangles)
     return LimitExceeded("more than " + std::to_string(limits.max_triangles) + " triangles");
-  for (std::size_t k = 1; k + 1 < polygon.size(); ++k) mesh.triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
+  for (std::size_t k = 1; k + 1 < polygon.size(); ++k)
+    mesh.triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
   return Status::Ok();
 }
 
@@ -48,7 +49,8 @@ StatusOr<TriMesh> read_off(std::string_view bytes, const ReadLimits& limits) {
   mesh.positions.resize(static_cast<std::size_t>(nv));
   for (Vec3& p : mesh.positions) {
     if (!in.number(p.x()) || !in.number(p.y()) || !in.number(p.z()))
-      return InvalidInput("OFF vertex " + std::to_string(&p - mesh.positions.data()) + " is truncated or not a number");
+      return InvalidInput("OFF vertex " + std::to_string(&p - mesh.positions.data()) +
+                          " is truncated or not a number");
     in.line();  // optional colour and other values after x y z
   }
   mesh.triangles.reserve(static_cast<std::size_t>(nf));
@@ -73,7 +75,8 @@ StatusOr<TriMesh> read_off(std::string_view bytes, const ReadLimits& limits) {
 }
 
 std::string write_off(const TriMesh& mesh) {
-  std::string out = "OFF\n" + std::to_string(mesh.vertex_count()) + " " + std::to_string(mesh.face_count()) + " 0\n";
+  std::string out =
+      "OFF\n" + std::to_string(mesh.vertex_count()) + " " + std::to_string(mesh.face_count()) + " 0\n";
   out.reserve(out.size() + mesh.vertex_count() * 60 + mesh.face_count() * 24);
   for (const Vec3& p : mesh.positions) {
     for (int k = 0; k < 3; ++k) {
@@ -146,7 +149,8 @@ std::string write_obj(const TriMesh& mesh) {
     out += '\n';
   }
   for (const Triangle& t : mesh.triangles)
-    out += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+    out += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) +
+           "\n";
   return out;
 }
 

@@ -29,10 +29,18 @@ PlyType parse_type(std::string_view t) {
 
 std::size_t type_size(PlyType t) {
   switch (t) {
-    case PlyType::kInt8: case PlyType::kUInt8: return 1;
-    case PlyType::kInt16: case PlyType::kUInt16: return 2;
-    case PlyType::kInt32: case PlyType::kUInt32: case PlyType::kFloat32: return 4;
-    default: return 8;
+    case PlyType::kInt8:
+    case PlyType::kUInt8:
+      return 1;
+    case PlyType::kInt16:
+    case PlyType::kUInt16:
+      return 2;
+    case PlyType::kInt32:
+    case PlyType::kUInt32:
+    case PlyType::kFloat32:
+      return 4;
+    default:
+      return 8;
   }
 }
 
@@ -70,16 +78,21 @@ StatusOr<PlyHeader> parse_header(std::string_view bytes) {
     const std::string_view key = line.token();
     if (key == "format") {
       const std::string_view f = line.token();
-      if (f == "ascii") h.encoding = PlyEncoding::kAscii;
-      else if (f == "binary_little_endian") h.encoding = PlyEncoding::kLittle;
-      else if (f == "binary_big_endian") h.encoding = PlyEncoding::kBig;
-      else return InvalidInput("PLY format '" + std::string(f) + "' is unknown");
+      if (f == "ascii")
+        h.encoding = PlyEncoding::kAscii;
+      else if (f == "binary_little_endian")
+        h.encoding = PlyEncoding::kLittle;
+      else if (f == "binary_big_endian")
+        h.encoding = PlyEncoding::kBig;
+      else
+        return InvalidInput("PLY format '" + std::string(f) + "' is unknown");
       have_format = true;
     } else if (key == "element") {
       PlyElement e;
       e.name = std::string(line.token());
       int64_t count = 0;
-      if (!line.integer(count) || count < 0) return InvalidInput("PLY element '" + e.name + "' has no valid count");
+      if (!line.integer(count) || count < 0)
+        return InvalidInput("PLY element '" + e.name + "' has no valid count");
       e.count = static_cast<uint64_t>(count);
       h.elements.push_back(std::move(e));
     } else if (key == "property") {
@@ -121,7 +134,9 @@ class PlyBody {
     out = decode(type, raw);
     return true;
   }
-  std::size_t remaining() const { return encoding_ == PlyEncoding::kAscii ? text_.remaining() : bytes_.size() - pos_; }
+  std::size_t remaining() const {
+    return encoding_ == PlyEncoding::kAscii ? text_.remaining() : bytes_.size() - pos_;
+  }
 
  private:
   template <typename T>
@@ -132,14 +147,22 @@ class PlyBody {
   }
   static double decode(PlyType type, const unsigned char* raw) {
     switch (type) {
-      case PlyType::kInt8: return as<int8_t>(raw);
-      case PlyType::kUInt8: return as<uint8_t>(raw);
-      case PlyType::kInt16: return as<int16_t>(raw);
-      case PlyType::kUInt16: return as<uint16_t>(raw);
-      case PlyType::kInt32: return as<int32_t>(raw);
-      case PlyType::kUInt32: return as<uint32_t>(raw);
-      case PlyType::kFloat32: return as<float>(raw);
-      default: return as<double>(raw);
+      case PlyType::kInt8:
+        return as<int8_t>(raw);
+      case PlyType::kUInt8:
+        return as<uint8_t>(raw);
+      case PlyType::kInt16:
+        return as<int16_t>(raw);
+      case PlyType::kUInt16:
+        return as<uint16_t>(raw);
+      case PlyType::kInt32:
+        return as<int32_t>(raw);
+      case PlyType::kUInt32:
+        return as<uint32_t>(raw);
+      case PlyType::kFloat32:
+        return as<float>(raw);
+      default:
+        return as<double>(raw);
     }
   }
   TextScanner text_;
@@ -148,7 +171,9 @@ class PlyBody {
   PlyEncoding encoding_;
 };
 
-bool is_face_list(const PlyProperty& p) { return p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index"); }
+bool is_face_list(const PlyProperty& p) {
+  return p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index");
+}
 
 // Reads one element instance; fills xyz for vertices and `polygon` for the face list.
 Status read_instance(PlyBody& body, const PlyElement& e, Vec3* xyz, std::vector<uint32_t>* polygon,
@@ -170,7 +195,8 @@ Status read_instance(PlyBody& body, const PlyElement& e, Vec3* xyz, std::vector<
       if (!body.read(p.type, value)) return InvalidInput("PLY " + e.name + " list is truncated");
       if (!wanted) continue;
       if (!(value >= 0 && value < static_cast<double>(vertex_count)))
-        return InvalidInput("PLY face refers to vertex " + std::to_string(value) + " of " + std::to_string(vertex_count));
+        return InvalidInput("PLY face refers to vertex " + std::to_string(value) + " of " +
+                            std::to_string(vertex_count));
       polygon->push_back(static_cast<uint32_t>(value));
     }
   }
@@ -184,7 +210,8 @@ StatusOr<TriMesh> read_ply(std::string_view bytes, const ReadLimits& limits) {
   uint64_t vertex_count = 0;
   for (const PlyElement& e : header.elements) {
     // Every instance takes at least one byte: a count larger than the body is a lie.
-    if (e.count > bytes.size()) return InvalidInput("PLY element '" + e.name + "' declares more items than the file holds");
+    if (e.count > bytes.size())
+      return InvalidInput("PLY element '" + e.name + "' declares more items than the file holds");
     if (e.name == "vertex") vertex_count = e.count;
   }
   if (vertex_count > limits.max_vertices)
@@ -199,13 +226,15 @@ StatusOr<TriMesh> read_ply(std::string_view bytes, const ReadLimits& limits) {
     if (is_vertex) mesh.positions.assign(e.count, Vec3::Zero());
     for (uint64_t i = 0; i < e.count; ++i) {
       polygon.clear();
-      MD_RETURN_IF_ERROR(read_instance(body, e, is_vertex ? &mesh.positions[i] : nullptr, is_face ? &polygon : nullptr,
-                                       vertex_count));
+      MD_RETURN_IF_ERROR(read_instance(body, e, is_vertex ? &mesh.positions[i] : nullptr,
+                                       is_face ? &polygon : nullptr, vertex_count));
       if (!is_face) continue;
-      if (polygon.size() < 3) return InvalidInput("PLY face " + std::to_string(i) + " has fewer than 3 vertices");
+      if (polygon.size() < 3)
+        return InvalidInput("PLY face " + std::to_string(i) + " has fewer than 3 vertices");
       if (mesh.triangles.size() + polygon.size() > limits.max_triangles)
         return LimitExceeded("more than " + std::to_string(limits.max_triangles) + " triangles");
-      for (std::size_t k = 1; k + 1 < polygon.size(); ++k) mesh.triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
+      for (std::size_t k = 1; k + 1 < polygon.size(); ++k)
+        mesh.triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
     }
   }
   return mesh;
@@ -215,7 +244,8 @@ std::string write_ply(const TriMesh& mesh) {
   std::string out = "ply\nformat binary_little_endian 1.0\ncomment meshdenoise\nelement vertex " +
                     std::to_string(mesh.vertex_count()) +
                     "\nproperty double x\nproperty double y\nproperty double z\nelement face " +
-                    std::to_string(mesh.face_count()) + "\nproperty list uchar uint vertex_indices\nend_header\n";
+                    std::to_string(mesh.face_count()) +
+                    "\nproperty list uchar uint vertex_indices\nend_header\n";
   static_assert(std::endian::native == std::endian::little, "binary PLY writer assumes a little-endian host");
   const std::size_t header = out.size();
   out.resize(header + mesh.vertex_count() * 24 + mesh.face_count() * 13);

@@ -7,10 +7,10 @@
 namespace md {
 
 struct ReadLimits {
-  std::size_t max_vertices = 50'000'000;   // per file, after triangulation of polygons
-  std::size_t max_triangles = 100'000'000; // per file
-  std::size_t max_json_bytes = 64u << 20;  // glTF JSON chunk
-  int max_json_depth = 64;                 // nesting of the glTF JSON
+  std::size_t max_vertices = 50'000'000;    // per file, after triangulation of polygons
+  std::size_t max_triangles = 100'000'000;  // per file
+  std::size_t max_json_bytes = 64u << 20;   // glTF JSON chunk
+  int max_json_depth = 64;                  // nesting of the glTF JSON
   // Draco: declared faces/vertices per byte of stream at most (0 = unchecked, for streams we
   // wrote ourselves). Draco's best case, a flat regular grid at 1-bit quantisation, packs about
   // 1000 faces in a byte; scans are near 1. See io/draco_header.h.

@@ -58,7 +58,9 @@ class TextScanner {
   std::size_t remaining() const { return text_.size() - pos_; }
 
  private:
-  static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+  static bool is_space(char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
+  }
   std::string_view text_;
   std::size_t pos_ = 0;
 };

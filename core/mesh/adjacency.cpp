@@ -48,7 +48,8 @@ void build_vertex_neighbors(const TriMesh& mesh, int threads, Adjacency& adj) {
   for (std::size_t v = 0; v < n; ++v) adj.neighbor_offsets[v + 1] = adj.neighbor_offsets[v] + unique_count[v];
   adj.neighbors.resize(adj.neighbor_offsets[n]);
   parallel_for(n, threads, [&](std::size_t v) {
-    std::copy_n(candidates.begin() + 2 * adj.face_offsets[v], unique_count[v], adj.neighbors.begin() + adj.neighbor_offsets[v]);
+    std::copy_n(candidates.begin() + 2 * adj.face_offsets[v], unique_count[v],
+                adj.neighbors.begin() + adj.neighbor_offsets[v]);
   });
 }
 
@@ -82,7 +83,8 @@ Adjacency build_adjacency(const TriMesh& mesh, int threads) {
 }
 
 bool is_closed(const Adjacency& adj) {
-  return std::all_of(adj.edge_face_count.begin(), adj.edge_face_count.end(), [](uint32_t c) { return c == 2; });
+  return std::all_of(adj.edge_face_count.begin(), adj.edge_face_count.end(),
+                     [](uint32_t c) { return c == 2; });
 }
 
 }  // namespace md

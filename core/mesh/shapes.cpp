@@ -76,7 +76,8 @@ TriMesh torus(double R, double r, int u, int v) {
   for (int i = 0; i < u; ++i) {
     for (int j = 0; j < v; ++j) {
       const double a = 2 * M_PI * i / u, b = 2 * M_PI * j / v;
-      m.positions.emplace_back((R + r * std::cos(b)) * std::cos(a), (R + r * std::cos(b)) * std::sin(a), r * std::sin(b));
+      m.positions.emplace_back((R + r * std::cos(b)) * std::cos(a), (R + r * std::cos(b)) * std::sin(a),
+                               r * std::sin(b));
     }
   }
   auto id = [&](int i, int j) { return static_cast<uint32_t>(((i + u) % u) * v + (j + v) % v); };

@@ -17,7 +17,8 @@ Status validate_mesh(const TriMesh& mesh, MeshReport* report) {
       return InvalidInput("vertex " + std::to_string(i) + " has a NaN or infinite coordinate");
     // Every output format but OFF/PLY/OBJ stores 32-bit floats (glTF, Draco).
     if (mesh.positions[i].cwiseAbs().maxCoeff() > std::numeric_limits<float>::max())
-      return InvalidInput("vertex " + std::to_string(i) + " has a coordinate beyond the 32-bit float range (3.4e38)");
+      return InvalidInput("vertex " + std::to_string(i) +
+                          " has a coordinate beyond the 32-bit float range (3.4e38)");
   }
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     for (uint32_t v : mesh.triangles[f]) {
@@ -33,14 +34,15 @@ Status validate_mesh(const TriMesh& mesh, MeshReport* report) {
     return (mesh.positions[t[1]] - a).cross(mesh.positions[t[2]] - a).squaredNorm() > 0.0;
   };
   if (std::none_of(mesh.triangles.begin(), mesh.triangles.end(), has_area))
-    return Unprocessable("every triangle has zero area (repeated or collinear corners): there is no surface to denoise");
+    return Unprocessable(
+        "every triangle has zero area (repeated or collinear corners): there is no surface to denoise");
   if (report == nullptr) return Status::Ok();
 
   MeshReport r;
   r.vertices = n;
   r.faces = mesh.face_count();
-  r.degenerate_faces = static_cast<std::size_t>(std::count_if(mesh.triangles.begin(), mesh.triangles.end(),
-                                                               [&](const Triangle& t) { return !has_area(t); }));
+  r.degenerate_faces = static_cast<std::size_t>(std::count_if(
+      mesh.triangles.begin(), mesh.triangles.end(), [&](const Triangle& t) { return !has_area(t); }));
   const Adjacency adj = build_adjacency(mesh);
   for (std::size_t v = 0; v < n; ++v) {
     if (adj.face_offsets[v] == adj.face_offsets[v + 1]) ++r.isolated_vertices;
@@ -84,7 +86,8 @@ std::vector<Vec3> face_normals(const TriMesh& mesh) {
   std::vector<Vec3> normals(mesh.face_count(), Vec3::Zero());
   for (std::size_t f = 0; f < mesh.face_count(); ++f) {
     const Triangle& t = mesh.triangles[f];
-    const Vec3 c = (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
+    const Vec3 c =
+        (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
     const double len = c.norm();
     if (len > 0.0) normals[f] = c / len;
   }
@@ -95,7 +98,8 @@ std::vector<Vec3> vertex_normals_by_index(const TriMesh& mesh) {
   std::vector<Vec3> normals(mesh.vertex_count(), Vec3::Zero());
   for (const Triangle& t : mesh.triangles) {
     // The unnormalised cross product is twice the area times the unit normal.
-    const Vec3 c = (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
+    const Vec3 c =
+        (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
     for (uint32_t v : t) normals[v] += c;
   }
   for (Vec3& n : normals) {

@@ -14,9 +14,9 @@ enum class FeatureClass : uint8_t { kSurface = 0, kCrease = 1, kCorner = 2, kNon
 
 // Per-vertex output of ALGORITHM.md §5, computed on the output mesh.
 struct VertexSaliency {
-  std::vector<Vec3> saliency;          // (S_Su, S_Cr, S_Co) of Eq. 9, without epsilon
-  std::vector<FeatureClass> classes;   // Eq. 10 with the run's crease angle
-  std::vector<Vec3> directions;        // surface: normal E1; crease: E3; corner/none: 0
+  std::vector<Vec3> saliency;         // (S_Su, S_Cr, S_Co) of Eq. 9, without epsilon
+  std::vector<FeatureClass> classes;  // Eq. 10 with the run's crease angle
+  std::vector<Vec3> directions;       // surface: normal E1; crease: E3; corner/none: 0
 };
 
 }  // namespace md

@@ -10,8 +10,8 @@
 namespace md {
 
 struct WeldedMesh {
-  TriMesh mesh;                      // one vertex per distinct position
-  std::vector<uint32_t> to_welded;   // original vertex index -> welded vertex index
+  TriMesh mesh;                     // one vertex per distinct position
+  std::vector<uint32_t> to_welded;  // original vertex index -> welded vertex index
 };
 
 // Vertices with bit-identical coordinates become one; the welded vertex order is the order of

@@ -20,16 +20,21 @@ void add_report(MeshReport& total, const MeshReport& r) {
 
 void count_classes(const std::vector<FeatureClass>& classes, DocumentSummary& s) {
   for (FeatureClass c : classes) {
-    if (c == FeatureClass::kSurface) ++s.surface;
-    else if (c == FeatureClass::kCrease) ++s.crease;
-    else if (c == FeatureClass::kCorner) ++s.corner;
-    else ++s.unclassified;
+    if (c == FeatureClass::kSurface)
+      ++s.surface;
+    else if (c == FeatureClass::kCrease)
+      ++s.crease;
+    else if (c == FeatureClass::kCorner)
+      ++s.corner;
+    else
+      ++s.unclassified;
   }
 }
 
 }  // namespace
 
-StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const MethodRequest& method, const RunControl& control) {
+StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const MethodRequest& method,
+                                          const RunControl& control) {
   if (doc.parts.empty()) return Unprocessable("the file has no triangle mesh to denoise");
   DocumentResult result;
   DocumentSummary& summary = result.summary;
@@ -41,7 +46,8 @@ StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const MethodR
     const TriMesh& part = doc.parts[p];
     MeshReport report;
     Status valid = validate_mesh(part, &report);
-    if (!valid.ok()) return parts == 1 ? valid : Status(valid.code(), "part " + std::to_string(p) + ": " + valid.message());
+    if (!valid.ok())
+      return parts == 1 ? valid : Status(valid.code(), "part " + std::to_string(p) + ": " + valid.message());
     add_report(summary.report, report);
     const WeldedMesh welded = weld_by_position(part);
     // Progress over all parts: part p's iteration k is overall step p*N + k of parts*N.
@@ -56,7 +62,8 @@ StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const MethodR
     out.saliency.saliency = scatter_to_original(denoised.saliency.saliency, welded.to_welded);
     out.saliency.classes = scatter_to_original(denoised.saliency.classes, welded.to_welded);
     out.saliency.directions = scatter_to_original(denoised.saliency.directions, welded.to_welded);
-    for (std::size_t i = 0; i < part.vertex_count(); ++i) displacement_sum += (out.positions[i] - part.positions[i]).norm();
+    for (std::size_t i = 0; i < part.vertex_count(); ++i)
+      displacement_sum += (out.positions[i] - part.positions[i]).norm();
     summary.vertices += part.vertex_count();
     summary.welded_vertices += welded.mesh.vertex_count();
     summary.faces += part.face_count();
@@ -70,7 +77,8 @@ StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const MethodR
     }
     result.outputs.push_back(std::move(out));
   }
-  summary.mean_displacement = summary.vertices ? displacement_sum / static_cast<double>(summary.vertices) : 0.0;
+  summary.mean_displacement =
+      summary.vertices ? displacement_sum / static_cast<double>(summary.vertices) : 0.0;
   return result;
 }
 

@@ -19,7 +19,7 @@ struct ProcessOptions {
 };
 
 struct ProcessResult {
-  std::string bytes;                // the output file
+  std::string bytes;  // the output file
   DocumentSummary summary;
   std::vector<PartOutput> outputs;  // per part, for a saliency CSV
 };
@@ -27,6 +27,7 @@ struct ProcessResult {
 // Reports the stages "reading" and "writing" (1 of 1) around the method's own. The input is
 // taken by value and freed once parsed: a scan's file is 100+ MB and the document holds what
 // the writer needs.
-StatusOr<ProcessResult> process(std::string input, const ProcessOptions& options, const RunControl& control = {});
+StatusOr<ProcessResult> process(std::string input, const ProcessOptions& options,
+                                const RunControl& control = {});
 
 }  // namespace md

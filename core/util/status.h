@@ -12,12 +12,14 @@ namespace md {
 // Error classes; each maps to one HTTP status in the server (see server/problem.cpp).
 enum class StatusCode {
   kOk = 0,
-  kInvalidInput,      // malformed file or mesh: truncated, lying lengths, bad indices (400)
-  kUnsupported,       // valid but unsupported: format, required glTF extension (415)
-  kUnprocessable,     // valid file, nothing to denoise or parameter out of range (422)
-  kLimitExceeded,     // declared sizes exceed the configured limits (413)
-  kCancelled,         // the caller's cancellation flag was raised
-  kInternal,          // a bug or resource failure on our side (500)
+  kInvalidInput,       // malformed file or mesh: truncated, lying lengths, bad indices (400)
+  kUnsupported,        // valid but unsupported: format, required glTF extension (415)
+  kUnprocessable,      // valid file, nothing to denoise or parameter out of range (422)
+  kLimitExceeded,      // declared sizes exceed the configured limits (413)
+  kCancelled,          // the caller's cancellation flag was raised
+  kUnavailable,        // try again later: a full queue, shutting down, storage not writable (503)
+  kResourceExhausted,  // no space left to store it, or out of memory (507)
+  kInternal,           // a bug on our side (500)
 };
 
 class Status {
@@ -39,6 +41,8 @@ inline Status InvalidInput(std::string m) { return {StatusCode::kInvalidInput, s
 inline Status Unsupported(std::string m) { return {StatusCode::kUnsupported, std::move(m)}; }
 inline Status Unprocessable(std::string m) { return {StatusCode::kUnprocessable, std::move(m)}; }
 inline Status LimitExceeded(std::string m) { return {StatusCode::kLimitExceeded, std::move(m)}; }
+inline Status Unavailable(std::string m) { return {StatusCode::kUnavailable, std::move(m)}; }
+inline Status ResourceExhausted(std::string m) { return {StatusCode::kResourceExhausted, std::move(m)}; }
 
 // A value or the Status that explains why there is none.
 template <typename T>
@@ -60,9 +64,9 @@ class StatusOr {
 
 }  // namespace md
 
-#define MD_RETURN_IF_ERROR(expr)        \
-  do {                                  \
-    ::md::Status md_status_ = (expr);   \
+#define MD_RETURN_IF_ERROR(expr)             \
+  do {                                       \
+    ::md::Status md_status_ = (expr);        \
     if (!md_status_.ok()) return md_status_; \
   } while (0)
 

@@ -13,18 +13,22 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   mds::HeadLimits limits;
-  limits.max_request_line = 256, limits.max_header_line = 256, limits.max_headers = 16, limits.max_head_bytes = 2048;
+  limits.max_request_line = 256, limits.max_header_line = 256, limits.max_headers = 16,
+  limits.max_head_bytes = 2048;
   mds::RequestHead head;
   mds::HeadRefusal refusal;
   const mds::HeadParse whole = mds::parse_request_head(bytes, limits, head, refusal);
-  if (whole == mds::HeadParse::kRefused && (refusal.status < 400 || refusal.status > 599 || refusal.detail.empty())) std::abort();
+  if (whole == mds::HeadParse::kRefused &&
+      (refusal.status < 400 || refusal.status > 599 || refusal.detail.empty()))
+    std::abort();
   if (whole == mds::HeadParse::kComplete) {
     if (head.skipped + head.head_bytes > size || head.head_bytes > limits.max_head_bytes) std::abort();
     // A prefix that ends before the head never completes it, and never refuses what the whole accepts.
     for (std::size_t cut = head.skipped; cut < head.skipped + head.head_bytes; cut += 7) {
       mds::RequestHead partial;
       mds::HeadRefusal why;
-      if (mds::parse_request_head(bytes.substr(0, cut), limits, partial, why) != mds::HeadParse::kIncomplete) std::abort();
+      if (mds::parse_request_head(bytes.substr(0, cut), limits, partial, why) != mds::HeadParse::kIncomplete)
+        std::abort();
     }
     if (head.framing == mds::BodyFraming::kChunked) {
       const std::string_view body = bytes.substr(head.skipped + head.head_bytes);

@@ -20,7 +20,8 @@ void add_fields(std::string_view query, std::multimap<std::string, std::string>&
     const std::size_t amp = query.find('&');
     const std::string_view pair = query.substr(0, amp);
     const std::size_t eq = pair.find('=');
-    fields.emplace(std::string(pair.substr(0, eq)), eq == std::string_view::npos ? "" : std::string(pair.substr(eq + 1)));
+    fields.emplace(std::string(pair.substr(0, eq)),
+                   eq == std::string_view::npos ? "" : std::string(pair.substr(eq + 1)));
     if (amp == std::string_view::npos) break;
     query.remove_prefix(amp + 1);
   }
@@ -44,11 +45,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   request.body = std::string(rest);
   const auto format = mds::upload_format(request);
   if (!format) return 0;
-  mds::JobParams params;
-  if (auto problem = mds::parse_params(request.fields, *format, params)) {
-    if (problem->status < 400 || problem->status > 499 || problem->detail.empty()) std::abort();
+  auto parsed = mds::parse_params(request.fields, *format);
+  if (!parsed.ok()) {
+    const mds::Problem problem = mds::problem_from_status(parsed.status());
+    if (problem.status < 400 || problem.status > 499 || problem.detail.empty()) std::abort();
     return 0;
   }
+  const mds::JobParams& params = parsed.value();
   // What a restart reads back must be what was stored.
   const auto again = mds::JobParams::from_json(params.to_json());
   if (!again || again->to_json() != params.to_json()) std::abort();

@@ -28,11 +28,13 @@ double rms_distance(const TriMesh& a, const TriMesh& b) {
 // The estimate reads low by 5-20 %: the noisy normals lean with the noise and absorb part of
 // it (more at higher noise). The discrepancy factor is chosen on top of that (README).
 TEST(Adaptive, NoiseEstimateFindsTheNormalPartOfKnownNoiseOnFlatAndCurvedShapes) {
-  const TriMesh shapes[] = {test::grid_cube(20), test::subdivided_octahedron(5), test::torus(1.0, 0.4, 96, 48)};
+  const TriMesh shapes[] = {test::grid_cube(20), test::subdivided_octahedron(5),
+                            test::torus(1.0, 0.4, 96, 48)};
   for (const TriMesh& clean : shapes) {
     for (double sigma : {0.1, 0.3}) {
       const TriMesh noisy = test::add_noise(clean, sigma, 31);
-      const double ratio = estimate_normal_noise(noisy, build_adjacency(noisy)) / normal_part_of_noise(clean, sigma);
+      const double ratio =
+          estimate_normal_noise(noisy, build_adjacency(noisy)) / normal_part_of_noise(clean, sigma);
       std::printf("sigma %.1f: estimate / truth %.3f\n", sigma, ratio);
       EXPECT_GT(ratio, 0.75);
       EXPECT_LT(ratio, 1.05);
@@ -45,7 +47,8 @@ TEST(Adaptive, SecondDifferenceKeepsCurvatureOutOfTheNoiseEstimateOnACoarseShape
   const TriMesh noisy = test::add_noise(clean, 0.05, 36);
   const Adjacency adj = build_adjacency(noisy);
   const double truth = normal_part_of_noise(clean, 0.05);
-  const double both = estimate_normal_noise(noisy, adj) / truth, first = estimate_normal_noise(noisy, adj, false) / truth;
+  const double both = estimate_normal_noise(noisy, adj) / truth,
+               first = estimate_normal_noise(noisy, adj, false) / truth;
   std::printf("coarse torus: estimate / truth %.2f, first difference alone %.2f\n", both, first);
   EXPECT_LT(both, 0.5 * first);
   EXPECT_LT(both, 2.0);
@@ -62,7 +65,8 @@ TEST(Adaptive, StopsWhenTheMeshHasMovedByTheDiscrepancyTimesTheNoise) {
   ASSERT_LT(r.value().iterations_run, o.max_outer_iterations);
   const double target = o.discrepancy * estimate_normal_noise(noisy, build_adjacency(noisy));
   EXPECT_NEAR(rms_distance(r.value().mesh, noisy) / target, 1.0, 1e-6);
-  const QualityFigures before = evaluate_quality(noisy, clean), after = evaluate_quality(r.value().mesh, clean);
+  const QualityFigures before = evaluate_quality(noisy, clean),
+                       after = evaluate_quality(r.value().mesh, clean);
   EXPECT_LT(after.ea_deg, 0.25 * before.ea_deg);
 }
 
@@ -76,7 +80,8 @@ TEST(Adaptive, SpikePassRemovesImpulseNoiseThatTheFilterAloneKeeps) {
   ASSERT_TRUE(a.ok() && b.ok());
   const double ea_with = evaluate_quality(a.value().mesh, clean).ea_deg;
   const double ea_without = evaluate_quality(b.value().mesh, clean).ea_deg;
-  std::printf("impulse noise: Ea %.2f, adaptive %.2f, without the spike pass %.2f\n", noisy_ea, ea_with, ea_without);
+  std::printf("impulse noise: Ea %.2f, adaptive %.2f, without the spike pass %.2f\n", noisy_ea, ea_with,
+              ea_without);
   EXPECT_LT(ea_with, 0.15 * noisy_ea);
   EXPECT_LT(ea_with, 0.5 * ea_without);
 }
@@ -89,7 +94,8 @@ TEST(Adaptive, SpikePassLeavesCornersAndCreasesOfGaussianNoisyShapes) {
   without.use_spike_removal = false;
   auto a = denoise_adaptive(noisy, with, {}), b = denoise_adaptive(noisy, without, {});
   ASSERT_TRUE(a.ok() && b.ok());
-  EXPECT_LT(evaluate_quality(a.value().mesh, clean).ea_deg, evaluate_quality(b.value().mesh, clean).ea_deg + 0.1);
+  EXPECT_LT(evaluate_quality(a.value().mesh, clean).ea_deg,
+            evaluate_quality(b.value().mesh, clean).ea_deg + 0.1);
 }
 
 TEST(Adaptive, RestoresTheEnclosedVolumeOfAClosedInput) {

@@ -19,7 +19,7 @@ int count_class(const VertexSaliency& s, FeatureClass c) {
 }
 
 TEST(Ntf, CreaseEpsilonFromAngle) {
-  EXPECT_NEAR(crease_epsilon(10.0), 129.646, 1e-3);                             // Eq. 11 inverted
+  EXPECT_NEAR(crease_epsilon(10.0), 129.646, 1e-3);  // Eq. 11 inverted
   EXPECT_NEAR(2.0 * std::atan(std::sqrt(1.0 / (100.0 + 1.0))) * 180 / M_PI, 11.36, 0.01);
 }
 
@@ -40,8 +40,9 @@ TEST(Ntf, CleanCubeHasEightCornersCreaseEdgesAndSurfaceFaces) {
         free_axis = k;
       }
     }
-    const FeatureClass expected = on_faces == 3 ? FeatureClass::kCorner
-                                  : on_faces == 2 ? FeatureClass::kCrease : FeatureClass::kSurface;
+    const FeatureClass expected = on_faces == 3   ? FeatureClass::kCorner
+                                  : on_faces == 2 ? FeatureClass::kCrease
+                                                  : FeatureClass::kSurface;
     ASSERT_EQ(s.classes[v], expected) << "vertex " << v;
     if (expected == FeatureClass::kCrease) {
       EXPECT_NEAR(std::abs(s.directions[v][free_axis]), 1.0, 1e-9);
@@ -77,8 +78,10 @@ TriMesh folded_sheet(double dihedral_deg) {
 TEST(Ntf, DihedralAngleAroundTheCreaseAngleFlipsTheClass) {
   const uint32_t fold_center = 4 * 9 + 4;
   for (double phi : {10.0, 30.0}) {
-    EXPECT_EQ(compute_saliency(folded_sheet(phi * 1.02), phi).classes[fold_center], FeatureClass::kCrease) << phi;
-    EXPECT_EQ(compute_saliency(folded_sheet(phi * 0.98), phi).classes[fold_center], FeatureClass::kSurface) << phi;
+    EXPECT_EQ(compute_saliency(folded_sheet(phi * 1.02), phi).classes[fold_center], FeatureClass::kCrease)
+        << phi;
+    EXPECT_EQ(compute_saliency(folded_sheet(phi * 0.98), phi).classes[fold_center], FeatureClass::kSurface)
+        << phi;
   }
 }
 
@@ -144,7 +147,8 @@ TEST(Ntf, NoisyOctahedronHalvesNormalErrorWithoutShrinking) {
     const double after = mean_normal_error_deg(r.value().mesh, clean);
     EXPECT_LT(after, 0.5 * before) << "seed " << seed << ": " << before << " -> " << after;
     EXPECT_LT(std::abs(volume_change_pct(r.value().mesh, clean)), 0.5) << "seed " << seed;
-    EXPECT_LT(volume_change_pct(laplacian_smooth(noisy, 40), clean), -2.0) << "seed " << seed;  // the baseline shrinks
+    EXPECT_LT(volume_change_pct(laplacian_smooth(noisy, 40), clean), -2.0)
+        << "seed " << seed;  // the baseline shrinks
   }
 }
 
@@ -254,11 +258,11 @@ TEST(Ntf, RejectsOptionsOutOfRange) {
 
 TEST(Ntf, DegenerateFacesIsolatedAndBoundaryVerticesStayFiniteAndFixed) {
   TriMesh m = test::add_noise(test::subdivided_octahedron(3), 0.1, 4);
-  m.positions.push_back({9, 9, 9});                       // isolated: never moved
-  m.positions.push_back(m.positions[0]);                  // coincides with vertex 0
+  m.positions.push_back({9, 9, 9});       // isolated: never moved
+  m.positions.push_back(m.positions[0]);  // coincides with vertex 0
   const uint32_t dup = static_cast<uint32_t>(m.positions.size() - 1);
-  m.triangles.push_back({0, dup, 1});                     // zero-area face: weight 0
-  m.triangles.erase(m.triangles.begin() + 10);            // opens a hole: boundary vertices
+  m.triangles.push_back({0, dup, 1});           // zero-area face: weight 0
+  m.triangles.erase(m.triangles.begin() + 10);  // opens a hole: boundary vertices
   auto r = denoise_ntf(m);
   ASSERT_TRUE(r.ok());
   for (const Vec3& p : r.value().mesh.positions) ASSERT_TRUE(p.allFinite());

@@ -9,8 +9,10 @@ const MethodSpec k_amcf_method = {
     "amcf",
     "anisotropic mean curvature flow (Hildebrandt & Polthier 2004)",
     false,
-    {crease_angle_param("phi: edges bent more than this are damped, lambda_e = 2|e| sin(phi/2); also the saliency"),
-     {"iterations", ParamType::kInteger, double(AmcfOptions{}.iterations), 0, 1000, false, false, "steps", "flow steps"},
+    {crease_angle_param(
+         "phi: edges bent more than this are damped, lambda_e = 2|e| sin(phi/2); also the saliency"),
+     {"iterations", ParamType::kInteger, double(AmcfOptions{}.iterations), 0, 1000, false, false, "steps",
+      "flow steps"},
      {"step", ParamType::kNumber, AmcfOptions{}.step, 0, 1, true, false, "x mean edge length squared",
       "time step k of each flow step"}},
     {},

@@ -12,9 +12,10 @@ const MethodSpec k_fnf_method = {
     {crease_angle_param("saliency of the output: edges bent more than this are creases"),
      {"iterations", ParamType::kInteger, double(FnfOptions{}.iterations), 0, 1000, false, false, "steps",
       "vertex updates with the filtered normals held fixed"},
-     {"normal_passes", ParamType::kInteger, double(FnfOptions{}.normal_passes), 0, 100, false, false, "passes",
-      "bilateral face-normal filtering passes before the updates"},
-     {"sigma_s", ParamType::kNumber, FnfOptions{}.sigma_s, 0, 2, true, false, "", "range sigma on |n_f - n_g|"},
+     {"normal_passes", ParamType::kInteger, double(FnfOptions{}.normal_passes), 0, 100, false, false,
+      "passes", "bilateral face-normal filtering passes before the updates"},
+     {"sigma_s", ParamType::kNumber, FnfOptions{}.sigma_s, 0, 2, true, false, "",
+      "range sigma on |n_f - n_g|"},
      {"step", ParamType::kNumber, FnfOptions{}.step, 0, 1, true, false, "", "k of Eq. 6"}},
     {},
     [](const TriMesh& mesh, const ParamValues& p, const RunControl& c) {

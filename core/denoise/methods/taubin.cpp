@@ -24,8 +24,9 @@ const MethodSpec k_taubin_method = {
     },
     [](const ParamValues& p) {
       if (p.at("mu") < -p.at("lambda")) return Status::Ok();
-      return Unprocessable("taubin needs mu < -lambda (the inflating step larger than the shrinking one), got lambda " +
-                           std::to_string(p.at("lambda")) + " and mu " + std::to_string(p.at("mu")));
+      return Unprocessable(
+          "taubin needs mu < -lambda (the inflating step larger than the shrinking one), got lambda " +
+          std::to_string(p.at("lambda")) + " and mu " + std::to_string(p.at("mu")));
     },
 };
 
