@@ -46,6 +46,19 @@ foreach(hot meshdenoise_mesh meshdenoise_core)
   target_compile_options(${hot} PRIVATE $<$<CONFIG:Release>:-O3> -fno-math-errno -ffp-contract=off)
 endforeach()
 
+# The format table: every core/io/formats/NAME.cpp defines k_NAME_format (a FormatSpec), listed
+# here as the methods are.
+file(GLOB FORMAT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/formats/*.cpp)
+list(SORT FORMAT_SOURCES)
+set(FORMAT_DECLARATIONS "")
+set(FORMAT_ENTRIES "")
+foreach(source ${FORMAT_SOURCES})
+  get_filename_component(stem ${source} NAME_WE)
+  string(APPEND FORMAT_DECLARATIONS "extern const FormatSpec k_${stem}_format;\n")
+  string(APPEND FORMAT_ENTRIES "      MeshFormat(&k_${stem}_format),\n")
+endforeach()
+configure_file(io/format_list.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/format_list.cpp @ONLY)
+
 # meshdenoise_io: file formats. glTF through our own tinygltf build
 # (no Draco inside tinygltf, no image decoding, no file system access: see ECOSYSTEM.md),
 # Draco through Debian's libdraco (draco::Decoder is the part built for untrusted input).
@@ -61,6 +74,8 @@ add_library(meshdenoise_io STATIC
   io/draco_header.cpp
   io/drc_io.cpp
   io/formats.cpp
+  ${FORMAT_SOURCES}
+  ${CMAKE_CURRENT_BINARY_DIR}/format_list.cpp
   io/raw_attribute.cpp
   io/mesh_io.cpp
   io/file_bytes.cpp

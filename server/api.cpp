@@ -27,9 +27,9 @@ std::optional<md::MeshFormat> upload_format(const ApiRequest& r) {
     if (auto f = md::format_from_extension(r.filename)) return f;
   }
   const std::string type = r.body_type.substr(0, r.body_type.find(';'));
-  if (type.empty() || type == "application/octet-stream") {  // the binary formats say what they are
-    for (md::MeshFormat f : {md::MeshFormat::kGlb, md::MeshFormat::kDrc})
-      if (md::format_spec(f).check_signature(r.body).ok()) return f;
+  if (type.empty() || type == "application/octet-stream") {  // formats with a magic number say what they are
+    for (md::MeshFormat f : md::all_formats())
+      if (f.spec().identified_by_magic && f.spec().check_signature(r.body).ok()) return f;
   }
   return std::nullopt;
 }
@@ -66,18 +66,10 @@ uint64_t version_of(const Job& job) {
   return job.version;
 }
 
-// "glb|gltf|drc|off|ply|obj"
-std::string format_choices() {
-  std::string choices;
-  for (const md::FormatSpec& f : md::all_formats())
-    choices += (choices.empty() ? "" : "|") + std::string(f.name);
-  return choices;
-}
-
 std::vector<std::string> format_list(bool output_only) {
   std::vector<std::string> names;
-  for (const md::FormatSpec& f : md::all_formats())
-    if (f.keeps_saliency || !output_only) names.emplace_back(f.name);
+  for (md::MeshFormat f : md::all_formats())
+    if (f.spec().keeps_saliency || !output_only) names.emplace_back(f.spec().name);
   return names;
 }
 
@@ -112,7 +104,7 @@ md::StatusOr<std::shared_ptr<Job>> Api::accept_upload(const ApiRequest& r, std::
     return md::Unsupported("unsupported content type '" + r.body_type.substr(0, 80) +
                            "': send model/gltf-binary, model/gltf+json or application/x-draco, or name the "
                            "format with ?format=" +
-                           format_choices());
+                           md::format_names(false, "|"));
   MD_ASSIGN_OR_RETURN(JobParams params, parse_params(r.fields, *format));
   params.max_vertices = max_vertices;
   if (queue_.full()) return md::Unavailable("the job queue is full; retry later");

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <map>
 
 #include "helpers.h"
 #include "io/draco_codec.h"
@@ -36,6 +37,44 @@ const RawAttribute* find_attribute(const MeshDocument& doc, std::size_t part, co
   for (const RawAttribute& a : *list)
     if (a.semantic == semantic) return &a;
   return nullptr;
+}
+
+// Every row of the format table: found by its name, extension and content type; its writer's
+// output passes its own first-bytes check and reads back with the same counts; a format known
+// by its magic number refuses every other format's output. A format added to core/io/formats/
+// is tested here without a line changed.
+TEST(FormatTable, EveryFormatReadsBackWhatItWritesAndKnowsItsFirstBytes) {
+  const TriMesh mesh = test::add_noise(test::subdivided_octahedron(2), 0.2, 4);
+  MeshDocument doc;
+  doc.parts.push_back(mesh);
+  const std::vector<PartOutput> outputs = {unscored_output(mesh.positions)};
+  std::map<std::string, std::string> written;
+  for (MeshFormat f : all_formats()) {
+    const FormatSpec& spec = f.spec();
+    EXPECT_EQ(format_from_name(spec.name), f);
+    EXPECT_EQ(format_from_extension("scan." + std::string(spec.name)), f);
+    EXPECT_EQ(format_from_content_type(std::string(spec.content_type) + "; charset=binary"), f);
+    EXPECT_FALSE(spec.keeps.empty()) << spec.name;
+    WriteOptions w;
+    w.format = f;
+    auto bytes = write_mesh(doc, outputs, w);
+    ASSERT_TRUE(bytes.ok()) << spec.name << ": " << bytes.status().message();
+    EXPECT_TRUE(spec.check_signature(bytes.value()).ok()) << spec.name;
+    EXPECT_FALSE(spec.check_signature(std::string("\0\0\0\0\0\0", 6)).ok()) << spec.name;
+    auto back = read_mesh(bytes.value(), f);
+    ASSERT_TRUE(back.ok()) << spec.name << ": " << back.status().message();
+    EXPECT_EQ(back.value().format, f);
+    ASSERT_EQ(back.value().parts.size(), 1u) << spec.name;
+    EXPECT_EQ(back.value().parts[0].face_count(), mesh.face_count()) << spec.name;
+    written[std::string(spec.name)] = bytes.value();
+  }
+  for (MeshFormat f : all_formats()) {
+    if (!f.spec().identified_by_magic) continue;
+    for (const auto& [name, bytes] : written) {
+      if (name == f.spec().name) continue;
+      EXPECT_FALSE(f.spec().check_signature(bytes).ok()) << f.spec().name << " on " << name;
+    }
+  }
 }
 
 TEST(SimpleFormats, OffObjPlyRoundTripExactly) {

@@ -38,6 +38,9 @@ void draw_progress(const md::Progress& p) {
   std::fflush(stderr);
 }
 
+// ".drc .glb .gltf ..." from the format table.
+std::string extensions() { return "." + md::format_names(false, " ."); }
+
 std::string flag_of(std::string name) {
   std::replace(name.begin(), name.end(), '_', '-');
   return "--" + name;
@@ -85,10 +88,8 @@ void add_param_options(CLI::App& app, CliArgs& args) {
 int run(const CliArgs& args) {
   const auto in_format = md::format_from_extension(args.input);
   const auto out_format = md::format_from_extension(args.output);
-  if (!in_format)
-    return fail("cannot tell the format of '" + args.input + "' (use .glb .gltf .drc .off .ply .obj)");
-  if (!out_format)
-    return fail("cannot tell the format of '" + args.output + "' (use .glb .gltf .drc .off .ply .obj)");
+  if (!in_format) return fail("cannot tell the format of '" + args.input + "' (use " + extensions() + ")");
+  if (!out_format) return fail("cannot tell the format of '" + args.output + "' (use " + extensions() + ")");
   md::ProcessOptions options;
   options.input_format = *in_format;
   const md::MethodSpec* method = args.method.empty() ? &md::default_method() : md::find_method(args.method);
@@ -137,7 +138,7 @@ int main(int argc, char** argv) {
   CliArgs args;
   CLI::App app{
       "meshdenoise: feature-preserving mesh denoising (normal tensor framework, Tsuchie & Higashi 2012)"};
-  app.add_option("input", args.input, "input mesh (.glb .gltf .drc .off .ply .obj)")->required();
+  app.add_option("input", args.input, "input mesh (" + extensions() + ")")->required();
   app.add_option("output", args.output, "output mesh; the format follows the extension")->required();
   std::vector<std::string> names;
   std::string methods_help = "denoising method (default " + md::default_method().name + "):";

@@ -33,6 +33,11 @@ StatusOr<RawAttribute> raw_from_draco(const draco::PointAttribute& attribute, st
 struct DracoState : DocumentState {
   std::vector<RawAttribute> attributes;
   bool had_normals = false;
+
+  const std::vector<RawAttribute>& attributes_of(std::size_t, bool& normals) const override {
+    normals = had_normals;
+    return attributes;
+  }
 };
 
 // Encodes one primitive for KHR_draco_mesh_compression; returns the stream and, per semantic,
@@ -72,6 +77,9 @@ class DracoPartAttributes {
 
 // .drc reading and writing (drc_io.cpp).
 StatusOr<MeshDocument> read_drc(std::string_view bytes, const ReadLimits& limits);
+// A document of any format as .drc: one part with its own attributes, or all parts as one mesh.
+StatusOr<std::string> write_drc_document(const MeshDocument& doc, const std::vector<PartOutput>& outputs,
+                                         const WriteOptions& options);
 StatusOr<std::string> write_drc(const TriMesh& mesh, const std::vector<RawAttribute>& attributes,
                                 bool write_normals, const PartOutput& output, const WriteOptions& options);
 

@@ -6,6 +6,7 @@
 #include <cctype>
 
 #include "io/draco_codec.h"
+#include "io/format_support.h"
 
 namespace md {
 
@@ -90,6 +91,15 @@ StatusOr<MeshDocument> read_drc(std::string_view bytes, const ReadLimits& limits
   doc.parts.push_back(std::move(part));
   doc.state = std::move(state);
   return doc;
+}
+
+StatusOr<std::string> write_drc_document(const MeshDocument& doc, const std::vector<PartOutput>& outputs,
+                                         const WriteOptions& options) {
+  bool had_normals = false;
+  if (const std::vector<RawAttribute>* attributes = single_part_attributes(doc, had_normals))
+    return write_drc(doc.parts[0], *attributes, had_normals, outputs[0], options);
+  const auto [mesh, output] = concatenate(doc.parts, outputs);
+  return write_drc(mesh, {}, false, output, options);
 }
 
 StatusOr<std::string> write_drc(const TriMesh& mesh, const std::vector<RawAttribute>& attributes,

@@ -30,6 +30,11 @@ struct GltfPrimitiveRef {
 struct GltfState : DocumentState {
   tinygltf::Model model;
   std::vector<GltfPrimitiveRef> refs;  // one per MeshDocument part, same order
+
+  const std::vector<RawAttribute>& attributes_of(std::size_t part, bool& had_normals) const override {
+    had_normals = refs[part].had_normals;
+    return refs[part].attributes;
+  }
 };
 
 // The JSON of a .glb (its first chunk) or of a .gltf (all of it), bounds-checked.
@@ -40,6 +45,9 @@ std::string replace_json(std::string_view bytes, bool binary, std::string_view o
 
 // glTF reading and writing (gltf_reader.cpp, gltf_writer.cpp).
 StatusOr<MeshDocument> read_gltf(std::string_view bytes, bool binary, const ReadLimits& limits);
+// A document of any format as glTF: its own scene when it was glTF, else a one-mesh scene.
+StatusOr<std::string> write_gltf_document(const MeshDocument& doc, const std::vector<PartOutput>& outputs,
+                                          const WriteOptions& options);
 StatusOr<std::string> write_gltf(const GltfState& state, const std::vector<TriMesh>& parts,
                                  const std::vector<PartOutput>& outputs, const WriteOptions& options);
 // Drops the accessors nothing refers to, then the bufferViews nothing refers to, and packs each

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "io/draco_codec.h"
+#include "io/format_support.h"
 #include "io/gltf_model.h"
 
 namespace tinygltf {
@@ -302,6 +303,17 @@ StatusOr<std::string> write_gltf(const GltfState& state, const std::vector<TriMe
   if (!writer.WriteGltfSceneToStream(&model, stream, false, binary))
     return Status(StatusCode::kInternal, "writing the glTF failed");
   return restore_empty_objects(stream.str(), binary);
+}
+
+StatusOr<std::string> write_gltf_document(const MeshDocument& doc, const std::vector<PartOutput>& outputs,
+                                          const WriteOptions& options) {
+  if (const auto* g = dynamic_cast<const GltfState*>(doc.state.get()))
+    return write_gltf(*g, doc.parts, outputs, options);
+  bool had_normals = false;
+  const std::vector<RawAttribute>* attributes = single_part_attributes(doc, had_normals);
+  const GltfState state =
+      make_single_mesh_state(attributes ? *attributes : std::vector<RawAttribute>{}, had_normals);
+  return write_gltf(state, doc.parts, outputs, options);
 }
 
 GltfState make_single_mesh_state(std::vector<RawAttribute> attributes, bool had_normals) {

@@ -1,15 +1,11 @@
-// Format dispatch and conversions between formats.
+// Reading and writing through the format table, and what the format writers share.
 #include "io/mesh_io.h"
 
 #include <limits>
 
-#include "io/draco_codec.h"
-#include "io/gltf_model.h"
-#include "io/simple_formats.h"
+#include "io/format_support.h"
 
 namespace md {
-
-namespace {
 
 // All parts as one mesh (indices offset), for formats that hold a single mesh.
 std::pair<TriMesh, PartOutput> concatenate(const std::vector<TriMesh>& parts,
@@ -34,38 +30,20 @@ std::pair<TriMesh, PartOutput> concatenate(const std::vector<TriMesh>& parts,
 const std::vector<RawAttribute>* single_part_attributes(const MeshDocument& doc, bool& had_normals) {
   had_normals = false;
   if (doc.parts.size() != 1) return nullptr;
-  if (const auto* g = dynamic_cast<const GltfState*>(doc.state.get())) {
-    had_normals = g->refs[0].had_normals;
-    return &g->refs[0].attributes;
-  }
-  if (const auto* d = dynamic_cast<const DracoState*>(doc.state.get())) {
-    had_normals = d->had_normals;
-    return &d->attributes;
-  }
-  return nullptr;
+  if (doc.state == nullptr) return nullptr;
+  return &doc.state->attributes_of(0, had_normals);
 }
 
-}  // namespace
-
-StatusOr<MeshDocument> read_mesh(std::string_view bytes, MeshFormat format, const ReadLimits& limits) {
-  switch (format) {
-    case MeshFormat::kGlb:
-      return read_gltf(bytes, true, limits);
-    case MeshFormat::kGltf:
-      return read_gltf(bytes, false, limits);
-    case MeshFormat::kDrc:
-      return read_drc(bytes, limits);
-    default:
-      break;
-  }
-  StatusOr<TriMesh> mesh = format == MeshFormat::kOff   ? read_off(bytes, limits)
-                           : format == MeshFormat::kPly ? read_ply(bytes, limits)
-                                                        : read_obj(bytes, limits);
+StatusOr<MeshDocument> plain_document(StatusOr<TriMesh> mesh, MeshFormat format) {
   if (!mesh.ok()) return mesh.status();
   MeshDocument doc;
   doc.format = format;
   doc.parts.push_back(std::move(mesh).value());
   return doc;
+}
+
+StatusOr<MeshDocument> read_mesh(std::string_view bytes, MeshFormat format, const ReadLimits& limits) {
+  return format.spec().read(bytes, limits);
 }
 
 PartOutput unscored_output(std::vector<Vec3> positions) {
@@ -89,30 +67,7 @@ StatusOr<std::string> write_mesh(const MeshDocument& doc, const std::vector<Part
       if (!p.allFinite() || p.cwiseAbs().maxCoeff() > std::numeric_limits<float>::max())
         return Unprocessable("a denoised coordinate is beyond the 32-bit float range; scale the mesh down");
   }
-  bool had_normals = false;
-  const std::vector<RawAttribute>* attributes = single_part_attributes(doc, had_normals);
-  switch (options.format) {
-    case MeshFormat::kGlb:
-    case MeshFormat::kGltf: {
-      if (const auto* g = dynamic_cast<const GltfState*>(doc.state.get()))
-        return write_gltf(*g, doc.parts, outputs, options);
-      const GltfState state =
-          make_single_mesh_state(attributes ? *attributes : std::vector<RawAttribute>{}, had_normals);
-      return write_gltf(state, doc.parts, outputs, options);
-    }
-    case MeshFormat::kDrc: {
-      if (attributes != nullptr)
-        return write_drc(doc.parts[0], *attributes, had_normals, outputs[0], options);
-      const auto [mesh, output] = concatenate(doc.parts, outputs);
-      return write_drc(mesh, {}, false, output, options);
-    }
-    default:
-      break;
-  }
-  const TriMesh mesh = concatenate(doc.parts, outputs).first;
-  if (options.format == MeshFormat::kOff) return write_off(mesh);
-  if (options.format == MeshFormat::kPly) return write_ply(mesh);
-  return write_obj(mesh);
+  return options.format.spec().write(doc, outputs, options);
 }
 
 }  // namespace md

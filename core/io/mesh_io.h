@@ -18,12 +18,16 @@
 namespace md {
 
 // Format-specific state kept for the writer (the glTF scene, the Draco attributes).
+struct RawAttribute;
 struct DocumentState {
   virtual ~DocumentState() = default;
+  // Part `part`'s own attributes besides POSITION and NORMAL, and whether it had normals: what
+  // a writer of another format carries over.
+  virtual const std::vector<RawAttribute>& attributes_of(std::size_t part, bool& had_normals) const = 0;
 };
 
 struct MeshDocument {
-  MeshFormat format = MeshFormat::kOff;
+  MeshFormat format = MeshFormat::kOff;        // the format it was read from
   std::vector<TriMesh> parts;                  // local space, the file's own vertex layout
   std::shared_ptr<const DocumentState> state;  // null for OFF/PLY/OBJ
   std::size_t skipped_primitives = 0;          // glTF POINTS/LINES primitives passed through
