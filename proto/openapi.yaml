@@ -219,7 +219,7 @@ components:
       name: format
       in: query
       description: Format of the upload when its Content-Type does not say.
-      schema: {type: string, enum: [glb, gltf, drc, off, ply, obj]}
+      schema: {$ref: 'tables.schema.json#/$defs/InputFormat'}
     MethodParameters:
       name: parameters
       in: query
@@ -228,14 +228,14 @@ components:
       description: >-
         The parameters of the chosen method, each a query (or form) field of its own name, such as
         crease_angle, iterations, tensor_iterations for ntf or lambda and mu for taubin. A field the
-        method does not have is refused (422). proto/methods.schema.json, generated from the method
+        method does not have is refused (422). proto/tables.schema.json, generated from the method
         table, has each method's parameters with defaults and ranges; GET /v1/info serves the same.
-      schema: {$ref: 'methods.schema.json#/$defs/QueryParameters'}
+      schema: {$ref: 'tables.schema.json#/$defs/QueryParameters'}
     output:
       name: output
       in: query
       description: Output format; default the input's (glb for OFF/PLY/OBJ).
-      schema: {type: string, enum: [glb, gltf, drc]}
+      schema: {$ref: 'tables.schema.json#/$defs/OutputFormat'}
     draco:
       name: draco
       in: query
@@ -248,7 +248,7 @@ components:
         Denoising method. ntf is the paper's normal-tensor method (the default); adaptive measures its
         scales on the mesh and scores best on the dev corpus but is not the default (README, "The adaptive
         method"); the others are the comparison methods. GET /v1/info lists each with its parameters.
-      schema: {$ref: 'methods.schema.json#/$defs/MethodName'}
+      schema: {$ref: 'tables.schema.json#/$defs/MethodName'}
   requestBodies:
     Mesh:
       required: true
@@ -264,7 +264,7 @@ components:
           schema:
             type: object
             required: [file]
-            allOf: [{$ref: 'methods.schema.json#/$defs/QueryParameters'}]
+            allOf: [{$ref: 'tables.schema.json#/$defs/QueryParameters'}]
             properties:
               file: {type: string, contentMediaType: application/octet-stream}
               output: {type: string}
@@ -303,9 +303,9 @@ components:
       type: object
       required: [method, output, draco]
       properties:
-        output: {type: string, enum: [glb, gltf, drc]}
+        output: {$ref: 'tables.schema.json#/$defs/OutputFormat'}
         draco: {type: boolean}
-      $ref: 'methods.schema.json#/$defs/MethodParameters'
+      $ref: 'tables.schema.json#/$defs/MethodParameters'
       unevaluatedProperties: false
     Statistics:
       type: object
@@ -350,13 +350,13 @@ components:
           type: object
           required: [format, bytes]
           properties:
-            format: {type: string, enum: [glb, gltf, drc, off, ply, obj]}
+            format: {$ref: 'tables.schema.json#/$defs/InputFormat'}
             bytes: {type: integer, minimum: 0}
         result:
           type: object
           required: [format, bytes]
           properties:
-            format: {type: string, enum: [glb, gltf, drc]}
+            format: {$ref: 'tables.schema.json#/$defs/OutputFormat'}
             bytes: {type: integer, minimum: 0}
         statistics: {$ref: '#/components/schemas/Statistics'}
         error: {$ref: '#/components/schemas/Problem'}
@@ -392,7 +392,7 @@ components:
             type: object
             required: [name, default, description, parameters, stages]
             properties:
-              name: {$ref: 'methods.schema.json#/$defs/MethodName'}
+              name: {$ref: 'tables.schema.json#/$defs/MethodName'}
               default: {type: boolean}
               description: {type: string}
               parameters:

@@ -5,7 +5,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)  # Debian
 add_library(meshdenoise_service STATIC
   problem.cpp
   job.cpp
-  method_json.cpp
+  table_json.cpp
   job_store.cpp
   job_queue.cpp
   metrics.cpp

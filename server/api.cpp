@@ -2,7 +2,7 @@
 
 #include <thread>
 
-#include "method_json.h"
+#include "table_json.h"
 
 namespace mds {
 
@@ -64,13 +64,6 @@ JobState state_of(const Job& job) {
 uint64_t version_of(const Job& job) {
   std::lock_guard<std::mutex> lock(job.mutex);
   return job.version;
-}
-
-std::vector<std::string> format_list(bool output_only) {
-  std::vector<std::string> names;
-  for (md::MeshFormat f : md::all_formats())
-    if (f.spec().keeps_saliency || !output_only) names.emplace_back(f.spec().name);
-  return names;
 }
 
 ApiResponse no_such_job(const ApiRequest& r) {

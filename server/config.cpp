@@ -80,8 +80,8 @@ std::optional<ServerConfig> parse_config(int argc, char** argv, int& exit_code) 
       ->envname("MESHDENOISE_ALLOW_UNAUTHENTICATED");
   app.add_flag("--log-json", c.log_json, "log JSON lines")->envname("MESHDENOISE_LOG_JSON");
   app.add_flag("--print-routes", c.print_routes, "print every route as 'METHOD /path' and exit");
-  app.add_flag("--print-method-schema", c.print_method_schema,
-               "print proto/methods.schema.json from the method table and exit");
+  app.add_flag("--print-table-schema", c.print_table_schema,
+               "print proto/tables.schema.json from the method table and exit");
   opt("--log-level", c.log_level, "MESHDENOISE_LOG_LEVEL", "trace, debug, info, warn, error");
   try {
     app.parse(argc, argv);

@@ -31,8 +31,8 @@ struct ServerConfig {
   bool allow_unauthenticated = false;           // serve beyond loopback without a key (refused otherwise)
   bool log_json = false;                        // one JSON object per log line
   std::string log_level = "info";
-  bool print_routes = false;         // print every route and exit (for the API tests)
-  bool print_method_schema = false;  // print proto/methods.schema.json as the method table makes it, and exit
+  bool print_routes = false;        // print every route and exit (for the API tests)
+  bool print_table_schema = false;  // print proto/tables.schema.json as the method table makes it, and exit
 };
 
 // Parses flags and environment; on --help or an error prints to stdout/stderr and returns the

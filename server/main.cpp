@@ -13,7 +13,7 @@
 #include "job_queue.h"
 #include "job_store.h"
 #include "log.h"
-#include "method_json.h"
+#include "table_json.h"
 #include "util/huge_pages.h"
 
 int main(int argc, char** argv) {
@@ -25,8 +25,8 @@ int main(int argc, char** argv) {
     std::fputs(mds::HttpServer::route_list().c_str(), stdout);
     return 0;
   }
-  if (config->print_method_schema) {
-    std::puts(mds::method_schema_document().dump(2).c_str());
+  if (config->print_table_schema) {
+    std::puts(mds::table_schema_document().dump(2).c_str());
     return 0;
   }
   mds::setup_logging(config->log_json, config->log_level);

@@ -509,18 +509,18 @@ TEST_F(ServerTest, EveryRouteIsInTheOpenApiDescriptionAndResponsesMatchItsSchema
   std::printf("%s", out.c_str());
 }
 
-// The method part of the API description is the method table's: a method added, or a parameter
+// The method and format parts of the API description are the tables': a method or format added, a parameter
 // changed, fails here until the schema is written again.
-TEST(ApiDescription, ProtoMethodsSchemaIsTheMethodTable) {
+TEST(ApiDescription, ProtoTablesSchemaIsTheMethodAndFormatTables) {
   std::string out;
   ASSERT_EQ(
-      test::run_command((test::bin_dir() / "meshdenoise-server").string() + " --print-method-schema", &out),
+      test::run_command((test::bin_dir() / "meshdenoise-server").string() + " --print-table-schema", &out),
       0);
   const json generated = json::parse(out);
-  const json checked_in = json::parse(test::read_file(test::source_dir() / "proto" / "methods.schema.json"));
+  const json checked_in = json::parse(test::read_file(test::source_dir() / "proto" / "tables.schema.json"));
   EXPECT_TRUE(generated == checked_in)
-      << "proto/methods.schema.json is not what the method table gives; write it again with\n"
-         "  build/bin/meshdenoise-server --print-method-schema > proto/methods.schema.json";
+      << "proto/tables.schema.json is not what the method table gives; write it again with\n"
+         "  build/bin/meshdenoise-server --print-table-schema > proto/tables.schema.json";
 }
 
 TEST(ServerResults, PassTheKhronosValidatorAndDraco3d) {

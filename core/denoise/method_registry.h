@@ -3,7 +3,7 @@
 // parameters (name, type, default, range, unit, description), the stages it times, and the
 // function that runs it. The build lists those files (core/CMakeLists.txt), so adding a method
 // touches its own file and its test. The CLI's flags and help, the service's parameter parsing
-// and GET /v1/info, and proto/methods.schema.json are all read from this table.
+// and GET /v1/info, and proto/tables.schema.json are all read from this table.
 #pragma once
 
 #include <functional>

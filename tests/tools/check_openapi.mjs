@@ -4,7 +4,7 @@
 // 2. every SAMPLES_DIR/<Schema>.<anything>.json (real responses saved by the tests) validates
 //    against components.schemas.<Schema> with ajv (JSON Schema 2020-12, as OpenAPI 3.1 uses).
 // The JSON Schema documents beside OPENAPI (*.schema.json, such as the generated
-// methods.schema.json) are loaded too, for the $refs into them.
+// tables.schema.json) are loaded too, for the $refs into them.
 // Prints one line per check and "openapi: N passed, N failed"; exits 1 on any failure.
 import { readFileSync, readdirSync } from 'node:fs';
 import { dirname, join } from 'node:path';
@@ -35,6 +35,13 @@ for (const file of readdirSync(samplesDir).filter((f) => f.endsWith('.json'))) {
   const data = JSON.parse(readFileSync(join(samplesDir, file), 'utf8'));
   if (validate(data)) passed++;
   else fail(`${file} does not match ${schema}: ${ajv.errorsText(validate.errors)}`);
+}
+// 3. the upload body lists every content type of the format table (OpenAPI names media types as
+//    keys, which cannot refer to the generated schema).
+const tables = ajv.getSchema('tables.schema.json')?.schema;
+for (const type of tables?.$defs?.ContentType?.enum ?? []) {
+  if (spec.components?.requestBodies?.Mesh?.content?.[type]) passed++;
+  else fail(`content type ${type} of the format table is not in requestBodies.Mesh`);
 }
 console.log(`openapi: ${passed} passed, ${failed} failed`);
 process.exit(failed ? 1 : 0);

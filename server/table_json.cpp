@@ -1,4 +1,4 @@
-#include "method_json.h"
+#include "table_json.h"
 
 #include <set>
 
@@ -51,7 +51,14 @@ nlohmann::json methods_info_json() {
   return list;
 }
 
-nlohmann::json method_schema_document() {
+std::vector<std::string> format_list(bool output_only) {
+  std::vector<std::string> names;
+  for (md::MeshFormat f : md::all_formats())
+    if (f.spec().keeps_saliency || !output_only) names.emplace_back(f.spec().name);
+  return names;
+}
+
+nlohmann::json table_schema_document() {
   std::vector<std::string> names;
   std::set<std::string> fields;
   nlohmann::json by_method = nlohmann::json::array();
@@ -73,13 +80,23 @@ nlohmann::json method_schema_document() {
   for (const std::string& name : fields) query[name] = query_field_schema(name);
   return {
       {"$schema", "https://json-schema.org/draft/2020-12/schema"},
-      {"$id", "methods.schema.json"},
-      {"title", "meshdenoise methods and their parameters"},
+      {"$id", "tables.schema.json"},
+      {"title", "meshdenoise methods with their parameters, and formats"},
       {"description",
-       "Generated from the method table (core/denoise/methods/) by meshdenoise-server --print-method-schema; do not edit. "
-       "GET /v1/info serves the same table."},
+       "Generated from the method table (core/denoise/methods/) and the format table (core/io/formats/) by "
+       "meshdenoise-server --print-table-schema; do not edit. GET /v1/info serves the same tables."},
       {"$defs",
-       {{"MethodName", {{"type", "string"}, {"enum", names}, {"default", md::default_method().name}}},
+       {{"InputFormat", {{"type", "string"}, {"enum", format_list(false)}}},
+        {"OutputFormat", {{"type", "string"}, {"enum", format_list(true)}}},
+        {"ContentType",
+         {{"description", "The content type of each format, for uploads and results."},
+          {"enum",
+           [] {
+             std::vector<std::string> types;
+             for (md::MeshFormat f : md::all_formats()) types.emplace_back(f.spec().content_type);
+             return types;
+           }()}}},
+        {"MethodName", {{"type", "string"}, {"enum", names}, {"default", md::default_method().name}}},
         {"QueryParameters",
          {{"type", "object"},
           {"description",
