@@ -38,6 +38,7 @@ find_package(draco REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 
+include(cmake/GenerateTable.cmake)
 add_subdirectory(core)
 add_subdirectory(tools)
 if(MESHDENOISE_BUILD_SERVER AND EXISTS ${CMAKE_SOURCE_DIR}/server/CMakeLists.txt)

@@ -1,15 +1,9 @@
-# The method table: every core/denoise/methods/NAME.cpp defines k_NAME_method (a MethodSpec);
-# the list of them is generated here, so a new method is one new file (and its test).
-file(GLOB METHOD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/denoise/methods/*.cpp)
-list(SORT METHOD_SOURCES)
-set(METHOD_DECLARATIONS "")
-set(METHOD_POINTERS "")
-foreach(source ${METHOD_SOURCES})
-  get_filename_component(stem ${source} NAME_WE)
-  string(APPEND METHOD_DECLARATIONS "extern const MethodSpec k_${stem}_method;\n")
-  string(APPEND METHOD_POINTERS "      &k_${stem}_method,\n")
-endforeach()
-configure_file(denoise/method_list.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/method_list.cpp @ONLY)
+# The method table (core/denoise/methods/) and the format table (core/io/formats/): one file per
+# row, listed by generate_table, so a new method or format is one new file (and its test).
+generate_table(METHOD_SOURCES DIR ${CMAKE_CURRENT_SOURCE_DIR}/denoise/methods TYPE MethodSpec SUFFIX method
+  TEMPLATE denoise/method_list.cpp.in OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/method_list.cpp)
+generate_table(FORMAT_SOURCES DIR ${CMAKE_CURRENT_SOURCE_DIR}/io/formats TYPE FormatSpec SUFFIX format
+  WRAP MeshFormat TEMPLATE io/format_list.cpp.in OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/format_list.cpp)
 
 # meshdenoise_mesh: the mesh model and util/, all that io may depend on. Eigen and OpenMP only.
 add_library(meshdenoise_mesh STATIC
@@ -45,19 +39,6 @@ target_link_libraries(meshdenoise_core PUBLIC meshdenoise_mesh)
 foreach(hot meshdenoise_mesh meshdenoise_core)
   target_compile_options(${hot} PRIVATE $<$<CONFIG:Release>:-O3> -fno-math-errno -ffp-contract=off)
 endforeach()
-
-# The format table: every core/io/formats/NAME.cpp defines k_NAME_format (a FormatSpec), listed
-# here as the methods are.
-file(GLOB FORMAT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/formats/*.cpp)
-list(SORT FORMAT_SOURCES)
-set(FORMAT_DECLARATIONS "")
-set(FORMAT_ENTRIES "")
-foreach(source ${FORMAT_SOURCES})
-  get_filename_component(stem ${source} NAME_WE)
-  string(APPEND FORMAT_DECLARATIONS "extern const FormatSpec k_${stem}_format;\n")
-  string(APPEND FORMAT_ENTRIES "      MeshFormat(&k_${stem}_format),\n")
-endforeach()
-configure_file(io/format_list.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/format_list.cpp @ONLY)
 
 # meshdenoise_io: file formats. glTF through our own tinygltf build
 # (no Draco inside tinygltf, no image decoding, no file system access: see ECOSYSTEM.md),

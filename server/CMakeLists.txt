@@ -2,7 +2,13 @@ find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)  # Debian ships no CMake config
 
+# The route table (server/routes/): one file per endpoint, listed by generate_table.
+generate_table(ROUTE_SOURCES DIR ${CMAKE_CURRENT_SOURCE_DIR}/routes TYPE RouteSpec SUFFIX route
+  TEMPLATE route_list.cpp.in OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/route_list.cpp)
+
 add_library(meshdenoise_service STATIC
+  ${ROUTE_SOURCES}
+  ${CMAKE_CURRENT_BINARY_DIR}/route_list.cpp
   problem.cpp
   job.cpp
   table_json.cpp

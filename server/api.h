@@ -1,5 +1,5 @@
-// The endpoints as plain functions over plain request/response structs: each parses,
-// validates, enqueues or looks up, and answers. No HTTP library here (http_server.cpp adapts).
+// What the endpoints (server/routes/) share: plain request/response structs, the shared state,
+// and the answers several of them give. No HTTP library here (http_server.cpp adapts).
 #pragma once
 
 #include <functional>
@@ -49,40 +49,34 @@ ApiResponse problem_response(const Problem& p, const std::string& instance = "")
 // else the magic bytes of an application/octet-stream body. None when nothing names one.
 std::optional<md::MeshFormat> upload_format(const ApiRequest& r);
 
+// What every endpoint shares: the configuration, the store, the queue, the metrics and the
+// event streams. The endpoints themselves are one file each in server/routes/ (route.h).
 class Api {
  public:
-  Api(const ServerConfig& config, JobStore& store, JobQueue& queue, Metrics& metrics);
-
-  ApiResponse submit_job(const ApiRequest& r);
-  ApiResponse get_job(const ApiRequest& r);
-  ApiResponse job_events(const ApiRequest& r);
-  ApiResponse job_result(const ApiRequest& r);
-  ApiResponse delete_job(const ApiRequest& r);
-  ApiResponse denoise_sync(const ApiRequest& r);
-  ApiResponse info(const ApiRequest& r);
-  ApiResponse healthz(const ApiRequest& r);
-  ApiResponse readyz(const ApiRequest& r);
-  ApiResponse metrics(const ApiRequest& r);
+  Api(const ServerConfig& server_config, JobStore& job_store, JobQueue& job_queue, Metrics& server_metrics);
 
   // With an API key configured: true when the request carries it (constant-time comparison).
   bool authorized(const ApiRequest& r) const;
+  // The upload checked, stored and queued; a refusal's code says what the client gets.
+  md::StatusOr<std::shared_ptr<Job>> accept_upload(const ApiRequest& r, std::size_t max_vertices);
+  ApiResponse job_response(const Job& job, int status);              // the job resource
+  ApiResponse result_response(const Job& job, const ApiRequest& r);  // its result, or why there is none
 
   // Shutdown: every event stream sends a final "shutdown" event and ends; waits for them
   // until `deadline` (a client that does not read may keep its stream past it).
   void close_streams(std::chrono::steady_clock::time_point deadline);
 
- private:
-  // The upload checked, stored and queued; a refusal's code says what the client gets.
-  md::StatusOr<std::shared_ptr<Job>> accept_upload(const ApiRequest& r, std::size_t max_vertices);
-  ApiResponse job_response(const Job& job, int status);
-  std::optional<ApiResponse> wait_for_sync_job(const ApiRequest& r, const std::shared_ptr<Job>& job);
-
-  const ServerConfig& config_;
-  JobStore& store_;
-  JobQueue& queue_;
-  Metrics& metrics_;
-  std::atomic<std::size_t> sse_clients_{0};
-  std::atomic<bool> closing_{false};
+  const ServerConfig& config;
+  JobStore& store;
+  JobQueue& queue;
+  Metrics& metrics;
+  std::atomic<std::size_t> sse_clients{0};  // open event streams
+  std::atomic<bool> closing{false};         // close_streams() was called
 };
+
+ApiResponse json_response(int status, const nlohmann::json& j);
+ApiResponse no_such_job(const ApiRequest& r);
+JobState state_of(const Job& job);
+uint64_t version_of(const Job& job);
 
 }  // namespace mds

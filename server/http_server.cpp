@@ -2,6 +2,7 @@
 
 #include "connection_front.h"
 #include "log.h"
+#include "route.h"
 
 #include <httplib.h>
 
@@ -20,41 +21,16 @@ namespace {
 
 using SteadyClock = std::chrono::steady_clock;
 
-// Every route the server registers: the OpenAPI path (checked against proto/openapi.yaml by
-// the tests through --print-routes), the pattern httplib matches, the handler, and how it is
-// treated: `upload` routes read a body (and check the key after reading it, so the connection
-// stays in step), `long_held` ones may hold a thread for long (they share the threads that are
-// not reserved for short requests), `public_route` ones need no key (probes).
-struct RouteSpec {
-  const char* method;
-  const char* openapi_path;
-  const char* regex;
-  ApiResponse (Api::*handler)(const ApiRequest&);
-  bool upload, long_held, public_route;
-};
-const RouteSpec kRoutes[] = {
-    {"POST", "/v1/jobs", "/v1/jobs", &Api::submit_job, true, true, false},
-    {"POST", "/v1/denoise", "/v1/denoise", &Api::denoise_sync, true, true, false},
-    {"GET", "/v1/jobs/{id}", R"(/v1/jobs/([^/]+))", &Api::get_job, false, false, false},
-    {"DELETE", "/v1/jobs/{id}", R"(/v1/jobs/([^/]+))", &Api::delete_job, false, false, false},
-    {"GET", "/v1/jobs/{id}/events", R"(/v1/jobs/([^/]+)/events)", &Api::job_events, false, true, false},
-    {"GET", "/v1/jobs/{id}/result", R"(/v1/jobs/([^/]+)/result)", &Api::job_result, false, true, false},
-    {"GET", "/v1/info", "/v1/info", &Api::info, false, false, false},
-    {"GET", "/healthz", "/healthz", &Api::healthz, false, false, true},
-    {"GET", "/readyz", "/readyz", &Api::readyz, false, false, true},
-    {"GET", "/metrics", "/metrics", &Api::metrics, false, false, true},
-};
-
 // The route a request names (HEAD is GET without the body), or null.
 const RouteSpec* find_route(const std::string& method, const std::string& path) {
   static const std::vector<std::regex> patterns = [] {
     std::vector<std::regex> out;
-    for (const RouteSpec& r : kRoutes) out.emplace_back(r.regex);
+    for (const RouteSpec* r : all_routes()) out.emplace_back(r->regex);
     return out;
   }();
   const std::string& as = method == "HEAD" ? std::string("GET") : method;
-  for (std::size_t i = 0; i < std::size(kRoutes); ++i)
-    if (as == kRoutes[i].method && std::regex_match(path, patterns[i])) return &kRoutes[i];
+  for (std::size_t i = 0; i < all_routes().size(); ++i)
+    if (as == all_routes()[i]->method && std::regex_match(path, patterns[i])) return all_routes()[i];
   return nullptr;
 }
 
@@ -335,7 +311,7 @@ FrontOptions front_options(const ServerConfig& c) {
 
 std::string HttpServer::route_list() {
   std::string out;
-  for (const RouteSpec& r : kRoutes) out += std::string(r.method) + " " + r.openapi_path + "\n";
+  for (const RouteSpec* r : all_routes()) out += std::string(r->method) + " " + r->openapi_path + "\n";
   return out;
 }
 
@@ -498,7 +474,7 @@ void HttpServer::Impl::handle(const RouteSpec& route, const httplib::Request& re
     if (!authorized) return apply(unauthorized(), res, metrics);
     if (refusal) return apply(problem_response(*refusal), res, metrics);
   }
-  apply((api.*route.handler)(r), res, metrics, slot);
+  apply(route.handler(api, r), res, metrics, slot);
 }
 
 // Before the body is read: request id, and the API key of every request except the probes and
@@ -578,7 +554,8 @@ void HttpServer::Impl::configure() {
     res.headers.clear();
     apply(problem_response(make_problem(500, "internal error")), res, metrics);
   });
-  for (const RouteSpec& route : kRoutes) {
+  for (const RouteSpec* row : all_routes()) {
+    const RouteSpec& route = *row;
     const std::string method = route.method;
     if (route.upload) {
       Post(route.regex,
