@@ -39,7 +39,11 @@ paths:
       description: |
         The body is the mesh itself (its Content-Type names the format, or `?format=`), or
         `multipart/form-data` with a `file` part and optional parameter fields. The body limit
-        applies after decompression and to chunked bodies too.
+        applies after decompression and to chunked bodies too. Here only the size, the content
+        type, the parameters and the first bytes are checked; the worker reads the mesh, so a
+        file that starts right but is malformed is accepted and its job fails with the problem
+        (`state: failed`, `error` with 400, 413, 415 or 422). POST /v1/denoise answers with that
+        problem directly.
       parameters:
         - $ref: '#/components/parameters/format'
         - $ref: '#/components/parameters/method'
