@@ -50,9 +50,26 @@ paths:
         - $ref: '#/components/parameters/MethodParameters'
         - $ref: '#/components/parameters/output'
         - $ref: '#/components/parameters/draco'
+        - name: Idempotency-Key
+          in: header
+          description: >-
+            Makes a retried submission safe: the same key with the same request (body, format and
+            parameters) answers 200 with the job the first one made, for as long as that job is kept
+            (the retention time, or until it is deleted); the same key with a different request is
+            refused with 422. 1 to 255 visible ASCII characters (else 400).
+          schema: {type: string, minLength: 1, maxLength: 255, pattern: '^[!-~]+$'}
       requestBody:
         $ref: '#/components/requestBodies/Mesh'
       responses:
+        '200':
+          description: A retry with the Idempotency-Key of an earlier submission; its job.
+          headers:
+            Location:
+              description: The job resource.
+              schema: {type: string}
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Job'}
         '202':
           description: Accepted and queued.
           headers:

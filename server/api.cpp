@@ -1,5 +1,6 @@
 #include "api.h"
 
+#include <algorithm>
 #include <thread>
 
 namespace mds {
@@ -80,10 +81,33 @@ bool Api::authorized(const ApiRequest& r) const {
   return !presented.empty() && constant_time_equal(presented, config.api_key);
 }
 
-md::StatusOr<std::shared_ptr<Job>> Api::accept_upload(const ApiRequest& r, std::size_t max_vertices) {
-  if (queue.draining()) return md::Unavailable("the server is shutting down; retry on another instance");
+namespace {
+
+// An Idempotency-Key as RFC 9110 allows a header value, bounded: 1 to 255 visible ASCII characters.
+md::Status check_idempotency_key(const std::string& key) {
+  const bool visible = std::all_of(key.begin(), key.end(), [](char c) { return c > 0x20 && c < 0x7F; });
+  if (!key.empty() && key.size() <= 255 && visible) return md::Status::Ok();
+  return md::InvalidInput("Idempotency-Key must be 1 to 255 visible ASCII characters");
+}
+
+}  // namespace
+
+md::Status Api::same_request(const Job& first, const JobParams& params, md::MeshFormat format,
+                             const std::string& body) const {
+  const std::string differs =
+      "Idempotency-Key was used for a different request (job " + first.id + "); use a new key for a new job";
+  if (first.input_format != format || first.params.to_json() != params.to_json())
+    return md::Unprocessable(differs);
+  MD_ASSIGN_OR_RETURN(const std::string stored, store.read_input(first));
+  return stored == body ? md::Status::Ok() : md::Unprocessable(differs);
+}
+
+md::StatusOr<JobStore::Created> Api::accept_upload(const ApiRequest& r, std::size_t max_vertices,
+                                                   const std::optional<std::string>& idempotency_key) {
   if (r.multipart && r.body.empty() && r.filename.empty())
     return md::InvalidInput("the multipart body has no 'file' part; send curl -F file=@scan.glb");
+  if (idempotency_key) MD_RETURN_IF_ERROR(check_idempotency_key(*idempotency_key));
+  const std::string key = idempotency_key.value_or("");
   const auto format = upload_format(r);
   if (!format)
     return md::Unsupported("unsupported content type '" + r.body_type.substr(0, 80) +
@@ -92,19 +116,29 @@ md::StatusOr<std::shared_ptr<Job>> Api::accept_upload(const ApiRequest& r, std::
                            md::format_names(false, "|"));
   MD_ASSIGN_OR_RETURN(JobParams params, parse_params(r.fields, *format));
   params.max_vertices = max_vertices;
+  // A retried request gets its job, however full the queue is now.
+  if (std::shared_ptr<Job> first = key.empty() ? nullptr : store.find_by_key(key)) {
+    MD_RETURN_IF_ERROR(same_request(*first, params, *format, r.body));
+    return JobStore::Created{first, true};
+  }
+  if (queue.draining()) return md::Unavailable("the server is shutting down; retry on another instance");
   if (queue.full()) return md::Unavailable("the job queue is full; retry later");
   // Only the first bytes are looked at here: reading the mesh is the worker's.
   MD_RETURN_IF_ERROR(md::format_spec(*format).check_signature(r.body));
-  auto created = store.create(params, *format, r.body);
+  auto created = store.create(params, *format, r.body, key);
   if (!created.ok())
     return md::Status(created.status().code(), "cannot store the upload: " + created.status().message());
-  std::shared_ptr<Job> job = std::move(created).value();
+  if (created.value().existed) {  // the same key raced in from another request
+    MD_RETURN_IF_ERROR(same_request(*created.value().job, params, *format, r.body));
+    return created;
+  }
+  const std::shared_ptr<Job>& job = created.value().job;
   if (!queue.submit(job)) {
     store.remove(job->id);
     return md::Unavailable("the job queue is full; retry later");
   }
   metrics.upload_bytes.observe(static_cast<double>(r.body.size()));
-  return job;
+  return created;
 }
 
 ApiResponse Api::job_response(const Job& job, int status) {

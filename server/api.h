@@ -57,8 +57,15 @@ class Api {
 
   // With an API key configured: true when the request carries it (constant-time comparison).
   bool authorized(const ApiRequest& r) const;
-  // The upload checked, stored and queued; a refusal's code says what the client gets.
-  md::StatusOr<std::shared_ptr<Job>> accept_upload(const ApiRequest& r, std::size_t max_vertices);
+  // The upload checked, stored and queued; a refusal's code says what the client gets. With an
+  // idempotency key a job already has, that job (`existed`) when the request is the same, and
+  // kUnprocessable when it is not.
+  md::StatusOr<JobStore::Created> accept_upload(
+      const ApiRequest& r, std::size_t max_vertices,
+      const std::optional<std::string>& idempotency_key = std::nullopt);
+  // Ok when `params`, `format` and `body` are those `first` was created with.
+  md::Status same_request(const Job& first, const JobParams& params, md::MeshFormat format,
+                          const std::string& body) const;
   ApiResponse job_response(const Job& job, int status);              // the job resource
   ApiResponse result_response(const Job& job, const ApiRequest& r);  // its result, or why there is none
 

@@ -55,6 +55,7 @@ struct Job {
   md::MeshFormat input_format = md::MeshFormat::kGlb;
   std::size_t input_bytes = 0;
   Clock::time_point created;
+  std::string idempotency_key;  // the client's Idempotency-Key, if it sent one
   std::atomic<bool> cancel{false};
 
   // Changed by the worker and the store; read under `mutex`.

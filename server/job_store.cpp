@@ -107,6 +107,7 @@ nlohmann::json record_of(const Job& job) {
   if (job.started) j["started_ms"] = to_ms(*job.started);
   if (job.finished) j["finished_ms"] = to_ms(*job.finished);
   if (job.error) j["error"] = job.error->to_json();
+  if (!job.idempotency_key.empty()) j["idempotency_key"] = job.idempotency_key;
   return j;
 }
 
@@ -156,6 +157,7 @@ std::shared_ptr<Job> JobStore::load(const fs::path& dir) {
   if (j.contains("started_ms")) job->started = from_ms(j["started_ms"]);
   if (j.contains("finished_ms")) job->finished = from_ms(j["finished_ms"]);
   if (j.contains("error")) job->error = problem_from_json(j["error"]);
+  job->idempotency_key = j.value("idempotency_key", std::string());
   return job;
 }
 
@@ -187,20 +189,31 @@ md::StatusOr<std::vector<std::shared_ptr<Job>>> JobStore::open() {
     if (job->state == JobState::kQueued) requeue.push_back(job);
     std::lock_guard<std::mutex> lock(mutex_);
     jobs_[job->id] = job;
+    if (!job->idempotency_key.empty()) keys_[job->idempotency_key] = job->id;
   }
   std::sort(requeue.begin(), requeue.end(),
             [](const auto& a, const auto& b) { return a->created < b->created; });
   return requeue;
 }
 
-md::StatusOr<std::shared_ptr<Job>> JobStore::create(const JobParams& params, md::MeshFormat input_format,
-                                                    std::string_view input) {
+std::shared_ptr<Job> JobStore::find_by_key(const std::string& idempotency_key) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = keys_.find(idempotency_key);
+  return it == keys_.end() ? nullptr : jobs_.at(it->second);
+}
+
+md::StatusOr<JobStore::Created> JobStore::create(const JobParams& params, md::MeshFormat input_format,
+                                                 std::string_view input, const std::string& idempotency_key) {
+  if (!idempotency_key.empty()) {
+    if (std::shared_ptr<Job> first = find_by_key(idempotency_key)) return Created{first, true};
+  }
   auto job = std::make_shared<Job>();
   job->id = random_job_id();
   job->params = params;
   job->input_format = input_format;
   job->input_bytes = input.size();
   job->created = Clock::now();
+  job->idempotency_key = idempotency_key;
   if (auto it = params.method.values.find("iterations"); it != params.method.values.end())
     job->total_iterations = static_cast<int>(it->second);
   const fs::path dir = job_dir(job->id);
@@ -216,9 +229,18 @@ md::StatusOr<std::shared_ptr<Job>> JobStore::create(const JobParams& params, md:
     fs::remove_all(dir, ec);
     return stored;
   }
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (!idempotency_key.empty()) {
+    const auto [it, inserted] = keys_.emplace(idempotency_key, job->id);
+    if (!inserted) {  // a request with the same key won the race while this one was writing
+      std::shared_ptr<Job> first = jobs_.at(it->second);
+      lock.unlock();
+      fs::remove_all(dir, ec);
+      return Created{first, true};
+    }
+  }
   jobs_[job->id] = job;
-  return job;
+  return Created{job, false};
 }
 
 std::shared_ptr<Job> JobStore::find(const std::string& id) const {
@@ -286,6 +308,8 @@ void JobStore::remove(const std::string& id) {
     if (it == jobs_.end()) return;
     job = it->second;
     jobs_.erase(it);
+    if (auto key = keys_.find(job->idempotency_key); key != keys_.end() && key->second == id)
+      keys_.erase(key);
   }
   std::lock_guard<std::mutex> io(job->io_mutex);
   job->deleted = true;

@@ -42,12 +42,19 @@ class JobStore {
   md::StatusOr<std::vector<std::shared_ptr<Job>>> open();
 
   // A new queued job with a fresh 128-bit random id; its input and record are on disk when
-  // this returns.
-  // kResourceExhausted when the disk is full, kUnavailable when it cannot be written otherwise.
-  md::StatusOr<std::shared_ptr<Job>> create(const JobParams& params, md::MeshFormat input_format,
-                                            std::string_view input);
+  // this returns. With an idempotency key that a job kept by the store already has, that job
+  // instead (`existed`; the caller compares the requests): one job per key, also when two
+  // requests with it race. kResourceExhausted when the disk is full, kUnavailable when it
+  // cannot be written otherwise.
+  struct Created {
+    std::shared_ptr<Job> job;
+    bool existed = false;
+  };
+  md::StatusOr<Created> create(const JobParams& params, md::MeshFormat input_format, std::string_view input,
+                               const std::string& idempotency_key = "");
 
   std::shared_ptr<Job> find(const std::string& id) const;  // null for unknown or malformed ids
+  std::shared_ptr<Job> find_by_key(const std::string& idempotency_key) const;  // null when no job has it
 
   // Persists the job's record (after a state change). Returns false on an I/O failure. A job
   // removed meanwhile is not written again.
@@ -73,6 +80,7 @@ class JobStore {
   StoreOptions options_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Job>> jobs_;
+  std::map<std::string, std::string> keys_;  // idempotency key -> job id, for the jobs in jobs_
   mutable std::mutex probe_mutex_;
   mutable std::chrono::steady_clock::time_point probed_at_{};
   mutable bool probe_ok_ = true;

@@ -40,6 +40,11 @@ check "info" 'curl -s "$S/v1/info" | grep -q "\"crease_angle\""'
 check "healthz" 'curl -sf "$S/healthz" > /dev/null'
 check "readyz" 'curl -sf "$S/readyz" > /dev/null'
 check "metrics" 'curl -s "$S/metrics" | grep -q "^meshdenoise_queue_depth 0"'
+# A retry with the same Idempotency-Key names the first job (200), a new key makes a job (202).
+code_of() { curl -s -o /dev/null -w "%{http_code}" -X POST --data-binary @"$tmp/scan.glb" -H 'Content-Type: model/gltf-binary' -H "Idempotency-Key: $1" "$S/v1/jobs"; }
+check "idempotency key: first" '[ "$(code_of scan-0042)" = 202 ]'
+check "idempotency key: retry" '[ "$(code_of scan-0042)" = 200 ]'
+check "taubin with its own parameters" 'curl -s --data-binary @"$tmp/scan.glb" -H "Content-Type: model/gltf-binary" "$S/v1/jobs?method=taubin&lambda=0.5&mu=-0.53" | grep -q "\"mu\":-0.53"'
 check "problem document" 'curl -s -X POST --data-binary @"$tmp/scan.glb" -H "Content-Type: text/plain" "$S/v1/jobs" | grep -q "\"status\":415"'
 check "request log has ids" 'grep -Eq "[0-9a-f]{16} POST /v1/jobs 202" "$tmp/log"'
 kill -TERM "$pid"

@@ -443,6 +443,62 @@ TEST_F(ServerTest, SixteenConcurrentClientsAllGetCorrectResults) {
   for (int c = 0; c < 16; ++c) EXPECT_EQ(failures[c], "") << "client " << c;
 }
 
+// A client that retries a submission (its connection dropped before the answer) gets the job
+// its first attempt made: one job per Idempotency-Key, across concurrent retries and restarts.
+TEST_F(ServerTest, AnIdempotencyKeyGivesOneJobAndRefusesADifferentRequest) {
+  ASSERT_NO_FATAL_FAILURE(start({"--workers", "1"}));
+  const std::string mesh = test::noisy_octahedron_file(MeshFormat::kGlb);
+  auto post = [&](const std::string& body, const std::string& key, const std::string& query = "") {
+    httplib::Headers headers = {{"Idempotency-Key", key}};
+    return client_->Post(("/v1/jobs" + query).c_str(), headers, body, "model/gltf-binary");
+  };
+  auto first = post(mesh, "scan-0042");
+  ASSERT_TRUE(first && first->status == 202) << (first ? first->body : "no answer");
+  const std::string id = json::parse(first->body)["id"];
+  auto again = post(mesh, "scan-0042");
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->status, 200) << again->body;
+  EXPECT_EQ(json::parse(again->body)["id"], id);
+  EXPECT_EQ(again->get_header_value("Location"), "/v1/jobs/" + id);
+  save_sample("Job", again->body);
+  expect_problem(post(test::noisy_octahedron_file(MeshFormat::kGlb, 3, 7), "scan-0042"), 422,
+                 "different request");
+  expect_problem(post(mesh, "scan-0042", "?iterations=5"), 422, "different request");
+  expect_problem(post(mesh, std::string(256, 'k')), 400, "Idempotency-Key must be");
+  expect_problem(post(mesh, "two words"), 400, "Idempotency-Key must be");
+  // Eight retries at once with a new key: one job, one 202, seven 200s naming it.
+  std::vector<std::thread> racers;
+  std::vector<int> statuses(8);
+  std::vector<std::string> ids(8);
+  for (int i = 0; i < 8; ++i)
+    racers.emplace_back([&, i] {
+      httplib::Client c("127.0.0.1", server_->port());
+      auto res = c.Post("/v1/jobs", {{"Idempotency-Key", "race"}}, mesh, "model/gltf-binary");
+      if (!res) return;
+      statuses[i] = res->status;
+      if (res->status < 300) ids[i] = json::parse(res->body)["id"];
+    });
+  for (auto& t : racers) t.join();
+  EXPECT_EQ(std::count(statuses.begin(), statuses.end(), 202), 1);
+  EXPECT_EQ(std::count(statuses.begin(), statuses.end(), 200), 7);
+  EXPECT_EQ(std::count(ids.begin(), ids.end(), ids[0]), 8);
+  ASSERT_EQ(wait_done(id)["state"], "succeeded");
+  // The key outlives a restart; once its job is deleted, the key makes a new one.
+  server_->stop(SIGKILL);
+  server_ = std::make_unique<test::ServerProcess>(data_, std::vector<std::string>{"--workers", "1"});
+  ASSERT_TRUE(server_->running()) << server_->log();
+  client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+  auto after_restart = post(mesh, "scan-0042");
+  ASSERT_TRUE(after_restart);
+  EXPECT_EQ(after_restart->status, 200);
+  EXPECT_EQ(json::parse(after_restart->body)["id"], id);
+  EXPECT_EQ(status_of(client_->Delete(("/v1/jobs/" + id).c_str())), 204);
+  auto fresh = post(mesh, "scan-0042");
+  ASSERT_TRUE(fresh);
+  EXPECT_EQ(fresh->status, 202);
+  EXPECT_NE(json::parse(fresh->body)["id"], id);
+}
+
 TEST_F(ServerTest, RestartAfterKill9ServesFinishedResultsAndRecordsInterruptedJobs) {
   ASSERT_NO_FATAL_FAILURE(start({"--workers", "1"}));
   const json finished = submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb);

@@ -20,7 +20,7 @@ const char* kTriangleOff = "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0.1\n3 0 1 2\n3
 std::shared_ptr<Job> add_job(JobStore& store, JobQueue& queue) {
   auto created = store.create(JobParams{}, md::MeshFormat::kOff, kTriangleOff);
   EXPECT_TRUE(created.ok()) << created.status().message();
-  auto job = created.value();
+  auto job = created.value().job;
   EXPECT_TRUE(queue.submit(job));
   return job;
 }

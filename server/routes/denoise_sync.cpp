@@ -29,7 +29,7 @@ ApiResponse denoise_sync(Api& api, const ApiRequest& r) {
   const std::size_t limit = std::min(api.config.max_vertices, api.config.sync_max_vertices);
   auto accepted = api.accept_upload(r, limit);
   if (!accepted.ok()) return status_response(accepted.status());
-  const std::shared_ptr<Job>& job = accepted.value();
+  const std::shared_ptr<Job>& job = accepted.value().job;
   if (std::optional<ApiResponse> abandoned = wait_for_sync_job(api, r, job)) {
     api.store.remove(job->id);
     return *abandoned;

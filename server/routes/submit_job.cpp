@@ -6,11 +6,14 @@ namespace mds {
 
 namespace {
 
+// With an Idempotency-Key, a retry of the same request answers 200 with the job it made.
 ApiResponse submit_job(Api& api, const ApiRequest& r) {
-  auto accepted = api.accept_upload(r, api.config.max_vertices);
+  std::optional<std::string> key;
+  if (auto it = r.headers.find("idempotency-key"); it != r.headers.end()) key = it->second;
+  auto accepted = api.accept_upload(r, api.config.max_vertices, key);
   if (!accepted.ok()) return status_response(accepted.status());
-  const Job& job = *accepted.value();
-  ApiResponse res = api.job_response(job, 202);
+  const Job& job = *accepted.value().job;
+  ApiResponse res = api.job_response(job, accepted.value().existed ? 200 : 202);
   res.headers.emplace_back("Location", "/v1/jobs/" + job.id);
   return res;
 }
