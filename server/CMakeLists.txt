@@ -13,6 +13,7 @@ add_library(meshdenoise_service STATIC
   job.cpp
   table_json.cpp
   job_store.cpp
+  job_events.cpp
   job_queue.cpp
   metrics.cpp
   api.cpp

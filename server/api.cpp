@@ -70,8 +70,13 @@ std::string ApiRequest::header(const std::string& lower_name) const {
   return it == headers.end() ? std::string() : it->second;
 }
 
-Api::Api(const ServerConfig& server_config, JobStore& job_store, JobQueue& job_queue, Metrics& server_metrics)
-    : config(server_config), store(job_store), queue(job_queue), metrics(server_metrics) {}
+Api::Api(const ServerConfig& server_config, JobStore& job_store, JobQueue& job_queue, JobEvents& job_events,
+         Metrics& server_metrics)
+    : config(server_config),
+      store(job_store),
+      queue(job_queue),
+      events(job_events),
+      metrics(server_metrics) {}
 
 bool Api::authorized(const ApiRequest& r) const {
   if (config.api_key.empty()) return true;
@@ -163,7 +168,7 @@ ApiResponse Api::result_response(const Job& job, const ApiRequest& r) {
 
 void Api::close_streams(std::chrono::steady_clock::time_point deadline) {
   closing = true;
-  queue.notify_change();
+  events.wake_all();
   while (sse_clients.load() > 0 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
 }

@@ -53,7 +53,8 @@ std::optional<md::MeshFormat> upload_format(const ApiRequest& r);
 // event streams. The endpoints themselves are one file each in server/routes/ (route.h).
 class Api {
  public:
-  Api(const ServerConfig& server_config, JobStore& job_store, JobQueue& job_queue, Metrics& server_metrics);
+  Api(const ServerConfig& server_config, JobStore& job_store, JobQueue& job_queue, JobEvents& job_events,
+      Metrics& server_metrics);
 
   // With an API key configured: true when the request carries it (constant-time comparison).
   bool authorized(const ApiRequest& r) const;
@@ -76,6 +77,7 @@ class Api {
   const ServerConfig& config;
   JobStore& store;
   JobQueue& queue;
+  JobEvents& events;
   Metrics& metrics;
   std::atomic<std::size_t> sse_clients{0};  // open event streams
   std::atomic<bool> closing{false};         // close_streams() was called

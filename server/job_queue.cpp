@@ -25,8 +25,8 @@ double overall_progress(const md::Progress& p) {
 
 }  // namespace
 
-JobQueue::JobQueue(QueueOptions options, JobStore& store, Metrics& metrics)
-    : options_(std::move(options)), store_(store), metrics_(metrics) {}
+JobQueue::JobQueue(QueueOptions options, JobStore& store, JobEvents& events, Metrics& metrics)
+    : options_(std::move(options)), store_(store), events_(events), metrics_(metrics) {}
 
 JobQueue::~JobQueue() {
   {
@@ -35,6 +35,7 @@ JobQueue::~JobQueue() {
     for (auto& job : active_) job->cancel = true;
   }
   work_ready_.notify_all();
+  events_.wake_all();
   for (std::thread& t : workers_) t.join();
 }
 
@@ -49,7 +50,7 @@ bool JobQueue::submit(const std::shared_ptr<Job>& job) {
     queue_.push_back(job);
   }
   work_ready_.notify_one();
-  notify_change();
+  events_.publish(*job);
   return true;
 }
 
@@ -86,30 +87,18 @@ std::size_t JobQueue::running() const {
 
 bool JobQueue::full() const { return depth() >= options_.capacity; }
 
-uint64_t JobQueue::wait_for_change(const Job& job, uint64_t seen, std::chrono::milliseconds timeout) const {
-  auto version = [&] {
-    std::lock_guard<std::mutex> job_lock(job.mutex);
-    return job.version;
-  };
-  std::unique_lock<std::mutex> lock(mutex_);
-  changed_.wait_for(lock, timeout, [&] { return version() != seen || stopping_; });
-  return version();
-}
-
-void JobQueue::notify_change() const {
-  { std::lock_guard<std::mutex> lock(mutex_); }  // orders the change before a waiter's check
-  changed_.notify_all();
-}
-
 void JobQueue::drain(std::chrono::seconds grace) {
   draining_ = true;
   const auto deadline = std::chrono::steady_clock::now() + grace;
   while (running() > 0 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  std::lock_guard<std::mutex> lock(mutex_);
-  stopping_ = true;  // workers take no more queued jobs
-  for (auto& job : active_) job->cancel = true;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;  // workers take no more queued jobs
+    for (auto& job : active_) job->cancel = true;
+  }
   work_ready_.notify_all();
+  events_.wake_all();
 }
 
 void JobQueue::worker_loop() {
@@ -141,7 +130,6 @@ void JobQueue::worker_loop() {
     // A job's working set (hundreds of MB for a scan) is freed now; give the pages back to
     // the system rather than keep the peak resident until the next large job.
     malloc_trim(0);
-    notify_change();
   }
 }
 
@@ -169,7 +157,7 @@ void JobQueue::finish(Job& job, const md::Status& outcome) {
   if (job.state == JobState::kSucceeded) ++metrics_.jobs_finished_succeeded;
   if (job.state == JobState::kFailed) ++metrics_.jobs_finished_failed;
   if (job.state == JobState::kCancelled) ++metrics_.jobs_finished_cancelled;
-  notify_change();
+  events_.publish(job);
 }
 
 void JobQueue::run(const std::shared_ptr<Job>& job) {
@@ -184,7 +172,7 @@ void JobQueue::run(const std::shared_ptr<Job>& job) {
     ++job->version;
   }
   store_.save(*job);
-  notify_change();
+  events_.publish(*job);
   auto input = store_.read_input(*job);
   if (!input.ok()) return finish(*job, input.status());
   md::RunControl control;
@@ -201,7 +189,7 @@ void JobQueue::run(const std::shared_ptr<Job>& job) {
       }
       ++job->version;
     }
-    notify_change();
+    events_.publish(*job);
   };
   md::ProcessOptions process;
   process.input_format = job->input_format;

@@ -12,6 +12,7 @@
 
 #include "io/read_limits.h"
 #include "job.h"
+#include "job_events.h"
 #include "job_store.h"
 #include "metrics.h"
 #include "pipeline/process.h"
@@ -34,7 +35,7 @@ struct QueueOptions {
 
 class JobQueue {
  public:
-  JobQueue(QueueOptions options, JobStore& store, Metrics& metrics);
+  JobQueue(QueueOptions options, JobStore& store, JobEvents& events, Metrics& metrics);
   ~JobQueue();
 
   void start();
@@ -44,10 +45,6 @@ class JobQueue {
   std::size_t depth() const;
   std::size_t running() const;
   bool full() const;
-
-  // Waits until `job` changes past `seen_version` or `timeout` passes; returns its version.
-  uint64_t wait_for_change(const Job& job, uint64_t seen_version, std::chrono::milliseconds timeout) const;
-  void notify_change() const;
 
   // SIGTERM: no new jobs; running jobs get `grace` to finish, then are cancelled and recorded
   // as interrupted. Queued jobs stay queued on disk for the next start.
@@ -61,10 +58,10 @@ class JobQueue {
 
   QueueOptions options_;
   JobStore& store_;
+  JobEvents& events_;  // every change of a job is published here
   Metrics& metrics_;
   mutable std::mutex mutex_;
   mutable std::condition_variable work_ready_;
-  mutable std::condition_variable changed_;
   std::deque<std::shared_ptr<Job>> queue_;
   std::vector<std::shared_ptr<Job>> active_;
   std::vector<std::thread> workers_;

@@ -51,11 +51,12 @@ int main(int argc, char** argv) {
   queue_options.threads_per_job = config->threads_per_job;
   queue_options.capacity = std::max(config->queue_size, recovered.value().size());
   queue_options.limits.limit_vertices(config->max_vertices);
-  mds::JobQueue queue(queue_options, store, metrics);
+  mds::LocalJobEvents events;
+  mds::JobQueue queue(queue_options, store, events, metrics);
   for (const auto& job : recovered.value()) queue.submit(job);
   queue.start();
 
-  mds::Api api(*config, store, queue, metrics);
+  mds::Api api(*config, store, queue, events, metrics);
   mds::HttpServer http(*config, api, metrics);
   if (!http.bind()) return 1;
   mds::log_info("meshdenoise-server listening on http://" + config->host + ":" + std::to_string(http.port()) +

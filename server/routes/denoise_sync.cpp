@@ -11,7 +11,7 @@ namespace {
 std::optional<ApiResponse> wait_for_sync_job(Api& api, const ApiRequest& r, const std::shared_ptr<Job>& job) {
   uint64_t seen = ~uint64_t{0};
   for (;;) {
-    seen = api.queue.wait_for_change(*job, seen, std::chrono::milliseconds(250));
+    seen = api.events.wait(*job, seen, std::chrono::milliseconds(250));
     const JobState state = state_of(*job);
     if (is_terminal(state)) return std::nullopt;
     if (r.client_gone && r.client_gone()) {

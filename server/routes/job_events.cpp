@@ -34,7 +34,7 @@ ApiResponse job_events(Api& api, const ApiRequest& r) {
         break;
       }
       // Short waits, so that a shutdown is seen within a quarter second.
-      const uint64_t version = api.queue.wait_for_change(*job, seen, std::chrono::milliseconds(250));
+      const uint64_t version = api.events.wait(*job, seen, std::chrono::milliseconds(250));
       if (version == seen) {  // nothing new: every 15 s a comment keeps proxies from closing the stream
         if (std::chrono::steady_clock::now() - last_write < std::chrono::seconds(15)) continue;
         if (!write(": keep-alive\n\n")) break;
