@@ -51,13 +51,6 @@ nlohmann::json methods_info_json() {
   return list;
 }
 
-std::vector<std::string> format_list(bool output_only) {
-  std::vector<std::string> names;
-  for (md::MeshFormat f : md::all_formats())
-    if (f.spec().keeps_saliency || !output_only) names.emplace_back(f.spec().name);
-  return names;
-}
-
 nlohmann::json table_schema_document() {
   std::vector<std::string> names;
   std::set<std::string> fields;
@@ -86,8 +79,8 @@ nlohmann::json table_schema_document() {
        "Generated from the method table (core/denoise/methods/) and the format table (core/io/formats/) by "
        "meshdenoise-server --print-table-schema; do not edit. GET /v1/info serves the same tables."},
       {"$defs",
-       {{"InputFormat", {{"type", "string"}, {"enum", format_list(false)}}},
-        {"OutputFormat", {{"type", "string"}, {"enum", format_list(true)}}},
+       {{"InputFormat", {{"type", "string"}, {"enum", md::format_name_list(false)}}},
+        {"OutputFormat", {{"type", "string"}, {"enum", md::format_name_list(true)}}},
         {"ContentType",
          {{"description", "The content type of each format, for uploads and results."},
           {"enum",

@@ -15,8 +15,6 @@ namespace mds {
 nlohmann::json param_schema(const md::ParamSpec& param);
 // GET /v1/info `methods`: name, default, description, parameters, stages.
 nlohmann::json methods_info_json();
-// Format names: every format (input), or those that keep the saliency (the service's outputs).
-std::vector<std::string> format_list(bool output_only);
 // The JSON Schema document checked in as proto/tables.schema.json (meshdenoise-server
 // --print-table-schema writes it; a test compares the two).
 nlohmann::json table_schema_document();

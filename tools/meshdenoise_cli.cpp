@@ -46,12 +46,6 @@ std::string flag_of(std::string name) {
   return "--" + name;
 }
 
-std::string number_text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
 // "ntf: N: outer iterations (40 iterations, [0, 1000]); laplacian, amcf: ..." for one parameter
 // name, methods that describe it alike named together.
 std::string param_help(const std::string& name) {
@@ -59,10 +53,8 @@ std::string param_help(const std::string& name) {
   for (const md::MethodSpec* m : md::all_methods()) {
     const md::ParamSpec* p = md::find_param(*m, name);
     if (!p) continue;
-    const std::string text = p->description + " (" + number_text(p->default_value) +
-                             (p->unit.empty() ? "" : " " + p->unit) + ", " + (p->min_exclusive ? "(" : "[") +
-                             number_text(p->min) + ", " + number_text(p->max) +
-                             (p->max_exclusive ? ")" : "]") + ")";
+    const std::string text = p->description + " (" + md::number_text(p->default_value) +
+                             (p->unit.empty() ? "" : " " + p->unit) + ", " + md::range_text(*p) + ")";
     auto same = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == text; });
     if (same == groups.end())
       groups.push_back({text, m->name});

@@ -12,8 +12,6 @@ namespace md {
 // The list the build generates from core/denoise/methods/*.cpp (method_list.cpp.in).
 const std::vector<const MethodSpec*>& registered_methods();
 
-namespace {
-
 std::string number_text(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.10g", v);
@@ -24,6 +22,8 @@ std::string range_text(const ParamSpec& p) {
   return std::string(p.min_exclusive ? "(" : "[") + number_text(p.min) + ", " + number_text(p.max) +
          (p.max_exclusive ? ")" : "]");
 }
+
+namespace {
 
 Status out_of_range(const ParamSpec& p, std::string_view got) {
   return Unprocessable("parameter " + p.name + " must be " +

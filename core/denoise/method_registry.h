@@ -59,6 +59,10 @@ std::string method_names();  // "adaptive, amcf, ..." for messages
 ParamSpec crease_angle_param(std::string description);
 const ParamSpec* find_param(const MethodSpec& method, std::string_view name);
 
+// A value and a range as messages and help print them: "0.6307", "(0, 180)", "[0, 1000]".
+std::string number_text(double value);
+std::string range_text(const ParamSpec& param);
+
 // Every parameter of `method` at its default.
 ParamValues default_params(const MethodSpec& method);
 // `text` as a value of `param`, range-checked. kUnprocessable names the parameter and its range.

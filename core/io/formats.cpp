@@ -45,12 +45,18 @@ std::optional<MeshFormat> format_from_content_type(std::string_view type) {
 const char* format_name(MeshFormat format) { return format.spec().name.data(); }
 const char* content_type(MeshFormat format) { return format.spec().content_type.data(); }
 
-std::string format_names(bool keeping_saliency_only, std::string_view separator) {
-  std::string names;
+std::vector<std::string> format_name_list(bool keeping_saliency_only) {
+  std::vector<std::string> names;
   for (MeshFormat f : all_formats())
-    if (f.spec().keeps_saliency || !keeping_saliency_only)
-      names += (names.empty() ? "" : std::string(separator)) + std::string(f.spec().name);
+    if (f.spec().keeps_saliency || !keeping_saliency_only) names.emplace_back(f.spec().name);
   return names;
+}
+
+std::string format_names(bool keeping_saliency_only, std::string_view separator) {
+  std::string joined;
+  for (const std::string& name : format_name_list(keeping_saliency_only))
+    joined += (joined.empty() ? "" : std::string(separator)) + name;
+  return joined;
 }
 
 }  // namespace md

@@ -60,7 +60,9 @@ std::optional<MeshFormat> format_from_extension(std::string_view path);     // "
 std::optional<MeshFormat> format_from_content_type(std::string_view type);  // parameters after ';' ignored
 const char* format_name(MeshFormat format);
 const char* content_type(MeshFormat format);
-// "drc, glb, gltf" (every format, or those that keep the saliency) for messages and help.
+// The names of every format, or of those that keep the saliency (the service's outputs).
+std::vector<std::string> format_name_list(bool keeping_saliency_only = false);
+// The same joined, "drc, glb, gltf", for messages and help.
 std::string format_names(bool keeping_saliency_only = false, std::string_view separator = ", ");
 
 }  // namespace md
