@@ -123,7 +123,9 @@ paths:
         `cancelled`), `id:` a change counter, and `data:` the Job JSON; at most ten events a
         second, each with the job as it is when sent. The stream ends after the terminal event,
         or with `event: shutdown` (the Job JSON as it stands) when the server shuts down; the
-        job itself is not lost (reconnect, or poll). A comment line is sent every 15 s of silence.
+        job itself is not lost (reconnect, or poll), or with `event: deleted` (the job as last
+        seen) when the job is deleted meanwhile. Any replica of a cluster follows a job that
+        another one runs. A comment line is sent every 15 s of silence.
       responses:
         '200':
           description: The event stream.
@@ -354,7 +356,7 @@ components:
           additionalProperties: {type: number, minimum: 0}
     Job:
       type: object
-      required: [id, state, progress, stage, iteration, iterations_total, queue_position, created_at, parameters, input, links]
+      required: [id, state, progress, stage, iteration, iterations_total, queue_position, attempts, created_at, parameters, input, links]
       properties:
         id: {type: string, pattern: '^[0-9a-f]{32}$'}
         state: {type: string, enum: [queued, running, succeeded, failed, cancelled]}
@@ -362,7 +364,8 @@ components:
         stage: {type: string, description: 'queued, reading, denoise, saliency, writing, or the terminal state'}
         iteration: {type: integer, minimum: 0}
         iterations_total: {type: integer, minimum: 0}
-        queue_position: {type: integer, minimum: -1, description: 0-based place in the queue; -1 when not queued.}
+        queue_position: {type: integer, minimum: -1, description: 0-based place in the queue (of the cluster); -1 when not queued.}
+        attempts: {type: integer, minimum: 0, description: 'Runs begun. A run cut off by a lost replica or a restart is begun again from the stored input, up to the server''s --max-attempts.'}
         created_at: {type: string, format: date-time}
         started_at: {type: string, format: date-time}
         finished_at: {type: string, format: date-time}
@@ -396,6 +399,7 @@ components:
           iteration: 21
           iterations_total: 40
           queue_position: -1
+          attempts: 1
           created_at: '2026-12-14T02:41:44Z'
           started_at: '2026-12-14T02:41:44Z'
           parameters: {method: ntf, crease_angle: 10, iterations: 40, tensor_iterations: 3, stop_tolerance: 0, output: glb, draco: false}

@@ -10,11 +10,13 @@ add_library(meshdenoise_service STATIC
   ${ROUTE_SOURCES}
   ${CMAKE_CURRENT_BINARY_DIR}/route_list.cpp
   problem.cpp
-  job.cpp
+  job_params.cpp
+  job_record.cpp
   table_json.cpp
-  job_store.cpp
+  disk_job_store.cpp
   job_events.cpp
-  job_queue.cpp
+  job_runner.cpp
+  backend.cpp
   metrics.cpp
   api.cpp
   config.cpp

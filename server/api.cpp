@@ -40,19 +40,7 @@ ApiResponse json_response(int status, const nlohmann::json& j) {
   return r;
 }
 
-JobState state_of(const Job& job) {
-  std::lock_guard<std::mutex> lock(job.mutex);
-  return job.state;
-}
-
-uint64_t version_of(const Job& job) {
-  std::lock_guard<std::mutex> lock(job.mutex);
-  return job.version;
-}
-
-ApiResponse no_such_job(const ApiRequest& r) {
-  return problem_response(make_problem(404, "no job " + r.id.substr(0, 64)), r.path);
-}
+ApiResponse job_response(const JobRecord& job, int status) { return json_response(status, job_to_json(job)); }
 
 namespace {
 
@@ -70,11 +58,11 @@ std::string ApiRequest::header(const std::string& lower_name) const {
   return it == headers.end() ? std::string() : it->second;
 }
 
-Api::Api(const ServerConfig& server_config, JobStore& job_store, JobQueue& job_queue, JobEvents& job_events,
+Api::Api(const ServerConfig& server_config, JobStore& job_store, JobRunner& job_runner, JobEvents& job_events,
          Metrics& server_metrics)
     : config(server_config),
       store(job_store),
-      queue(job_queue),
+      runner(job_runner),
       events(job_events),
       metrics(server_metrics) {}
 
@@ -97,13 +85,14 @@ md::Status check_idempotency_key(const std::string& key) {
 
 }  // namespace
 
-md::Status Api::same_request(const Job& first, const JobParams& params, md::MeshFormat format,
-                             const std::string& body) const {
+md::Status Api::same_request(const JobRecord& first, const JobParams& params, md::MeshFormat format,
+                             const std::string& body) {
   const std::string differs =
       "Idempotency-Key was used for a different request (job " + first.id + "); use a new key for a new job";
-  if (first.input_format != format || first.params.to_json() != params.to_json())
+  if (first.input_format != format || first.params.to_json() != params.to_json() ||
+      first.input_bytes != body.size())
     return md::Unprocessable(differs);
-  MD_ASSIGN_OR_RETURN(const std::string stored, store.read_input(first));
+  MD_ASSIGN_OR_RETURN(const std::string stored, store.read_input(first.id));
   return stored == body ? md::Status::Ok() : md::Unprocessable(differs);
 }
 
@@ -122,44 +111,40 @@ md::StatusOr<JobStore::Created> Api::accept_upload(const ApiRequest& r, std::siz
   MD_ASSIGN_OR_RETURN(JobParams params, parse_params(r.fields, *format));
   params.max_vertices = max_vertices;
   // A retried request gets its job, however full the queue is now.
-  if (std::shared_ptr<Job> first = key.empty() ? nullptr : store.find_by_key(key)) {
-    MD_RETURN_IF_ERROR(same_request(*first, params, *format, r.body));
-    return JobStore::Created{first, true};
+  if (!key.empty()) {
+    MD_ASSIGN_OR_RETURN(const std::optional<JobRecord> first, store.find_by_key(key));
+    if (first) {
+      MD_RETURN_IF_ERROR(same_request(*first, params, *format, r.body));
+      return JobStore::Created{*first, true};
+    }
   }
-  if (queue.draining()) return md::Unavailable("the server is shutting down; retry on another instance");
-  if (queue.full()) return md::Unavailable("the job queue is full; retry later");
+  if (runner.draining()) return md::Unavailable("the server is shutting down; retry on another instance");
   // Only the first bytes are looked at here: reading the mesh is the worker's.
   MD_RETURN_IF_ERROR(md::format_spec(*format).check_signature(r.body));
-  auto created = store.create(params, *format, r.body, key);
-  if (!created.ok())
-    return md::Status(created.status().code(), "cannot store the upload: " + created.status().message());
-  if (created.value().existed) {  // the same key raced in from another request
-    MD_RETURN_IF_ERROR(same_request(*created.value().job, params, *format, r.body));
-    return created;
-  }
-  const std::shared_ptr<Job>& job = created.value().job;
-  if (!queue.submit(job)) {
-    store.remove(job->id);
-    return md::Unavailable("the job queue is full; retry later");
-  }
+  MD_ASSIGN_OR_RETURN(JobStore::Created created,
+                      store.create({params, *format, r.body, key, config.queue_size}));
+  if (created.existed)  // the same key raced in from another request
+    MD_RETURN_IF_ERROR(same_request(created.job, params, *format, r.body));
   metrics.upload_bytes.observe(static_cast<double>(r.body.size()));
   return created;
 }
 
-ApiResponse Api::job_response(const Job& job, int status) {
-  return json_response(status, job_to_json(job, queue.position(job)));
+md::StatusOr<JobRecord> Api::find_job(const ApiRequest& r) {
+  auto job = store.get(r.id);
+  if (!job.ok() && job.status().code() == md::StatusCode::kNotFound)
+    return md::NotFound("no job " + r.id.substr(0, 64));
+  return job;
 }
 
-ApiResponse Api::result_response(const Job& job, const ApiRequest& r) {
-  const JobState state = state_of(job);
-  if (state != JobState::kSucceeded)
-    return problem_response(make_problem(409, std::string("the job is ") + state_name(state) +
+ApiResponse Api::result_response(const JobRecord& job, const ApiRequest& r) {
+  if (job.state != JobState::kSucceeded)
+    return problem_response(make_problem(409, std::string("the job is ") + state_name(job.state) +
                                                   "; the result is available once it has succeeded"),
                             r.path);
+  auto source = store.open_result(job.id);
+  if (!source.ok()) return status_response(source.status(), r.path);
   ApiResponse res;
-  res.source = store.open_result(job);
-  if (!res.source)
-    return problem_response(make_problem(404, "the result has expired or was deleted"), r.path);
+  res.source = std::move(source).value();
   res.content_type = md::content_type(job.params.output);
   res.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + job.id + "_denoised." +
                                                       md::format_name(job.params.output) + "\"");

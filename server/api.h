@@ -8,7 +8,8 @@
 #include <vector>
 
 #include "config.h"
-#include "job_queue.h"
+#include "job_events.h"
+#include "job_runner.h"
 #include "job_store.h"
 #include "metrics.h"
 
@@ -49,11 +50,11 @@ ApiResponse problem_response(const Problem& p, const std::string& instance = "")
 // else the magic bytes of an application/octet-stream body. None when nothing names one.
 std::optional<md::MeshFormat> upload_format(const ApiRequest& r);
 
-// What every endpoint shares: the configuration, the store, the queue, the metrics and the
+// What every endpoint shares: the configuration, the store, the runner, the metrics and the
 // event streams. The endpoints themselves are one file each in server/routes/ (route.h).
 class Api {
  public:
-  Api(const ServerConfig& server_config, JobStore& job_store, JobQueue& job_queue, JobEvents& job_events,
+  Api(const ServerConfig& server_config, JobStore& job_store, JobRunner& job_runner, JobEvents& job_events,
       Metrics& server_metrics);
 
   // With an API key configured: true when the request carries it (constant-time comparison).
@@ -65,10 +66,11 @@ class Api {
       const ApiRequest& r, std::size_t max_vertices,
       const std::optional<std::string>& idempotency_key = std::nullopt);
   // Ok when `params`, `format` and `body` are those `first` was created with.
-  md::Status same_request(const Job& first, const JobParams& params, md::MeshFormat format,
-                          const std::string& body) const;
-  ApiResponse job_response(const Job& job, int status);              // the job resource
-  ApiResponse result_response(const Job& job, const ApiRequest& r);  // its result, or why there is none
+  md::Status same_request(const JobRecord& first, const JobParams& params, md::MeshFormat format,
+                          const std::string& body);
+  // The job {id} of the request: 404 for an unknown one, 503 when the store cannot be reached.
+  md::StatusOr<JobRecord> find_job(const ApiRequest& r);
+  ApiResponse result_response(const JobRecord& job, const ApiRequest& r);  // its result, or why there is none
 
   // Shutdown: every event stream sends a final "shutdown" event and ends; waits for them
   // until `deadline` (a client that does not read may keep its stream past it).
@@ -76,7 +78,7 @@ class Api {
 
   const ServerConfig& config;
   JobStore& store;
-  JobQueue& queue;
+  JobRunner& runner;
   JobEvents& events;
   Metrics& metrics;
   std::atomic<std::size_t> sse_clients{0};  // open event streams
@@ -84,8 +86,6 @@ class Api {
 };
 
 ApiResponse json_response(int status, const nlohmann::json& j);
-ApiResponse no_such_job(const ApiRequest& r);
-JobState state_of(const Job& job);
-uint64_t version_of(const Job& job);
+ApiResponse job_response(const JobRecord& job, int status);  // the job resource
 
 }  // namespace mds

@@ -2,8 +2,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <cstring>
+#include <random>
 
 namespace mds {
 
@@ -15,6 +20,20 @@ bool is_loopback_host(const std::string& host) {
 
 namespace {
 
+// The host name (a pod's name in Kubernetes) and 4 random hex digits: two processes on one host
+// are two replicas.
+std::string default_replica_id() {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0 || host[0] == '\0') std::strcpy(host, "replica");
+  std::string id;
+  for (const char* p = host; *p && id.size() < 48; ++p)
+    id += std::isalnum(static_cast<unsigned char>(*p)) || *p == '-' || *p == '.' ? *p : '-';
+  std::random_device device;
+  char suffix[8];
+  std::snprintf(suffix, sizeof suffix, "-%04x", static_cast<unsigned>(device() & 0xFFFF));
+  return id + suffix;
+}
+
 // The settings that only make sense together; "" when they do.
 std::string inconsistency(ServerConfig& c) {
   const int long_slots = c.http_threads - reserved_http_threads(c.http_threads);
@@ -23,6 +42,12 @@ std::string inconsistency(ServerConfig& c) {
     return "--max-sse-clients " + std::to_string(c.max_sse_clients) + " must be at most " +
            std::to_string(long_slots) + " with --http-threads " + std::to_string(c.http_threads) + ": " +
            std::to_string(reserved_http_threads(c.http_threads)) + " threads stay free for probes and polls";
+  if (c.replica_id.empty()) c.replica_id = default_replica_id();
+  const bool plain_name =
+      c.replica_id.size() <= 64 && std::all_of(c.replica_id.begin(), c.replica_id.end(), [](char ch) {
+        return std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.';
+      });
+  if (!plain_name) return "--replica-id must be 1 to 64 letters, digits, '-', '_' or '.'";
   if (!is_loopback_host(c.host) && c.api_key.empty() && !c.allow_unauthenticated)
     return "refusing to serve " + c.host +
            " without an API key: anyone who reaches it could use it. Set one with "
@@ -69,7 +94,17 @@ std::optional<ServerConfig> parse_config(int argc, char** argv, int& exit_code) 
   opt("--io-timeout", c.io_timeout_seconds, "MESHDENOISE_IO_TIMEOUT",
       "seconds one body read or answer write may wait")
       ->check(CLI::Range(1, 3600));
-  opt("--data-dir", c.data_dir, "MESHDENOISE_DATA_DIR", "job store folder");
+  opt("--data-dir", c.data_dir, "MESHDENOISE_DATA_DIR", "job store folder (the embedded store)");
+  opt("--database-url", c.database_url, "MESHDENOISE_DATABASE_URL",
+      "PostgreSQL job store shared by replicas, e.g. postgresql://meshdenoise@db:5432/meshdenoise");
+  opt("--replica-id", c.replica_id, "MESHDENOISE_REPLICA_ID",
+      "this replica's name in the store and /metrics (default: host name and a random suffix)");
+  opt("--lease-seconds", c.lease_seconds, "MESHDENOISE_LEASE_SECONDS",
+      "cluster: a running job whose replica has not renewed it for this long is run again")
+      ->check(CLI::Range(2, 3600));
+  opt("--max-attempts", c.max_attempts, "MESHDENOISE_MAX_ATTEMPTS",
+      "runs of a job cut off by a lost replica or a restart before it fails")
+      ->check(CLI::Range(1, 100));
   opt("--retention", c.retention_seconds, "MESHDENOISE_RETENTION", "seconds finished jobs are kept")
       ->check(CLI::Range(1, 1 << 30));
   opt("--shutdown-grace", c.shutdown_grace_seconds, "MESHDENOISE_SHUTDOWN_GRACE",

@@ -24,12 +24,16 @@ struct ServerConfig {
   int header_timeout_seconds = 10;              // for a whole request head
   int idle_timeout_seconds = 5;                 // keep-alive wait for the next request
   int io_timeout_seconds = 30;                  // one read of a body or one write of an answer
-  std::string data_dir = "data";                // job store folder
-  int retention_seconds = 24 * 3600;            // finished jobs are deleted after this
-  int shutdown_grace_seconds = 30;              // SIGTERM: time running jobs get to finish
-  std::string api_key;                          // when set, required on all but /healthz /readyz /metrics
-  bool allow_unauthenticated = false;           // serve beyond loopback without a key (refused otherwise)
-  bool log_json = false;                        // one JSON object per log line
+  std::string data_dir = "data";                // job store folder (without --database-url)
+  std::string database_url;                     // libpq URI of a shared PostgreSQL job store (a cluster)
+  std::string replica_id;              // this replica's name in the store and /metrics (default: host-random)
+  int lease_seconds = 15;              // a running job's lease (cluster): re-run when it runs out
+  int max_attempts = 3;                // runs of a job cut off by a lost replica before it fails
+  int retention_seconds = 24 * 3600;   // finished jobs are deleted after this
+  int shutdown_grace_seconds = 30;     // SIGTERM: time running jobs get to finish
+  std::string api_key;                 // when set, required on all but /healthz /readyz /metrics
+  bool allow_unauthenticated = false;  // serve beyond loopback without a key (refused otherwise)
+  bool log_json = false;               // one JSON object per log line
   std::string log_level = "info";
   bool print_routes = false;        // print every route and exit (for the API tests)
   bool print_table_schema = false;  // print proto/tables.schema.json as the method table makes it, and exit

@@ -1,39 +1,65 @@
-// The event fan-out: a job's change is published, and readers (event streams, synchronous
-// requests) wait for the next change of one job. An interface, passed in: in one process it is
-// a condition variable (LocalJobEvents); across replicas it is what the shared store announces.
+// The event fan-out: a store announces that a job changed (or that the queue gained work), and
+// readers (event streams, synchronous requests, idle workers) wait on a subscription to it. An
+// interface, passed in: in one process announcements go straight to the subscribers
+// (LocalJobEvents); across replicas they travel through the database (PgJobEvents).
 #pragma once
 
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <mutex>
-
-#include "job.h"
+#include <string>
 
 namespace mds {
+
+// The topic a store announces when a job is queued: idle workers subscribe to it.
+inline const std::string kQueueTopic = "queue";
+
+class JobSubscription {
+ public:
+  virtual ~JobSubscription() = default;
+  // True as soon as the topic was announced (or wake_all() was called) since the subscription
+  // was made or the last wait returned true; false after `timeout` otherwise.
+  virtual bool wait(std::chrono::milliseconds timeout) = 0;
+};
 
 class JobEvents {
  public:
   virtual ~JobEvents() = default;
-  // `job` changed: its version was bumped.
-  virtual void publish(const Job& job) = 0;
-  // Every waiter returns now (shutdown).
+  // `topic` (a job id or kQueueTopic) changed.
+  virtual void publish(const std::string& topic) = 0;
+  // Subscribe before reading the state, so no announcement between the read and the wait is lost.
+  virtual std::unique_ptr<JobSubscription> subscribe(const std::string& topic) = 0;
+  // Every subscriber's wait returns now (shutdown, or announcements that may have been lost).
   virtual void wake_all() = 0;
-  // Waits until `job`'s version is other than `seen`, `timeout` passes or wake_all() is called;
-  // returns its version then.
-  virtual uint64_t wait(const Job& job, uint64_t seen, std::chrono::milliseconds timeout) = 0;
+};
+
+// Subscribers by topic in one process; what both implementations deliver to.
+class EventHub {
+ public:
+  void deliver(const std::string& topic);
+  void wake_all();
+  std::unique_ptr<JobSubscription> subscribe(const std::string& topic);
+
+ private:
+  class Subscription;
+  std::mutex mutex_;
+  std::condition_variable announced_;
+  std::multimap<std::string, Subscription*> subscribers_;
 };
 
 class LocalJobEvents final : public JobEvents {
  public:
-  void publish(const Job& job) override;
-  void wake_all() override;
-  uint64_t wait(const Job& job, uint64_t seen, std::chrono::milliseconds timeout) override;
+  void publish(const std::string& topic) override { hub_.deliver(topic); }
+  std::unique_ptr<JobSubscription> subscribe(const std::string& topic) override {
+    return hub_.subscribe(topic);
+  }
+  void wake_all() override { hub_.wake_all(); }
 
  private:
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  uint64_t wake_generation_ = 0;  // bumped by wake_all()
+  EventHub hub_;
 };
 
 }  // namespace mds

@@ -1,29 +1,26 @@
-// The embedded job store: one folder per job under <data_dir>/jobs/<id>/ holding the upload
-// (input.<fmt>), the job record (job.json) and the result (result.<fmt>). Every file is written
-// atomically (temporary file, fsync, rename, fsync of the folder), so after a crash a file is
-// either whole or absent. Paths are built only from ids this store generated.
+// Where jobs live: the interface the API and the workers use, with two implementations chosen at
+// start (DiskJobStore, the embedded default; PgJobStore, shared by a cluster of replicas). Every
+// call takes and returns plain snapshots (JobRecord); every change is announced on the JobEvents
+// the store was given. Failures are core Statuses: kNotFound (no such job, or no longer the
+// caller's), kUnavailable (try again: the store cannot be reached or written), kResourceExhausted
+// (no space).
 #pragma once
 
-#include <chrono>
-#include <filesystem>
+#include <cstddef>
 #include <map>
 #include <memory>
-#include <mutex>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include "job.h"
+#include "job_record.h"
 #include "util/status.h"
 
 namespace mds {
 
-struct StoreOptions {
-  std::filesystem::path data_dir = "data";    // created if missing
-  std::chrono::seconds retention{24 * 3600};  // finished jobs are deleted this long after finishing
-};
-
-// Why a write failed, for the HTTP status: no space (507) or any other I/O failure (503).
-// Bytes read in pieces, so that a large result is sent without being held in memory.
+// Bytes read in pieces, so that a large result is sent without being held in memory. Stays
+// readable to the end even when its job is deleted meanwhile.
 class ByteSource {
  public:
   virtual ~ByteSource() = default;
@@ -32,62 +29,61 @@ class ByteSource {
   virtual bool read(std::size_t offset, std::size_t n, std::string& out) const = 0;
 };
 
-class JobStore {
- public:
-  explicit JobStore(StoreOptions options);
-
-  // Creates the folders and loads the jobs already there. Jobs that were queued come back
-  // queued (returned, oldest first, for the queue); jobs that were running fail with the
-  // reason "interrupted"; a result without a finished record is discarded.
-  md::StatusOr<std::vector<std::shared_ptr<Job>>> open();
-
-  // A new queued job with a fresh 128-bit random id; its input and record are on disk when
-  // this returns. With an idempotency key that a job kept by the store already has, that job
-  // instead (`existed`; the caller compares the requests): one job per key, also when two
-  // requests with it race. kResourceExhausted when the disk is full, kUnavailable when it
-  // cannot be written otherwise.
-  struct Created {
-    std::shared_ptr<Job> job;
-    bool existed = false;
-  };
-  md::StatusOr<Created> create(const JobParams& params, md::MeshFormat input_format, std::string_view input,
-                               const std::string& idempotency_key = "");
-
-  std::shared_ptr<Job> find(const std::string& id) const;  // null for unknown or malformed ids
-  std::shared_ptr<Job> find_by_key(const std::string& idempotency_key) const;  // null when no job has it
-
-  // Persists the job's record (after a state change). Returns false on an I/O failure. A job
-  // removed meanwhile is not written again.
-  md::Status save(const Job& job);
-  md::Status save_result(Job& job, const std::string& bytes);  // kCancelled when the job was deleted
-  // The result, open: it stays readable to the end even if the job is removed meanwhile.
-  // Null when there is none (not finished, expired or deleted).
-  std::shared_ptr<const ByteSource> open_result(const Job& job) const;
-  md::StatusOr<std::string> read_input(const Job& job) const;
-  // Whether a write to the data folder succeeds now (a small probe file, at most once a second).
-  bool writable() const;
-
-  void remove(const std::string& id);         // the job and its files, for good
-  std::size_t expire(Clock::time_point now);  // removes finished jobs past the retention
-  std::map<JobState, std::size_t> count_by_state() const;
-  std::size_t size() const;
-
- private:
-  std::filesystem::path job_dir(const std::string& id) const;
-  std::filesystem::path result_path(const Job& job) const;
-  std::shared_ptr<Job> load(const std::filesystem::path& dir);
-
-  StoreOptions options_;
-  mutable std::mutex mutex_;
-  std::map<std::string, std::shared_ptr<Job>> jobs_;
-  std::map<std::string, std::string> keys_;  // idempotency key -> job id, for the jobs in jobs_
-  mutable std::mutex probe_mutex_;
-  mutable std::chrono::steady_clock::time_point probed_at_{};
-  mutable bool probe_ok_ = true;
+struct NewJob {
+  JobParams params;
+  md::MeshFormat input_format = md::MeshFormat::kGlb;
+  std::string_view input;
+  std::string idempotency_key;      // empty: none
+  std::size_t queue_capacity = 64;  // refused (kUnavailable) with this many jobs queued (in the cluster)
 };
 
-// 32 lowercase hex digits from 128 bits of the OS random source.
-std::string random_job_id();
-bool is_valid_job_id(const std::string& id);
+// What a worker's heartbeat learns of the jobs it runs.
+struct Heartbeat {
+  std::vector<std::string> cancel;  // DELETE was asked: stop, and record it cancelled
+  std::vector<std::string> lost;    // no longer this worker's (lease lost, deleted): stop, record nothing
+};
+
+class JobStore {
+ public:
+  virtual ~JobStore() = default;
+
+  // --- The API's side ---
+  // A new queued job, its input stored. With an idempotency key a job already has, that job
+  // instead (`existed`; the caller compares the requests): one job per key, also when two
+  // requests with it race.
+  struct Created {
+    JobRecord job;
+    bool existed = false;
+  };
+  virtual md::StatusOr<Created> create(const NewJob& job) = 0;
+  virtual md::StatusOr<JobRecord> get(const std::string& id) = 0;
+  virtual md::StatusOr<std::optional<JobRecord>> find_by_key(const std::string& idempotency_key) = 0;
+  virtual md::StatusOr<std::string> read_input(const std::string& id) = 0;
+  // kNotFound when the job has no result (not succeeded, expired or deleted).
+  virtual md::StatusOr<std::shared_ptr<const ByteSource>> open_result(const std::string& id) = 0;
+  // Queued: cancelled at once. Running: cancel_requested, and its worker stops at its next
+  // heartbeat. Finished: unchanged. Returns the record after.
+  virtual md::StatusOr<JobRecord> cancel(const std::string& id) = 0;
+  virtual md::Status remove(const std::string& id) = 0;  // the job and its bytes, for good
+  virtual md::StatusOr<std::size_t> expire() = 0;        // removes finished jobs past the retention
+  virtual md::StatusOr<std::map<JobState, std::size_t>> count_by_state() = 0;
+  virtual md::Status ready() = 0;  // whether a submission could be stored now
+
+  // --- The workers' side ---
+  // The oldest queued job, now running as `owner`'s (attempts counted); none when none is queued.
+  virtual md::StatusOr<std::optional<JobRecord>> claim(const std::string& owner) = 0;
+  // Progress of a running job (state, stage, iterations, progress) by the worker that claimed
+  // it; kNotFound when it is no longer that worker's.
+  virtual md::Status update(const JobRecord& job) = 0;
+  // Renews the lease of `running` (ids of `owner`'s jobs) and says which to stop. Also puts
+  // back the jobs of workers whose lease ran out (or fails them after their last attempt).
+  virtual md::StatusOr<Heartbeat> heartbeat(const std::string& owner,
+                                            const std::vector<std::string>& running) = 0;
+  // The end of a run: the record's terminal state, error and statistics, and for a success its
+  // result, made visible together. kNotFound when the job is no longer this worker's.
+  virtual md::Status finish(const JobRecord& job, const std::string* result) = 0;
+  // A run given up without an outcome (shutdown): the job is queued again, this attempt not counted.
+  virtual md::Status release(const JobRecord& job) = 0;
+};
 
 }  // namespace mds

@@ -47,6 +47,7 @@ bool json_logs() { return g_json; }
 
 void log_info(const std::string& text) { spdlog::info("{}", message(text)); }
 void log_error(const std::string& text) { spdlog::error("{}", message(text)); }
+void log_warn(const std::string& text) { spdlog::warn("{}", message(text)); }
 
 void log_request(const nlohmann::json& f) {
   if (g_json) {

@@ -14,6 +14,7 @@ bool json_logs();
 
 // A message: text as is, or {"msg": text} in JSON mode.
 void log_info(const std::string& text);
+void log_warn(const std::string& text);
 void log_error(const std::string& text);
 // A request line: "id METHOD path status bytes remote", or {"http": {...}} in JSON mode.
 void log_request(const nlohmann::json& fields);

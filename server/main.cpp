@@ -1,4 +1,4 @@
-// meshdenoise-server: wiring only. Configuration -> store -> queue -> API -> HTTP, plus the
+// meshdenoise-server: wiring only. Configuration -> store -> runner -> API -> HTTP, plus the
 // signal thread (SIGTERM/SIGINT: drain, then stop) and the retention janitor.
 #include <signal.h>
 
@@ -8,10 +8,10 @@
 #include <thread>
 
 #include "api.h"
+#include "backend.h"
 #include "config.h"
 #include "http_server.h"
-#include "job_queue.h"
-#include "job_store.h"
+#include "job_runner.h"
 #include "log.h"
 #include "table_json.h"
 #include "util/huge_pages.h"
@@ -39,29 +39,30 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   signal(SIGPIPE, SIG_IGN);
 
-  mds::JobStore store({config->data_dir, std::chrono::seconds(config->retention_seconds)});
-  auto recovered = store.open();
-  if (!recovered.ok()) {
-    mds::log_error(recovered.status().message());
+  auto backend = mds::open_backend(*config);
+  if (!backend.ok()) {
+    mds::log_error(backend.status().message());
     return 1;
   }
+  mds::JobStore& store = *backend.value().store;
+  mds::JobEvents& events = *backend.value().events;
   mds::Metrics metrics;
-  mds::QueueOptions queue_options;
-  queue_options.workers = config->workers;
-  queue_options.threads_per_job = config->threads_per_job;
-  queue_options.capacity = std::max(config->queue_size, recovered.value().size());
-  queue_options.limits.limit_vertices(config->max_vertices);
-  mds::LocalJobEvents events;
-  mds::JobQueue queue(queue_options, store, events, metrics);
-  for (const auto& job : recovered.value()) queue.submit(job);
-  queue.start();
+  mds::RunnerOptions runner_options;
+  runner_options.workers = config->workers;
+  runner_options.threads_per_job = config->threads_per_job;
+  runner_options.limits.limit_vertices(config->max_vertices);
+  runner_options.owner = config->replica_id;
+  runner_options.progress_interval = backend.value().progress_interval;
+  mds::JobRunner runner(runner_options, store, events, metrics);
+  runner.start();
 
-  mds::Api api(*config, store, queue, events, metrics);
+  mds::Api api(*config, store, runner, events, metrics);
   mds::HttpServer http(*config, api, metrics);
   if (!http.bind()) return 1;
   mds::log_info("meshdenoise-server listening on http://" + config->host + ":" + std::to_string(http.port()) +
-                " (data " + config->data_dir + ", " + std::to_string(config->workers) + " workers, " +
-                std::to_string(recovered.value().size()) + " jobs re-queued)");
+                " (replica " + config->replica_id + ", " + backend.value().description + ", " +
+                std::to_string(config->workers) + " workers, " + std::to_string(backend.value().queued) +
+                " jobs queued)");
   std::printf("listening on http://%s:%d\n", config->host.c_str(), http.port());
   std::fflush(stdout);
 
@@ -73,8 +74,9 @@ int main(int argc, char** argv) {
   std::thread janitor([&] {
     std::unique_lock<std::mutex> lock(stop_mutex);
     while (!stop_cv.wait_for(lock, janitor_period, [&] { return stopping; })) {
-      const std::size_t removed = store.expire(mds::Clock::now());
-      if (removed) mds::log_info("retention: removed " + std::to_string(removed) + " finished jobs");
+      auto removed = store.expire();
+      if (removed.ok() && removed.value() > 0)
+        mds::log_info("retention: removed " + std::to_string(removed.value()) + " finished jobs");
     }
   });
   std::thread signal_thread([&] {
@@ -82,9 +84,9 @@ int main(int argc, char** argv) {
     sigwait(&signals, &sig);
     mds::log_info("signal " + std::to_string(sig) + ": draining (grace " +
                   std::to_string(config->shutdown_grace_seconds) + " s)");
-    // Running jobs get the grace to finish (queued ones stay queued for the next start); then
+    // Running jobs get the grace to finish (then go back to the queue, as queued ones stay); then
     // every event stream sends its final event, and requests still in progress get a second.
-    queue.drain(std::chrono::seconds(config->shutdown_grace_seconds));
+    runner.drain(std::chrono::seconds(config->shutdown_grace_seconds));
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
     api.close_streams(deadline);
     http.stop(deadline);

@@ -81,6 +81,8 @@ Problem problem_from_status(const md::Status& s) {
       return make_problem(503, s.message());
     case md::StatusCode::kResourceExhausted:
       return make_problem(507, s.message());
+    case md::StatusCode::kNotFound:
+      return make_problem(404, s.message());
     default:
       return make_problem(500, s.message());
   }

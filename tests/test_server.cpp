@@ -499,7 +499,7 @@ TEST_F(ServerTest, AnIdempotencyKeyGivesOneJobAndRefusesADifferentRequest) {
   EXPECT_NE(json::parse(fresh->body)["id"], id);
 }
 
-TEST_F(ServerTest, RestartAfterKill9ServesFinishedResultsAndRecordsInterruptedJobs) {
+TEST_F(ServerTest, RestartAfterKill9ServesFinishedResultsAndRunsInterruptedJobsAgain) {
   ASSERT_NO_FATAL_FAILURE(start({"--workers", "1"}));
   const json finished = submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb);
   ASSERT_EQ(wait_done(finished["id"])["state"], "succeeded");
@@ -521,12 +521,14 @@ TEST_F(ServerTest, RestartAfterKill9ServesFinishedResultsAndRecordsInterruptedJo
   auto again = client_->Get(("/v1/jobs/" + finished["id"].get<std::string>() + "/result").c_str());
   ASSERT_EQ(again->status, 200);
   EXPECT_EQ(again->body, result_before);  // byte-identical
-  const json interrupted =
-      json::parse(body_of(client_->Get(("/v1/jobs/" + running["id"].get<std::string>()).c_str())));
-  EXPECT_EQ(interrupted["state"], "failed");
-  EXPECT_NE(interrupted["error"]["detail"].get<std::string>().find("interrupted"), std::string::npos);
-  EXPECT_EQ(status_of(client_->Get(("/v1/jobs/" + running["id"].get<std::string>() + "/result").c_str())),
-            409);
+  // The job the kill cut off runs again from its stored input: its second attempt.
+  const std::string running_path = "/v1/jobs/" + running["id"].get<std::string>();
+  const json interrupted = json::parse(body_of(client_->Get(running_path.c_str())));
+  EXPECT_TRUE(interrupted["state"] == "queued" || interrupted["state"] == "running") << interrupted;
+  EXPECT_EQ(interrupted["attempts"], interrupted["state"] == "running" ? 2 : 1) << interrupted;
+  EXPECT_EQ(status_of(client_->Get((running_path + "/result").c_str())), 409);
+  EXPECT_EQ(status_of(client_->Delete(running_path.c_str())), 202);
+  EXPECT_EQ(wait_done(running["id"])["state"], "cancelled");
   EXPECT_EQ(wait_done(queued["id"])["state"], "succeeded");  // re-queued and run
 }
 

@@ -1,5 +1,7 @@
-// The job queue and store without HTTP: a core that throws or runs out of memory fails its own
-// job and nothing else; the worker goes on with the next job.
+// The runner and the stores without HTTP: a core that throws or runs out of memory fails its own
+// job and nothing else; the worker goes on with the next job. The disk store keeps its records
+// across a restart and runs a job that a restart cut off again; the event fan-out wakes a
+// subscriber on its topic only.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -8,9 +10,9 @@
 #include <stdexcept>
 #include <thread>
 
+#include "disk_job_store.h"
 #include "helpers.h"
-#include "job_queue.h"
-#include "job_store.h"
+#include "job_runner.h"
 #include "metrics.h"
 #include "server_process.h"
 
@@ -19,31 +21,33 @@ namespace {
 
 const char* kTriangleOff = "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0.1\n3 0 1 2\n3 1 3 2\n";
 
-std::shared_ptr<Job> add_job(JobStore& store, JobQueue& queue) {
-  auto created = store.create(JobParams{}, md::MeshFormat::kOff, kTriangleOff);
+std::string add_job(JobStore& store) {
+  NewJob job;
+  job.input_format = md::MeshFormat::kOff;
+  job.input = kTriangleOff;
+  auto created = store.create(job);
   EXPECT_TRUE(created.ok()) << created.status().message();
-  auto job = created.value().job;
-  EXPECT_TRUE(queue.submit(job));
-  return job;
+  return created.ok() ? created.value().job.id : "";
 }
 
-JobState wait_terminal(JobEvents& events, const Job& job) {
-  uint64_t seen = ~uint64_t{0};
+JobRecord wait_terminal(JobStore& store, JobEvents& events, const std::string& id) {
+  auto changes = events.subscribe(id);
   for (int i = 0; i < 100; ++i) {
-    seen = events.wait(job, seen, std::chrono::milliseconds(100));
-    std::lock_guard<std::mutex> lock(job.mutex);
-    if (is_terminal(job.state)) return job.state;
+    auto job = store.get(id);
+    if (job.ok() && is_terminal(job.value().state)) return job.value();
+    changes->wait(std::chrono::milliseconds(100));
   }
-  ADD_FAILURE() << "job " << job.id << " did not finish";
-  return JobState::kRunning;
+  ADD_FAILURE() << "job " << id << " did not finish";
+  return {};
 }
 
-TEST(JobQueue, ACoreThatThrowsOrRunsOutOfMemoryFailsOnlyItsJob) {
-  const auto dir = md::test::make_temp_dir("queue");
-  JobStore store({dir, std::chrono::seconds(3600)});
+TEST(JobRunner, ACoreThatThrowsOrRunsOutOfMemoryFailsOnlyItsJob) {
+  const auto dir = md::test::make_temp_dir("runner");
+  LocalJobEvents events;
+  DiskJobStore store({dir, std::chrono::seconds(3600)}, events);
   ASSERT_TRUE(store.open().ok());
   Metrics metrics;
-  QueueOptions options;
+  RunnerOptions options;
   options.workers = 1;  // one worker must survive both failures
   std::atomic<int> calls{0};
   options.process = [&](std::string input, const md::ProcessOptions& process, const md::RunControl& control) {
@@ -58,63 +62,124 @@ TEST(JobQueue, ACoreThatThrowsOrRunsOutOfMemoryFailsOnlyItsJob) {
         return md::process(std::move(input), process, control);
     }
   };
-  LocalJobEvents events;
-  JobQueue queue(options, store, events, metrics);
-  queue.start();
-  const auto oom = add_job(store, queue), bug = add_job(store, queue), odd = add_job(store, queue);
-  const auto fine = add_job(store, queue);
-  EXPECT_EQ(wait_terminal(events, *oom), JobState::kFailed);
-  EXPECT_EQ(oom->error->status, 507);
-  EXPECT_NE(oom->error->detail.find("out of memory"), std::string::npos) << oom->error->detail;
-  EXPECT_EQ(wait_terminal(events, *bug), JobState::kFailed);
-  EXPECT_EQ(bug->error->status, 500);
-  EXPECT_NE(bug->error->detail.find("a bug in the core"), std::string::npos);
-  EXPECT_EQ(wait_terminal(events, *odd), JobState::kFailed);
-  EXPECT_EQ(odd->error->status, 500);
-  EXPECT_EQ(wait_terminal(events, *fine), JobState::kSucceeded);
-  EXPECT_NE(store.open_result(*fine), nullptr);
-  EXPECT_EQ(store.open_result(*oom), nullptr);
+  JobRunner runner(options, store, events, metrics);
+  const std::string oom = add_job(store), bug = add_job(store), odd = add_job(store), fine = add_job(store);
+  runner.start();
+  const JobRecord oom_job = wait_terminal(store, events, oom);
+  EXPECT_EQ(oom_job.state, JobState::kFailed);
+  ASSERT_TRUE(oom_job.error);
+  EXPECT_EQ(oom_job.error->status, 507);
+  EXPECT_NE(oom_job.error->detail.find("out of memory"), std::string::npos) << oom_job.error->detail;
+  const JobRecord bug_job = wait_terminal(store, events, bug);
+  EXPECT_EQ(bug_job.state, JobState::kFailed);
+  ASSERT_TRUE(bug_job.error);
+  EXPECT_EQ(bug_job.error->status, 500);
+  EXPECT_NE(bug_job.error->detail.find("a bug in the core"), std::string::npos);
+  const JobRecord odd_job = wait_terminal(store, events, odd);
+  EXPECT_EQ(odd_job.state, JobState::kFailed);
+  EXPECT_EQ(odd_job.error->status, 500);
+  EXPECT_EQ(wait_terminal(store, events, fine).state, JobState::kSucceeded);
+  EXPECT_TRUE(store.open_result(fine).ok());
+  EXPECT_EQ(store.open_result(oom).status().code(), md::StatusCode::kNotFound);
   // The failures are recorded on disk too: a restart serves them as failed.
-  JobStore reopened({dir, std::chrono::seconds(3600)});
+  DiskJobStore reopened({dir, std::chrono::seconds(3600)}, events);
   ASSERT_TRUE(reopened.open().ok());
-  EXPECT_EQ(reopened.find(oom->id)->state, JobState::kFailed);
-  EXPECT_EQ(reopened.find(fine->id)->state, JobState::kSucceeded);
+  EXPECT_EQ(reopened.get(oom).value().state, JobState::kFailed);
+  EXPECT_EQ(reopened.get(fine).value().state, JobState::kSucceeded);
   std::filesystem::remove_all(dir);
 }
 
-// A waiter returns as soon as the job's version moves and is published, or on wake_all(), and
-// otherwise after its timeout.
-TEST(LocalJobEvents, AWaiterWakesOnAChangeOrOnShutdownAndOtherwiseTimesOut) {
+// A job claimed by a worker that never finished (the process was killed) is queued again when
+// the store reopens, until it has had max_attempts runs; then it fails and says why.
+TEST(DiskJobStore, AJobCutOffByARestartRunsAgainUntilItsLastAttempt) {
+  const auto dir = md::test::make_temp_dir("disk-store");
   LocalJobEvents events;
-  Job job;
-  auto waited = [&](uint64_t seen, std::chrono::milliseconds timeout,
+  std::string id;
+  for (int run = 1; run <= 3; ++run) {
+    DiskJobStore store({dir, std::chrono::seconds(3600), 2}, events);
+    ASSERT_TRUE(store.open().ok());
+    if (run == 1) id = add_job(store);
+    const JobRecord now = store.get(id).value();
+    if (run == 3) {  // two runs cut off: failed
+      EXPECT_EQ(now.state, JobState::kFailed);
+      ASSERT_TRUE(now.error);
+      EXPECT_NE(now.error->detail.find("interrupted"), std::string::npos) << now.error->detail;
+      break;
+    }
+    EXPECT_EQ(now.state, JobState::kQueued);
+    EXPECT_EQ(now.attempts, run - 1);
+    auto claimed = store.claim("replica-a");
+    ASSERT_TRUE(claimed.ok() && claimed.value());
+    EXPECT_EQ(claimed.value()->attempts, run);
+    EXPECT_EQ(claimed.value()->owner, "replica-a");
+    // Another worker's view of it: not its job.
+    JobRecord other = *claimed.value();
+    other.owner = "replica-b";
+    EXPECT_EQ(store.update(other).code(), md::StatusCode::kNotFound);
+    EXPECT_EQ(store.heartbeat("replica-b", {id}).value().lost, std::vector<std::string>{id});
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Cancelling a running job asks its worker (through the heartbeat) to stop; a queued one is
+// cancelled at once, and the queue's bound refuses a submission beyond it.
+TEST(DiskJobStore, CancelAndTheQueueBound) {
+  const auto dir = md::test::make_temp_dir("disk-cancel");
+  LocalJobEvents events;
+  DiskJobStore store({dir, std::chrono::seconds(3600)}, events);
+  ASSERT_TRUE(store.open().ok());
+  NewJob job;
+  job.input_format = md::MeshFormat::kOff;
+  job.input = kTriangleOff;
+  job.queue_capacity = 2;
+  const std::string first = store.create(job).value().job.id;
+  const std::string second = store.create(job).value().job.id;
+  EXPECT_EQ(store.create(job).status().code(), md::StatusCode::kUnavailable);
+  EXPECT_EQ(store.get(second).value().queue_position, 1);
+  const JobRecord running = *store.claim("me").value();
+  EXPECT_EQ(running.id, first);
+  EXPECT_EQ(store.get(second).value().queue_position, 0);
+  EXPECT_EQ(store.cancel(second).value().state, JobState::kCancelled);
+  const JobRecord asked = store.cancel(first).value();
+  EXPECT_EQ(asked.state, JobState::kRunning);
+  EXPECT_TRUE(asked.cancel_requested);
+  EXPECT_EQ(store.heartbeat("me", {first}).value().cancel, std::vector<std::string>{first});
+  JobRecord cancelled = running;
+  cancelled.state = JobState::kCancelled;
+  ASSERT_TRUE(store.finish(cancelled, nullptr).ok());
+  EXPECT_EQ(store.get(first).value().state, JobState::kCancelled);
+  EXPECT_EQ(store.finish(cancelled, nullptr).code(), md::StatusCode::kNotFound);  // once only
+  std::filesystem::remove_all(dir);
+}
+
+// A subscriber wakes as soon as its topic is announced, or on wake_all(), and otherwise after its
+// timeout; an announcement made before its wait is not lost, one of another topic does not wake it.
+TEST(LocalJobEvents, ASubscriberWakesOnItsTopicOrOnShutdownAndOtherwiseTimesOut) {
+  LocalJobEvents events;
+  auto waited = [&](JobSubscription& sub, std::chrono::milliseconds timeout,
                     const std::function<void()>& meanwhile) {
     const auto start = std::chrono::steady_clock::now();
     std::thread other([&] {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       meanwhile();
     });
-    const uint64_t version = events.wait(job, seen, timeout);
+    const bool woke = sub.wait(timeout);
     other.join();
-    return std::make_pair(version,
+    return std::make_pair(woke,
                           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   };
-  const auto changed = waited(0, std::chrono::seconds(5), [&] {
-    {
-      std::lock_guard<std::mutex> lock(job.mutex);
-      ++job.version;
-    }
-    events.publish(job);
-  });
-  EXPECT_EQ(changed.first, 1u);
+  auto sub = events.subscribe("job-a");
+  const auto changed = waited(*sub, std::chrono::seconds(5), [&] { events.publish("job-a"); });
+  EXPECT_TRUE(changed.first);
   EXPECT_LT(changed.second, 2.0);
-  const auto woken = waited(1, std::chrono::seconds(5), [&] { events.wake_all(); });
-  EXPECT_EQ(woken.first, 1u);
+  const auto woken = waited(*sub, std::chrono::seconds(5), [&] { events.wake_all(); });
+  EXPECT_TRUE(woken.first);
   EXPECT_LT(woken.second, 2.0);
-  const auto quiet = waited(1, std::chrono::milliseconds(300), [] {});
-  EXPECT_EQ(quiet.first, 1u);
-  EXPECT_GE(quiet.second, 0.29);
-  EXPECT_EQ(events.wait(job, 0, std::chrono::seconds(5)), 1u);  // already past what the caller saw
+  const auto other_topic = waited(*sub, std::chrono::milliseconds(300), [&] { events.publish("job-b"); });
+  EXPECT_FALSE(other_topic.first);
+  EXPECT_GE(other_topic.second, 0.29);
+  events.publish("job-a");
+  EXPECT_TRUE(sub->wait(std::chrono::seconds(5)));  // announced before the wait: not lost
 }
 
 }  // namespace

@@ -19,6 +19,7 @@ enum class StatusCode {
   kCancelled,          // the caller's cancellation flag was raised
   kUnavailable,        // try again later: a full queue, shutting down, storage not writable (503)
   kResourceExhausted,  // no space left to store it, or out of memory (507)
+  kNotFound,           // no such job, or no longer the caller's to update (404)
   kInternal,           // a bug on our side (500)
 };
 
@@ -43,6 +44,7 @@ inline Status Unprocessable(std::string m) { return {StatusCode::kUnprocessable,
 inline Status LimitExceeded(std::string m) { return {StatusCode::kLimitExceeded, std::move(m)}; }
 inline Status Unavailable(std::string m) { return {StatusCode::kUnavailable, std::move(m)}; }
 inline Status ResourceExhausted(std::string m) { return {StatusCode::kResourceExhausted, std::move(m)}; }
+inline Status NotFound(std::string m) { return {StatusCode::kNotFound, std::move(m)}; }
 
 // A value or the Status that explains why there is none.
 template <typename T>

@@ -7,13 +7,17 @@ namespace mds {
 namespace {
 
 ApiResponse delete_job(Api& api, const ApiRequest& r) {
-  auto job = api.store.find(r.id);
-  if (!job) return no_such_job(r);
-  if (!is_terminal(state_of(*job))) {
-    api.queue.cancel(job);  // a running job stops within one iteration; the resource stays readable
-    return api.job_response(*job, 202);
+  auto job = api.find_job(r);
+  if (!job.ok()) return status_response(job.status(), r.path);
+  if (!is_terminal(job.value().state)) {
+    // A running job stops within one iteration, on whichever replica runs it; the resource
+    // stays readable.
+    auto cancelled = api.store.cancel(job.value().id);
+    if (!cancelled.ok()) return status_response(cancelled.status(), r.path);
+    return job_response(cancelled.value(), 202);
   }
-  api.store.remove(job->id);
+  if (md::Status removed = api.store.remove(job.value().id); !removed.ok())
+    return status_response(removed, r.path);
   ApiResponse res;
   res.status = 204;
   res.content_type.clear();

@@ -7,9 +7,9 @@ namespace mds {
 namespace {
 
 ApiResponse get_job(Api& api, const ApiRequest& r) {
-  auto job = api.store.find(r.id);
-  if (!job) return no_such_job(r);
-  return api.job_response(*job, 200);
+  auto job = api.find_job(r);
+  if (!job.ok()) return status_response(job.status(), r.path);
+  return job_response(job.value(), 200);
 }
 
 }  // namespace

@@ -13,8 +13,10 @@ std::string sse_event(const char* event, uint64_t id, const nlohmann::json& data
 }
 
 ApiResponse job_events(Api& api, const ApiRequest& r) {
-  auto job = api.store.find(r.id);
-  if (!job) return no_such_job(r);
+  // Subscribed before the first read, so that no change between the read and the wait is missed.
+  std::shared_ptr<JobSubscription> changes = api.events.subscribe(r.id);
+  auto first = api.find_job(r);
+  if (!first.ok()) return status_response(first.status(), r.path);
   if (api.sse_clients.fetch_add(1) >= api.config.max_sse_clients) {
     --api.sse_clients;
     return status_response(md::Unavailable("too many event streams; poll GET /v1/jobs/{id} instead"));
@@ -23,22 +25,24 @@ ApiResponse job_events(Api& api, const ApiRequest& r) {
   res.content_type = "text/event-stream";
   res.headers.emplace_back("Cache-Control", "no-store");
   // Counted from the check above until the stream's last copy is gone.
-  res.stream = [&api, job, counted = std::shared_ptr<void>(nullptr, [&api](void*) { --api.sse_clients; })](
-                   const StreamWriter& write) {
-    uint64_t seen = ~uint64_t{0};
+  res.stream = [&api, changes, job = std::move(first).value(),
+                counted = std::shared_ptr<void>(nullptr, [&api](void*) { --api.sse_clients; })](
+                   const StreamWriter& write) mutable {
+    bool changed = true;  // the first event is the job as it is now
+    bool sent = false;
     auto last_write = std::chrono::steady_clock::now() - std::chrono::seconds(1);
     for (;;) {
       if (api.closing) {
-        write(sse_event("shutdown", seen == ~uint64_t{0} ? 0 : seen,
-                        job_to_json(*job, api.queue.position(*job))));
+        write(sse_event("shutdown", job.version, job_to_json(job)));
         break;
       }
-      // Short waits, so that a shutdown is seen within a quarter second.
-      const uint64_t version = api.events.wait(*job, seen, std::chrono::milliseconds(250));
-      if (version == seen) {  // nothing new: every 15 s a comment keeps proxies from closing the stream
-        if (std::chrono::steady_clock::now() - last_write < std::chrono::seconds(15)) continue;
-        if (!write(": keep-alive\n\n")) break;
-        last_write = std::chrono::steady_clock::now();
+      if (!changed) {  // nothing new: every 15 s a comment keeps proxies from closing the stream
+        if (std::chrono::steady_clock::now() - last_write >= std::chrono::seconds(15)) {
+          if (!write(": keep-alive\n\n")) break;
+          last_write = std::chrono::steady_clock::now();
+        }
+        // Short waits, so that a shutdown is seen within a quarter second.
+        changed = changes->wait(std::chrono::milliseconds(250));
         continue;
       }
       // At most ten events a second: a client far away (or slow to read) is not sent one per
@@ -46,12 +50,20 @@ ApiResponse job_events(Api& api, const ApiRequest& r) {
       const auto since = std::chrono::steady_clock::now() - last_write;
       if (since < std::chrono::milliseconds(100))
         std::this_thread::sleep_for(std::chrono::milliseconds(100) - since);
-      seen = version_of(*job);
+      changed = false;
+      auto now = api.store.get(job.id);
+      if (!now.ok() && now.status().code() == md::StatusCode::kNotFound) {
+        write(sse_event("deleted", job.version, job_to_json(job)));
+        break;
+      }
+      if (!now.ok()) continue;  // the store is unreachable for now: keep the stream, try at the next change
+      if (sent && now.value().version == job.version) continue;  // woken, but nothing changed
+      sent = true;
+      job = std::move(now).value();
       last_write = std::chrono::steady_clock::now();
-      const nlohmann::json body = job_to_json(*job, api.queue.position(*job));
-      const JobState state = state_of(*job);
-      if (!write(sse_event(is_terminal(state) ? state_name(state) : "progress", seen, body)) ||
-          is_terminal(state))
+      if (!write(sse_event(is_terminal(job.state) ? state_name(job.state) : "progress", job.version,
+                           job_to_json(job))) ||
+          is_terminal(job.state))
         break;
     }
   };

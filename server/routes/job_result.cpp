@@ -7,9 +7,9 @@ namespace mds {
 namespace {
 
 ApiResponse job_result(Api& api, const ApiRequest& r) {
-  auto job = api.store.find(r.id);
-  if (!job) return no_such_job(r);
-  return api.result_response(*job, r);
+  auto job = api.find_job(r);
+  if (!job.ok()) return status_response(job.status(), r.path);
+  return api.result_response(job.value(), r);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// GET /readyz: Readiness: 503 while draining, with a full queue, or with a store that cannot be written.
+// GET /readyz: Readiness: 503 while draining, with a full queue, or with a store that cannot be written or
+// reached.
 #include "api.h"
 #include "route.h"
 
@@ -7,9 +8,14 @@ namespace mds {
 namespace {
 
 ApiResponse readyz(Api& api, const ApiRequest&) {
-  if (api.queue.draining()) return json_response(503, {{"status", "draining"}});
-  if (api.queue.full()) return json_response(503, {{"status", "queue full"}});
-  if (!api.store.writable()) return json_response(503, {{"status", "store not writable"}});
+  if (api.runner.draining()) return json_response(503, {{"status", "draining"}});
+  if (md::Status ready = api.store.ready(); !ready.ok())
+    return json_response(503, {{"status", "store unavailable"}, {"detail", ready.message()}});
+  auto counts = api.store.count_by_state();
+  if (!counts.ok())
+    return json_response(503, {{"status", "store unavailable"}, {"detail", counts.status().message()}});
+  if (counts.value()[JobState::kQueued] >= api.config.queue_size)
+    return json_response(503, {{"status", "queue full"}});
   return json_response(200, {{"status", "ready"}});
 }
 

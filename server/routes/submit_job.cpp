@@ -12,8 +12,8 @@ ApiResponse submit_job(Api& api, const ApiRequest& r) {
   if (auto it = r.headers.find("idempotency-key"); it != r.headers.end()) key = it->second;
   auto accepted = api.accept_upload(r, api.config.max_vertices, key);
   if (!accepted.ok()) return status_response(accepted.status());
-  const Job& job = *accepted.value().job;
-  ApiResponse res = api.job_response(job, accepted.value().existed ? 200 : 202);
+  const JobRecord& job = accepted.value().job;
+  ApiResponse res = job_response(job, accepted.value().existed ? 200 : 202);
   res.headers.emplace_back("Location", "/v1/jobs/" + job.id);
   return res;
 }

@@ -9,7 +9,7 @@
 
 #include "api.h"
 #include "fuzz_mesh.h"
-#include "job.h"
+#include "job_params.h"
 
 namespace {
 

@@ -1,39 +1,6 @@
-#include "job.h"
-
-#include <ctime>
+#include "job_params.h"
 
 namespace mds {
-
-std::string iso8601(Clock::time_point t) {
-  const std::time_t s = Clock::to_time_t(t);
-  std::tm tm{};
-  gmtime_r(&s, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-const char* state_name(JobState s) {
-  switch (s) {
-    case JobState::kQueued:
-      return "queued";
-    case JobState::kRunning:
-      return "running";
-    case JobState::kSucceeded:
-      return "succeeded";
-    case JobState::kFailed:
-      return "failed";
-    default:
-      return "cancelled";
-  }
-}
-
-std::optional<JobState> state_from_name(const std::string& n) {
-  for (JobState s :
-       {JobState::kQueued, JobState::kRunning, JobState::kSucceeded, JobState::kFailed, JobState::kCancelled})
-    if (n == state_name(s)) return s;
-  return std::nullopt;
-}
 
 JobParams::JobParams() : method{&md::default_method(), md::default_params(md::default_method())} {}
 
@@ -89,6 +56,12 @@ nlohmann::json JobParams::to_json() const {
   return j;
 }
 
+nlohmann::json JobParams::to_stored_json() const {
+  nlohmann::json j = to_json();
+  j["max_vertices"] = max_vertices;
+  return j;
+}
+
 // Read back from a job record (or an older record: its parameters are re-checked, and those
 // its method does not have are dropped).
 std::optional<JobParams> JobParams::from_json(const nlohmann::json& j) {
@@ -108,55 +81,6 @@ std::optional<JobParams> JobParams::from_json(const nlohmann::json& j) {
   p.draco = j.value("draco", false);
   p.max_vertices = j.value("max_vertices", std::size_t{0});
   return p;
-}
-
-nlohmann::json statistics_to_json(const md::DocumentSummary& s, double queued_seconds, double run_seconds) {
-  return {
-      {"vertices", s.vertices},
-      {"welded_vertices", s.welded_vertices},
-      {"faces", s.faces},
-      {"parts", s.parts},
-      {"surface", s.surface},
-      {"crease", s.crease},
-      {"corner", s.corner},
-      {"iterations", s.iterations},
-      {"mean_displacement", s.mean_displacement},
-      {"degenerate_faces", s.report.degenerate_faces},
-      {"boundary_edges", s.report.boundary_edges},
-      {"nonmanifold_edges", s.report.nonmanifold_edges},
-      {"isolated_vertices", s.report.isolated_vertices},
-      {"seconds", [&] {
-         nlohmann::json seconds = {{"denoise", s.seconds}, {"queued", queued_seconds}, {"run", run_seconds}};
-         for (const md::StageTime& stage : s.stages) seconds[stage.name] = stage.seconds;
-         return seconds;
-       }()}};
-}
-
-nlohmann::json job_to_json(const Job& job, int queue_position) {
-  std::lock_guard<std::mutex> lock(job.mutex);
-  const std::string self = "/v1/jobs/" + job.id;
-  nlohmann::json j = {
-      {"id", job.id},
-      {"state", state_name(job.state)},
-      {"progress", job.progress},
-      {"stage", job.stage},
-      {"iteration", job.iteration},
-      {"iterations_total", job.total_iterations},
-      {"queue_position", queue_position},
-      {"created_at", iso8601(job.created)},
-      {"parameters", job.params.to_json()},
-      {"input", {{"format", md::format_name(job.input_format)}, {"bytes", job.input_bytes}}},
-      {"links", {{"self", self}, {"events", self + "/events"}}},
-  };
-  if (job.started) j["started_at"] = iso8601(*job.started);
-  if (job.finished) j["finished_at"] = iso8601(*job.finished);
-  if (job.state == JobState::kSucceeded) {
-    j["links"]["result"] = self + "/result";
-    j["result"] = {{"format", md::format_name(job.params.output)}, {"bytes", job.result_bytes}};
-  }
-  if (!job.statistics.is_null()) j["statistics"] = job.statistics;
-  if (job.error) j["error"] = job.error->to_json(self);
-  return j;
 }
 
 }  // namespace mds
