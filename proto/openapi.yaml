@@ -365,6 +365,7 @@ components:
         iteration: {type: integer, minimum: 0}
         iterations_total: {type: integer, minimum: 0}
         queue_position: {type: integer, minimum: -1, description: 0-based place in the queue (of the cluster); -1 when not queued.}
+        replica: {type: string, description: 'While running: the replica (--replica-id) that runs it.'}
         attempts: {type: integer, minimum: 0, description: 'Runs begun. A run cut off by a lost replica or a restart is begun again from the stored input, up to the server''s --max-attempts.'}
         created_at: {type: string, format: date-time}
         started_at: {type: string, format: date-time}

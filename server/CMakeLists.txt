@@ -1,6 +1,7 @@
 find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)  # Debian ships no CMake config
+pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET GLOBAL libpqxx)  # the cluster's PostgreSQL job store
 
 # The route table (server/routes/): one file per endpoint, listed by generate_table.
 generate_table(ROUTE_SOURCES DIR ${CMAKE_CURRENT_SOURCE_DIR}/routes TYPE RouteSpec SUFFIX route
@@ -17,6 +18,9 @@ add_library(meshdenoise_service STATIC
   job_events.cpp
   job_runner.cpp
   backend.cpp
+  pg/pg_pool.cpp
+  pg/pg_job_events.cpp
+  pg/pg_job_store.cpp
   metrics.cpp
   api.cpp
   config.cpp
@@ -25,7 +29,8 @@ add_library(meshdenoise_service STATIC
   log.cpp
 )
 target_include_directories(meshdenoise_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(meshdenoise_service PUBLIC meshdenoise_pipeline nlohmann_json::nlohmann_json spdlog::spdlog CLI11::CLI11)
+target_link_libraries(meshdenoise_service PUBLIC meshdenoise_pipeline nlohmann_json::nlohmann_json spdlog::spdlog CLI11::CLI11
+  PRIVATE PkgConfig::PQXX)
 
 add_executable(meshdenoise-server main.cpp http_server.cpp)
 target_link_libraries(meshdenoise-server PRIVATE meshdenoise_service PkgConfig::HTTPLIB)

@@ -11,7 +11,13 @@
 
 namespace mds {
 
+class PgPool;
+
 struct Backend {
+  Backend();
+  Backend(Backend&&) noexcept;
+  ~Backend();
+  std::unique_ptr<PgPool> pool;  // the database's connections (PostgreSQL only); outlives the others
   std::unique_ptr<JobEvents> events;
   std::unique_ptr<JobStore> store;
   std::chrono::milliseconds progress_interval{0};  // least time between a job's progress writes

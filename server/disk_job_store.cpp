@@ -53,8 +53,6 @@ md::Status write_atomic(const fs::path& path, std::string_view bytes) {
   return md::Status::Ok();
 }
 
-bool read_whole(const fs::path& path, std::string& out) { return md::read_file_bytes(path.string(), out); }
-
 class FileSource final : public ByteSource {
  public:
   FileSource(int fd, std::size_t size) : fd_(fd), size_(size) {}
@@ -126,6 +124,13 @@ md::Status DiskJobStore::save(Entry& e) {
     record = e.record;
   }
   return write_atomic(job_dir(record.id) / "job.json", to_wire(record_to_json(record)));
+}
+
+// While the process runs, memory holds the truth and the record on disk trails it: a record that
+// cannot be written now (a full disk) is written by the job's next change. What a restart would
+// read instead is safe: a job still queued or running on disk is run (again).
+void DiskJobStore::save_or_warn(Entry& e) {
+  if (md::Status saved = save(e); !saved.ok()) log_warn("job " + e.record.id + ": " + saved.message());
 }
 
 void DiskJobStore::recover(JobRecord& job) {
@@ -292,7 +297,7 @@ md::StatusOr<JobRecord> DiskJobStore::cancel(const std::string& id) {
       ++job.version;
     }
   }
-  MD_RETURN_IF_ERROR(save(*e));
+  save_or_warn(*e);
   events_.publish(id);
   return get(id);
 }
@@ -366,7 +371,7 @@ md::StatusOr<std::optional<JobRecord>> DiskJobStore::claim(const std::string& ow
     ++job.attempts;
     ++job.version;
   }
-  MD_RETURN_IF_ERROR(save(*e));
+  save_or_warn(*e);
   events_.publish(e->record.id);
   std::lock_guard<std::mutex> lock(mutex_);
   return std::optional<JobRecord>(e->record);
@@ -410,6 +415,15 @@ md::Status DiskJobStore::finish(const JobRecord& job, const std::string* result)
     if (!e) return no_such_job(job.id);
   }
   JobRecord done = job;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (e->record
+            .cancel_requested) {  // asked (202): it ends cancelled, even when its run got to the end first
+      done.state = JobState::kCancelled;
+      done.error.reset();
+      result = nullptr;
+    }
+  }
   if (result) {
     std::lock_guard<std::mutex> io(e->io);
     if (e->deleted) return no_such_job(job.id);
@@ -437,8 +451,7 @@ md::Status DiskJobStore::finish(const JobRecord& job, const std::string* result)
     }
     ++stored.version;
   }
-  // Served from memory meanwhile; a record that cannot be written now is written by the next change.
-  if (md::Status saved = save(*e); !saved.ok()) log_warn("job " + job.id + ": " + saved.message());
+  save_or_warn(*e);
   events_.publish(job.id);
   return md::Status::Ok();
 }
@@ -460,7 +473,7 @@ md::Status DiskJobStore::release(const JobRecord& job) {
     ++stored.version;
     enqueue(stored);
   }
-  MD_RETURN_IF_ERROR(save(*e));
+  save_or_warn(*e);
   events_.publish(job.id);
   events_.publish(kQueueTopic);
   return md::Status::Ok();

@@ -67,6 +67,7 @@ class DiskJobStore final : public JobStore {
   std::shared_ptr<Entry> owned(const JobRecord& job) const;
   void enqueue(const JobRecord& job);  // under mutex_: in creation order
   md::Status save(Entry& entry);       // writes the record as it is now
+  void save_or_warn(Entry& entry);     // save(), logging a failure (the change stands in memory)
   void recover(JobRecord& job);        // open(): a job that was running when the server stopped
 
   DiskStoreOptions options_;

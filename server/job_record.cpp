@@ -77,6 +77,7 @@ nlohmann::json job_to_json(const JobRecord& job) {
   };
   if (job.started) j["started_at"] = iso8601(*job.started);
   if (job.finished) j["finished_at"] = iso8601(*job.finished);
+  if (job.state == JobState::kRunning && !job.owner.empty()) j["replica"] = job.owner;
   if (job.state == JobState::kSucceeded) {
     j["links"]["result"] = self + "/result";
     j["result"] = {{"format", md::format_name(job.params.output)}, {"bytes", job.result_bytes}};

@@ -28,23 +28,30 @@ set_tests_properties(cli validate_outputs PROPERTIES TIMEOUT 600 SKIP_RETURN_COD
 
 if(TARGET meshdenoise-server)
   add_subdirectory(fuzz)
-  add_executable(meshdenoise_server_tests helpers.cpp server_process.cpp test_server.cpp test_server_faults.cpp
-    test_server_hostile.cpp test_proxy.cpp)
+  add_executable(meshdenoise_server_tests helpers.cpp server_process.cpp postgres_server.cpp test_server.cpp
+    test_server_faults.cpp test_server_hostile.cpp test_proxy.cpp test_cluster.cpp)
   target_link_libraries(meshdenoise_server_tests PRIVATE meshdenoise_pipeline PkgConfig::HTTPLIB GTest::gtest_main)
   target_include_directories(meshdenoise_server_tests PRIVATE /usr/include/nlohmann)
   target_compile_definitions(meshdenoise_server_tests PRIVATE MESHDENOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     MESHDENOISE_BIN_DIR="${CMAKE_BINARY_DIR}/bin" TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE
     TINYGLTF_NO_EXTERNAL_IMAGE TINYGLTF_NO_INCLUDE_STB_IMAGE TINYGLTF_NO_INCLUDE_STB_IMAGE_WRITE)
   add_dependencies(meshdenoise_server_tests meshdenoise-server)
-  add_executable(meshdenoise_service_tests helpers.cpp server_process.cpp test_service.cpp)
-  target_link_libraries(meshdenoise_service_tests PRIVATE meshdenoise_service GTest::gtest_main)
+  add_executable(meshdenoise_service_tests helpers.cpp server_process.cpp postgres_server.cpp test_service.cpp)
+  target_link_libraries(meshdenoise_service_tests PRIVATE meshdenoise_service PkgConfig::PQXX GTest::gtest_main)
   target_compile_definitions(meshdenoise_service_tests PRIVATE MESHDENOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     MESHDENOISE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   gtest_discover_tests(meshdenoise_service_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
   # One process, tests in order: the API-schema test reads the responses the others saved.
-  add_test(NAME server COMMAND meshdenoise_server_tests)
+  add_test(NAME server COMMAND meshdenoise_server_tests --gtest_filter=-Cluster.*)
+  # The same API tests against the PostgreSQL store (a private server the tests start), but for
+  # those about the disk store's own files and faults.
+  add_test(NAME server_postgres COMMAND meshdenoise_server_tests
+    --gtest_filter=ServerTest.*:ServerFaults.*:-ServerTest.SigtermDrainsAndExitsZero:ServerFaults.AFullDisk*:ServerFaults.AReadOnly*)
+  set_tests_properties(server_postgres PROPERTIES ENVIRONMENT MESHDENOISE_TEST_BACKEND=postgres)
+  # Replicas sharing one PostgreSQL: any replica serves any job; a killed replica, a database restart.
+  add_test(NAME cluster COMMAND meshdenoise_server_tests --gtest_filter=Cluster.*)
   add_test(NAME server_curl COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server_curl_test.sh ${CMAKE_BINARY_DIR}/bin)
-  set_tests_properties(server server_curl PROPERTIES TIMEOUT 600)
+  set_tests_properties(server server_postgres cluster server_curl PROPERTIES TIMEOUT 600)
 endif()
 if(TARGET meshdenoise-server AND NOT MESHDENOISE_SANITIZE)  # sanitizer runtimes are not image packages
   add_test(NAME docker_image COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_test.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})

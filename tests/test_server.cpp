@@ -485,9 +485,7 @@ TEST_F(ServerTest, AnIdempotencyKeyGivesOneJobAndRefusesADifferentRequest) {
   ASSERT_EQ(wait_done(id)["state"], "succeeded");
   // The key outlives a restart; once its job is deleted, the key makes a new one.
   server_->stop(SIGKILL);
-  server_ = std::make_unique<test::ServerProcess>(data_, std::vector<std::string>{"--workers", "1"});
-  ASSERT_TRUE(server_->running()) << server_->log();
-  client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+  ASSERT_NO_FATAL_FAILURE(restart({"--workers", "1"}));
   auto after_restart = post(mesh, "scan-0042");
   ASSERT_TRUE(after_restart);
   EXPECT_EQ(after_restart->status, 200);
@@ -500,7 +498,7 @@ TEST_F(ServerTest, AnIdempotencyKeyGivesOneJobAndRefusesADifferentRequest) {
 }
 
 TEST_F(ServerTest, RestartAfterKill9ServesFinishedResultsAndRunsInterruptedJobsAgain) {
-  ASSERT_NO_FATAL_FAILURE(start({"--workers", "1"}));
+  ASSERT_NO_FATAL_FAILURE(start({"--workers", "1", "--lease-seconds", "3"}));
   const json finished = submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb);
   ASSERT_EQ(wait_done(finished["id"])["state"], "succeeded");
   const std::string result_before =
@@ -515,17 +513,21 @@ TEST_F(ServerTest, RestartAfterKill9ServesFinishedResultsAndRunsInterruptedJobsA
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   server_->stop(SIGKILL);
 
-  server_ = std::make_unique<test::ServerProcess>(data_, std::vector<std::string>{"--workers", "1"});
-  ASSERT_TRUE(server_->running()) << server_->log();
-  client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+  ASSERT_NO_FATAL_FAILURE(restart({"--workers", "1", "--lease-seconds", "3"}));
   auto again = client_->Get(("/v1/jobs/" + finished["id"].get<std::string>() + "/result").c_str());
   ASSERT_EQ(again->status, 200);
   EXPECT_EQ(again->body, result_before);  // byte-identical
   // The job the kill cut off runs again from its stored input: its second attempt.
   const std::string running_path = "/v1/jobs/" + running["id"].get<std::string>();
-  const json interrupted = json::parse(body_of(client_->Get(running_path.c_str())));
-  EXPECT_TRUE(interrupted["state"] == "queued" || interrupted["state"] == "running") << interrupted;
-  EXPECT_EQ(interrupted["attempts"], interrupted["state"] == "running" ? 2 : 1) << interrupted;
+  // (The disk store queues it again as it opens; the database store when its lease runs out.)
+  json interrupted;
+  for (int i = 0; i < 300; ++i) {
+    interrupted = json::parse(body_of(client_->Get(running_path.c_str())));
+    if (interrupted["attempts"] == 2) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_EQ(interrupted["state"], "running") << interrupted;
+  EXPECT_EQ(interrupted["attempts"], 2) << interrupted;
   EXPECT_EQ(status_of(client_->Get((running_path + "/result").c_str())), 409);
   EXPECT_EQ(status_of(client_->Delete(running_path.c_str())), 202);
   EXPECT_EQ(wait_done(running["id"])["state"], "cancelled");

@@ -440,9 +440,7 @@ TEST_F(Hostile, A204ForDeleteIsFinalEvenAgainstAConcurrentDeleteAndARestart) {
   client_->Delete(("/v1/jobs/" + blocker).c_str());
   // A restart reads the store again: nothing deleted comes back.
   ASSERT_EQ(server_->stop(SIGTERM, 30), 0);
-  server_ = std::make_unique<test::ServerProcess>(data_, std::vector<std::string>{});
-  ASSERT_TRUE(server_->running());
-  client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
+  ASSERT_NO_FATAL_FAILURE(restart());
   int came_back = 0;
   for (const std::string& id : deleted) came_back += client_->Get(("/v1/jobs/" + id).c_str())->status != 404;
   std::printf("%zu jobs deleted under concurrent DELETEs, %d came back after a restart\n", deleted.size(),

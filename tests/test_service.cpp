@@ -14,6 +14,9 @@
 #include "helpers.h"
 #include "job_runner.h"
 #include "metrics.h"
+#include "pg/pg_job_store.h"
+#include "pg/pg_pool.h"
+#include "postgres_server.h"
 #include "server_process.h"
 
 namespace mds {
@@ -121,16 +124,54 @@ TEST(DiskJobStore, AJobCutOffByARestartRunsAgainUntilItsLastAttempt) {
   std::filesystem::remove_all(dir);
 }
 
+// Both stores behind the one interface: the disk store in a temporary folder, the PostgreSQL
+// store in a fresh database of the test server (with small chunks, so blobs take several).
+class StoreTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == "disk") {
+      dir_ = md::test::make_temp_dir("store");
+      auto disk = std::make_unique<DiskJobStore>(DiskStoreOptions{dir_, std::chrono::seconds(3600)}, events_);
+      ASSERT_TRUE(disk->open().ok());
+      store_ = std::move(disk);
+      return;
+    }
+    md::test::PostgresServer& postgres = md::test::PostgresServer::shared();
+    ASSERT_TRUE(postgres.running()) << postgres.error();
+    const std::string url = postgres.create_database();
+    ASSERT_FALSE(url.empty());
+    pool_ = std::make_unique<PgPool>(url, 4);
+    const md::Status migrated = migrate_schema(*pool_);
+    ASSERT_TRUE(migrated.ok()) << migrated.message();
+    PgStoreOptions options;
+    options.chunk_bytes = 1000;
+    options.lease = std::chrono::seconds(1);
+    options.max_attempts = 2;
+    store_ = std::make_unique<PgJobStore>(options, *pool_);
+  }
+  void TearDown() override {
+    store_.reset();
+    pool_.reset();
+    if (!dir_.empty()) std::filesystem::remove_all(dir_);
+  }
+  NewJob new_job(std::string_view input = kTriangleOff) const {
+    NewJob job;
+    job.input_format = md::MeshFormat::kOff;
+    job.input = input;
+    return job;
+  }
+
+  LocalJobEvents events_;
+  std::filesystem::path dir_;
+  std::unique_ptr<PgPool> pool_;
+  std::unique_ptr<JobStore> store_;
+};
+
 // Cancelling a running job asks its worker (through the heartbeat) to stop; a queued one is
 // cancelled at once, and the queue's bound refuses a submission beyond it.
-TEST(DiskJobStore, CancelAndTheQueueBound) {
-  const auto dir = md::test::make_temp_dir("disk-cancel");
-  LocalJobEvents events;
-  DiskJobStore store({dir, std::chrono::seconds(3600)}, events);
-  ASSERT_TRUE(store.open().ok());
-  NewJob job;
-  job.input_format = md::MeshFormat::kOff;
-  job.input = kTriangleOff;
+TEST_P(StoreTest, CancelAndTheQueueBound) {
+  JobStore& store = *store_;
+  NewJob job = new_job();
   job.queue_capacity = 2;
   const std::string first = store.create(job).value().job.id;
   const std::string second = store.create(job).value().job.id;
@@ -144,12 +185,81 @@ TEST(DiskJobStore, CancelAndTheQueueBound) {
   EXPECT_EQ(asked.state, JobState::kRunning);
   EXPECT_TRUE(asked.cancel_requested);
   EXPECT_EQ(store.heartbeat("me", {first}).value().cancel, std::vector<std::string>{first});
-  JobRecord cancelled = running;
-  cancelled.state = JobState::kCancelled;
-  ASSERT_TRUE(store.finish(cancelled, nullptr).ok());
+  // A run that got to its end after the DELETE was answered still ends cancelled, without a result.
+  JobRecord succeeded = running;
+  succeeded.state = JobState::kSucceeded;
+  const std::string result = "result bytes";
+  ASSERT_TRUE(store.finish(succeeded, &result).ok());
   EXPECT_EQ(store.get(first).value().state, JobState::kCancelled);
-  EXPECT_EQ(store.finish(cancelled, nullptr).code(), md::StatusCode::kNotFound);  // once only
-  std::filesystem::remove_all(dir);
+  EXPECT_EQ(store.open_result(first).status().code(), md::StatusCode::kNotFound);
+  EXPECT_EQ(store.finish(succeeded, nullptr).code(), md::StatusCode::kNotFound);  // once only
+  EXPECT_EQ(store.count_by_state().value()[JobState::kCancelled], 2u);
+}
+
+// Input and result whole through the store (several chunks in PostgreSQL), the result read in
+// pieces that straddle chunks, and still readable to the end after its job is deleted.
+TEST_P(StoreTest, BytesComeBackWholeAndADeletedResultFinishesItsDownload) {
+  JobStore& store = *store_;
+  std::string input(10'500, '\0'), result(7'321, '\0');
+  for (std::size_t i = 0; i < input.size(); ++i) input[i] = static_cast<char>(i * 7 + 3);
+  for (std::size_t i = 0; i < result.size(); ++i) result[i] = static_cast<char>(i * 13 + 1);
+  const std::string id = store.create(new_job(input)).value().job.id;
+  EXPECT_EQ(store.read_input(id).value(), input);
+  const JobRecord running = *store.claim("me").value();
+  EXPECT_EQ(store.open_result(id).status().code(), md::StatusCode::kNotFound);  // not before it succeeded
+  JobRecord done = running;
+  done.state = JobState::kSucceeded;
+  ASSERT_TRUE(store.finish(done, &result).ok());
+  EXPECT_EQ(store.get(id).value().result_bytes, result.size());
+  auto source = store.open_result(id);
+  ASSERT_TRUE(source.ok()) << source.status().message();
+  ASSERT_EQ(source.value()->size(), result.size());
+  std::string read;
+  ASSERT_TRUE(source.value()->read(0, 777, read));
+  ASSERT_TRUE(store.remove(id).ok());
+  EXPECT_EQ(store.get(id).status().code(), md::StatusCode::kNotFound);
+  for (std::size_t offset = read.size(); offset < result.size(); offset = read.size())
+    ASSERT_TRUE(source.value()->read(offset, std::min<std::size_t>(1500, result.size() - offset), read));
+  EXPECT_EQ(read, result);
+  EXPECT_EQ(store.remove(id).code(), md::StatusCode::kNotFound);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothStores, StoreTest, ::testing::Values("disk", "postgres"),
+                         [](const auto& info) { return info.param; });
+
+// A worker that stops renewing its lease (killed, frozen, cut off): the next heartbeat of any
+// worker queues the job again, and after max_attempts runs fails it with the reason. The worker
+// that lost it can no longer update or finish it.
+TEST(PgJobStore, AJobWhoseLeaseRunsOutRunsAgainUntilItsLastAttempt) {
+  md::test::PostgresServer& postgres = md::test::PostgresServer::shared();
+  ASSERT_TRUE(postgres.running()) << postgres.error();
+  PgPool pool(postgres.create_database(), 2);
+  ASSERT_TRUE(migrate_schema(pool).ok());
+  PgStoreOptions options;
+  options.lease = std::chrono::seconds(1);
+  options.max_attempts = 2;
+  PgJobStore store(options, pool);
+  NewJob job;
+  job.input_format = md::MeshFormat::kOff;
+  job.input = kTriangleOff;
+  const std::string id = store.create(job).value().job.id;
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    const JobRecord lost = *store.claim("frozen").value();
+    EXPECT_EQ(lost.attempts, attempt);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1300));
+    const Heartbeat beat = store.heartbeat("other", {}).value();  // any replica's sweep
+    EXPECT_EQ(store.update(lost).code(), md::StatusCode::kNotFound);
+    EXPECT_EQ(store.finish(lost, nullptr).code(), md::StatusCode::kNotFound);
+    EXPECT_EQ(store.heartbeat("frozen", {id}).value().lost, std::vector<std::string>{id});
+    const JobRecord now = store.get(id).value();
+    if (attempt == 1) {
+      EXPECT_EQ(now.state, JobState::kQueued);
+    } else {
+      EXPECT_EQ(now.state, JobState::kFailed);
+      ASSERT_TRUE(now.error);
+      EXPECT_NE(now.error->detail.find("interrupted"), std::string::npos) << now.error->detail;
+    }
+  }
 }
 
 // A subscriber wakes as soon as its topic is announced, or on wake_all(), and otherwise after its
