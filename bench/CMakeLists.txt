@@ -24,7 +24,7 @@ set_target_properties(speed PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_D
 
 # The bounded load test: starts its own server, checks every answer and result, prints figures.
 if(TARGET meshdenoise-server)
-  add_executable(load load.cpp ../tests/server_process.cpp ../tests/helpers.cpp)
+  add_executable(load load.cpp ../tests/server_process.cpp ../tests/postgres_server.cpp ../tests/helpers.cpp)
   target_include_directories(load PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   target_link_libraries(load PRIVATE meshdenoise_pipeline PkgConfig::HTTPLIB CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_definitions(load PRIVATE MESHDENOISE_BIN_DIR="${CMAKE_BINARY_DIR}/bin"

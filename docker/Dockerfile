@@ -13,7 +13,7 @@ RUN BUILD_DIR=/src/build bash scripts/build.sh -DMESHDENOISE_BUILD_TESTS=OFF -DM
 FROM debian:bookworm-slim
 # Runtime libraries only: the same packages' shared objects, without compilers or headers.
 RUN apt-get update -q && apt-get install -y -q --no-install-recommends \
-      libdraco7 libspdlog1.10 libcpp-httplib0.11 libgomp1 ca-certificates curl \
+      libdraco7 libspdlog1.10 libcpp-httplib0.11 libpqxx-6.4 libgomp1 ca-certificates curl \
     && rm -rf /var/lib/apt/lists/* \
     && useradd --system --uid 10001 --home /var/lib/meshdenoise --create-home meshdenoise
 COPY --from=build /src/build/bin/meshdenoise /src/build/bin/meshdenoise-server /usr/local/bin/

@@ -56,7 +56,9 @@ paths:
             Makes a retried submission safe: the same key with the same request (body, format and
             parameters) answers 200 with the job the first one made, for as long as that job is kept
             (the retention time, or until it is deleted); the same key with a different request is
-            refused with 422. 1 to 255 visible ASCII characters (else 400).
+            refused with 422. A key is unique across a cluster of replicas sharing one database:
+            retries sent to different replicas get the same job. 1 to 255 visible ASCII characters
+            (else 400).
           schema: {type: string, minLength: 1, maxLength: 255, pattern: '^[!-~]+$'}
       requestBody:
         $ref: '#/components/requestBodies/Mesh'
@@ -204,7 +206,7 @@ paths:
   /readyz:
     get:
       operationId: readyz
-      summary: Readiness; 503 while draining, with a full queue, or while the job store cannot write.
+      summary: Readiness; 503 while draining, with a full queue (the cluster's), or while the job store cannot be written or reached.
       security: [{}]
       responses:
         '200':
@@ -301,7 +303,9 @@ components:
         application/problem+json:
           schema: {$ref: '#/components/schemas/Problem'}
     Busy:
-      description: The queue is full or the server is draining; retry after the given seconds.
+      description: >-
+        The queue (of the cluster) is full, the server is draining, or its database cannot be
+        reached; retry after the given seconds.
       headers:
         Retry-After:
           schema: {type: integer}

@@ -15,14 +15,16 @@ export DEBIAN_FRONTEND=noninteractive
 PACKAGES=(
   cmake g++ make pkg-config ca-certificates
   libeigen3-dev libtinygltf-dev libdraco-dev draco nlohmann-json3-dev
-  libspdlog-dev libcpp-httplib-dev libcli11-dev libstb-dev
+  libspdlog-dev libcpp-httplib-dev libcli11-dev libstb-dev libpqxx-dev
   libgtest-dev libgmock-dev libbenchmark-dev curl
 )
 
 if [ "${1:-}" = "--fuzz" ]; then PACKAGES+=(clang-14 libclang-rt-14-dev libomp-14-dev); fi
 # The tests start their own nginx (the reverse proxy of docker/nginx.conf) on a free port.
 # clang-format: the test command fails on a file not formatted by .clang-format.
-if [ "${1:-}" = "--test" ]; then PACKAGES+=(nginx clang-format); fi
+# postgresql: the tests of the cluster's store start a private server of their own (no service is
+# started by the package here).
+if [ "${1:-}" = "--test" ]; then PACKAGES+=(nginx clang-format postgresql); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

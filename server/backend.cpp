@@ -1,6 +1,9 @@
 #include "backend.h"
 
+#include <thread>
+
 #include "disk_job_store.h"
+#include "log.h"
 #include "pg/pg_job_events.h"
 #include "pg/pg_job_store.h"
 #include "pg/pg_pool.h"
@@ -38,7 +41,16 @@ md::StatusOr<Backend> open_postgres(const ServerConfig& config) {
   Backend backend;
   // Workers, the heartbeat, event announcements and the requests that read jobs.
   backend.pool = std::make_unique<PgPool>(config.database_url, static_cast<std::size_t>(config.workers) + 8);
-  MD_RETURN_IF_ERROR(migrate_schema(*backend.pool));
+  // A database that starts with the replicas (compose, a restarted node) gets half a minute.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  for (md::Status migrated;;) {
+    migrated = migrate_schema(*backend.pool);
+    if (migrated.ok()) break;
+    if (migrated.code() != md::StatusCode::kUnavailable || std::chrono::steady_clock::now() > deadline)
+      return migrated;
+    log_warn("waiting for the database: " + migrated.message());
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
   MD_RETURN_IF_ERROR(backend.pool->open_all());
   backend.events = std::make_unique<PgJobEvents>(config.database_url, *backend.pool);
   PgStoreOptions options;

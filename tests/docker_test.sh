@@ -24,6 +24,11 @@ check "volume and port" 'grep -q "^VOLUME" "$df" && grep -q "^EXPOSE 8080" "$df"
 check "binds all interfaces in the container" 'grep -q "MESHDENOISE_HOST=0.0.0.0" "$df"'
 check "health check follows the configured port" 'grep -A1 "^HEALTHCHECK" "$df" | grep -q "\${MESHDENOISE_PORT}"'
 check "compose requires an API key" 'grep -q "MESHDENOISE_API_KEY: \"\${MESHDENOISE_API_KEY:?" "$src/docker/compose.yaml"'
+check "the cluster's compose requires an API key" 'grep -q "MESHDENOISE_API_KEY: \"\${MESHDENOISE_API_KEY:?" "$src/docker/compose.cluster.yaml"'
+check "the cluster's compose runs three replicas on one database" \
+  '[ "$(grep -c "MESHDENOISE_REPLICA_ID: meshdenoise-" "$src/docker/compose.cluster.yaml")" = 3 ] && grep -q "image: postgres:15" "$src/docker/compose.cluster.yaml"'
+check "the Kubernetes example is a Deployment of three with the database URL from a Secret" \
+  'grep -q "kind: Deployment" "$src/docker/k8s/meshdenoise.yaml" && grep -q "replicas: 3" "$src/docker/k8s/meshdenoise.yaml" && grep -A1 "name: MESHDENOISE_DATABASE_URL" "$src/docker/k8s/meshdenoise.yaml" | grep -q secretKeyRef'
 check "no example serves without a key" '! grep -rq "allow-unauthenticated\|ALLOW_UNAUTHENTICATED" "$src/docker"'
 # What the image runs: the server refuses 0.0.0.0 without a key, and says how to set one.
 refusal=$(MESHDENOISE_HOST=0.0.0.0 timeout 5 "$bin/meshdenoise-server" --port 0 --data-dir "$(mktemp -d)" 2>&1 || true)
@@ -58,8 +63,12 @@ docker() { /usr/bin/docker -H "$sock" "$@"; }  # Debian's client (another may co
 container="meshdenoise-test-$$" volume="meshdenoise-test-$$"
 cleanup() {
   local status=$?
-  docker rm -f "$container" >/dev/null 2>&1 || true
+  docker rm -f "$container" "$container-a" "$container-b" >/dev/null 2>&1 || true
   docker volume rm -f "$volume" >/dev/null 2>&1 || true
+  if [ -n "${pgdir:-}" ]; then
+    [ -f "$pgdir/data/postmaster.pid" ] && runuser -u postgres -- "$pgbin/pg_ctl" -D "$pgdir/data" -m fast -w stop >/dev/null 2>&1 || true
+    rm -rf "$pgdir"
+  fi
   local pid
   pid=$(cat "$work/dockerd.pid" 2>/dev/null || true)
   if [ -n "$pid" ]; then
@@ -133,5 +142,41 @@ docker start "$container" >/dev/null
 for _ in $(seq 60); do curl -fs "$url/healthz" >/dev/null 2>&1 && break; sleep 0.25; done
 curl -s -H 'Authorization: Bearer k' -o "$work/after.glb" "$url/v1/jobs/$id/result"
 check "the volume keeps the result across a restart, byte for byte" 'cmp -s "$work/before.glb" "$work/after.glb"'
+
+# The image as a cluster: two containers sharing a private PostgreSQL started here (what the
+# cluster's compose file and the Kubernetes Deployment run): submitted to one, served by the other.
+pgbin=$(ls -d /usr/lib/postgresql/*/bin 2>/dev/null | tail -1)
+if [ -z "$pgbin" ]; then
+  check "PostgreSQL is installed (scripts/setup.sh --test)" false
+else
+  # Its own folder: the postgres user cannot enter the run's (root's, mode 700).
+  pgdir=$(mktemp -d /tmp/meshdenoise_docker_pg_XXXXXX) && chown postgres "$pgdir"
+  pgport=$((port + 1))
+  while (exec 3<>"/dev/tcp/127.0.0.1/$pgport") 2>/dev/null; do pgport=$((pgport + 1)); done
+  runuser -u postgres -- "$pgbin/initdb" -D "$pgdir/data" -A trust -U postgres >/dev/null
+  runuser -u postgres -- "$pgbin/pg_ctl" -D "$pgdir/data" -o "-p $pgport -k $pgdir -c listen_addresses=127.0.0.1" \
+    -l "$pgdir/log" -w start >/dev/null
+  db="postgresql://postgres@127.0.0.1:$pgport/postgres"
+  porta=$((pgport + 1))
+  while (exec 3<>"/dev/tcp/127.0.0.1/$porta") 2>/dev/null; do porta=$((porta + 1)); done
+  portb=$((porta + 1))
+  while (exec 3<>"/dev/tcp/127.0.0.1/$portb") 2>/dev/null; do portb=$((portb + 1)); done
+  for r in a b; do
+    p=$porta; [ $r = b ] && p=$portb
+    docker run -d --name "$container-$r" --network host -e MESHDENOISE_PORT="$p" -e MESHDENOISE_API_KEY=k \
+      -e MESHDENOISE_DATABASE_URL="$db" -e MESHDENOISE_REPLICA_ID="replica-$r" meshdenoise-test >/dev/null
+  done
+  for _ in $(seq 60); do curl -fs "http://127.0.0.1:$portb/readyz" >/dev/null 2>&1 && break; sleep 0.25; done
+  job=$(curl -s -H 'Authorization: Bearer k' -H 'Content-Type: model/x-off' --data-binary @"$src/examples/noisy_octahedron.off" "http://127.0.0.1:$porta/v1/jobs")
+  id=$(grep -oE '"id":"[0-9a-f]{32}"' <<< "$job" | cut -d'"' -f4 || true)
+  check "the cluster takes a job on replica a" '[ -n "$id" ]'
+  url="http://127.0.0.1:$portb"  # state() polls replica b
+  for _ in $(seq 120); do [ "$(state)" = succeeded ] && break; sleep 0.25; done
+  check "replica b sees it succeed" '[ "$(state)" = succeeded ]'
+  curl -s -H 'Authorization: Bearer k' -o "$work/a.glb" "http://127.0.0.1:$porta/v1/jobs/$id/result"
+  curl -s -H 'Authorization: Bearer k' -o "$work/b.glb" "http://127.0.0.1:$portb/v1/jobs/$id/result"
+  check "both replicas serve the same result" '[ "$(head -c 4 "$work/a.glb")" = glTF ] && cmp -s "$work/a.glb" "$work/b.glb"'
+  check "/metrics names the replica" 'curl -s "http://127.0.0.1:$portb/metrics" | grep -q "meshdenoise_replica_info{replica=\"replica-b\"} 1"'
+fi
 echo "docker: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -47,8 +47,8 @@ bool testing_postgres() {
   return backend && std::string(backend) == "postgres";
 }
 
-PostgresServer& PostgresServer::shared() {
-  static PostgresServer server;
+PostgresServer& PostgresServer::shared(bool durable) {
+  static PostgresServer server(durable);
   return server;
 }
 
@@ -57,7 +57,7 @@ int PostgresServer::as_owner(const std::string& command, std::string* output) co
   return run_command(run_as + command + " 2>&1", output);
 }
 
-PostgresServer::PostgresServer() {
+PostgresServer::PostgresServer(bool durable) : durable_(durable) {
   bin_ = postgres_bin_dir();
   if (bin_.empty()) {
     error_ = "PostgreSQL is not installed (/usr/lib/postgresql/*/bin/initdb): run scripts/setup.sh --test";
@@ -86,9 +86,9 @@ PostgresServer::~PostgresServer() {
 }
 
 bool PostgresServer::start() {
-  // fsync off: a test server's data need not survive the machine; a fast stop is still clean.
   const std::string options = "-p " + std::to_string(port_) + " -k " + dir_.string() +
-                              " -c listen_addresses=127.0.0.1 -c fsync=off -c max_connections=200";
+                              " -c listen_addresses=127.0.0.1 -c max_connections=200" +
+                              (durable_ ? "" : " -c fsync=off");
   running_ = as_owner((bin_ / "pg_ctl").string() + " -D " + (dir_ / "data").string() + " -o '" + options +
                       "' -l " + (dir_ / "log").string() + " -w -t 30 start") == 0;
   return running_;

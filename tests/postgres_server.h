@@ -11,8 +11,10 @@ namespace md::test {
 
 class PostgresServer {
  public:
-  // The program's server, started on first use; `error()` says why when it could not be.
-  static PostgresServer& shared();
+  // The program's server, started on first use; `error()` says why when it could not be. Tests
+  // run it without fsync (their data need not survive the machine); benchmarks with it
+  // (`durable`), as a production server runs, so that their figures include the commits' cost.
+  static PostgresServer& shared(bool durable = false);
   ~PostgresServer();
 
   bool running() const { return running_; }
@@ -27,13 +29,14 @@ class PostgresServer {
   bool start();  // again, on the same port and data
 
  private:
-  PostgresServer();
+  explicit PostgresServer(bool durable);
   int as_owner(const std::string& command, std::string* output = nullptr) const;
 
   std::filesystem::path dir_, bin_;
   int port_ = 0;
   int databases_ = 0;
   bool running_ = false;
+  bool durable_ = false;
   std::string error_;
 };
 

@@ -50,7 +50,7 @@ void PgJobEvents::listen_loop() {
       while (!stopping_) connection.await_notification(0, 200'000);  // short, so a stop is seen
     } catch (const std::exception& e) {
       if (!said_lost)
-        log_warn(std::string("job events from the database lost: ") + e.what() + "; reconnecting");
+        log_warn(std::string("job events from the database lost: ") + one_line(e.what()) + "; reconnecting");
       said_lost = true;
     }
     listening_ = false;

@@ -29,6 +29,11 @@ const std::string kQueuePosition = R"sql(CASE WHEN j.state = 'queued' THEN (SELE
 // The rows a worker holds: its own, in the attempt it claimed, still running.
 const std::string kOwned = " WHERE id = $1 AND owner = $2 AND attempts = $3 AND state = 'running' ";
 
+// For the frequent writes whose loss in a database crash is harmless (a claim, progress, a lease
+// renewal, a lost worker's job queued again: each is redone or found out by the next): no wait
+// for the disk. Uploads, outcomes and cancellations are committed durably.
+const char* const kAsyncCommit = "SET LOCAL synchronous_commit TO OFF";
+
 constexpr long kCreateLock = 0x6d647175;  // "mdqu": serialises the cluster's queue-bound check
 
 void notify(pqxx::transaction_base& tx, const std::string& topic) {
@@ -45,29 +50,37 @@ md::StatusOr<JobRecord> parse_record(const pqxx::field& text, int queue_position
 
 md::Status no_such_job(const std::string& id) { return md::NotFound("no job " + id.substr(0, 64)); }
 
-// Appends chunk `seq` of `blob` to `out`; false when there is no such chunk.
-bool append_chunk(pqxx::transaction_base& tx, const std::string& blob, std::size_t seq, std::string& out) {
-  const pqxx::result r = tx.exec_params("SELECT data FROM meshdenoise_chunks WHERE blob = $1 AND seq = $2",
-                                        blob, static_cast<long>(seq));
-  if (r.empty()) return false;
-  const pqxx::binarystring data(r[0][0]);
-  out.append(reinterpret_cast<const char*>(data.data()), data.size());
-  return true;
+// Appends `n` bytes of the large object `object` from `offset` to `out` (fewer at its end).
+void append_bytes(pqxx::dbtransaction& tx, pqxx::oid object, std::size_t offset, std::size_t n,
+                  std::string& out) {
+  pqxx::largeobjectaccess blob(tx, object, std::ios::in);
+  blob.seek(static_cast<pqxx::largeobjectaccess::size_type>(offset), std::ios::beg);
+  const std::size_t start = out.size();
+  out.resize(start + n);
+  const auto got = blob.read(out.data() + start, static_cast<pqxx::largeobjectaccess::size_type>(n));
+  out.resize(start + static_cast<std::size_t>(std::max<long>(got, 0)));
 }
 
-// A result read chunk by chunk as it is sent; the chunk last read is kept for the next pieces.
-// A deleted job's blobs stay a while (orphaned), so a download under way finishes.
+// The large object of a blob; none when the blob is gone.
+std::optional<pqxx::oid> blob_object(pqxx::transaction_base& tx, const std::string& blob) {
+  const pqxx::result r = tx.exec_params("SELECT object FROM meshdenoise_blobs WHERE id = $1", blob);
+  if (r.empty()) return std::nullopt;
+  return r[0][0].as<pqxx::oid>();
+}
+
+// A result read a window at a time as it is sent; the window last read is kept for the next
+// pieces. A deleted job's blobs stay a while (orphaned), so a download under way finishes.
 class BlobSource final : public ByteSource {
  public:
-  BlobSource(PgPool& pool, std::string blob, std::size_t size, std::size_t chunk_bytes)
-      : pool_(pool), blob_(std::move(blob)), size_(size), chunk_bytes_(chunk_bytes) {}
+  BlobSource(PgPool& pool, std::string blob, std::size_t size, std::size_t window_bytes)
+      : pool_(pool), blob_(std::move(blob)), size_(size), window_bytes_(window_bytes) {}
   std::size_t size() const override { return size_; }
   bool read(std::size_t offset, std::size_t n, std::string& out) const override {
     std::lock_guard<std::mutex> lock(mutex_);
     while (n > 0) {
-      const std::size_t seq = offset / chunk_bytes_;
-      if (seq != cached_seq_ && !fetch(seq)) return false;
-      const std::size_t from = offset - seq * chunk_bytes_;
+      const std::size_t window = offset / window_bytes_;
+      if (window != cached_window_ && !fetch(window)) return false;
+      const std::size_t from = offset - window * window_bytes_;
       if (from >= cached_.size()) return false;
       const std::size_t take = std::min(n, cached_.size() - from);
       out.append(cached_, from, take);
@@ -78,44 +91,43 @@ class BlobSource final : public ByteSource {
   }
 
  private:
-  bool fetch(std::size_t seq) const {
-    std::string chunk;
+  bool fetch(std::size_t window) const {
+    std::string bytes;
     bool found = false;
     const md::Status s = pool_.run([&](pqxx::connection& c) {
-      pqxx::read_transaction tx(c);
-      found = append_chunk(tx, blob_, seq, chunk);
+      pqxx::work tx(c);  // large objects are read inside a transaction
+      const std::optional<pqxx::oid> object = blob_object(tx, blob_);
+      if (!object) return;
+      const std::size_t from = window * window_bytes_;
+      append_bytes(tx, *object, from, std::min(window_bytes_, size_ - std::min(size_, from)), bytes);
+      found = true;
     });
     if (!s.ok() || !found) return false;
-    cached_ = std::move(chunk);
-    cached_seq_ = seq;
+    cached_ = std::move(bytes);
+    cached_window_ = window;
     return true;
   }
 
   PgPool& pool_;
   std::string blob_;
-  std::size_t size_, chunk_bytes_;
+  std::size_t size_, window_bytes_;
   mutable std::mutex mutex_;
   mutable std::string cached_;
-  mutable std::size_t cached_seq_ = ~std::size_t{0};
+  mutable std::size_t cached_window_ = ~std::size_t{0};
 };
 
 }  // namespace
 
 PgJobStore::PgJobStore(PgStoreOptions options, PgPool& pool) : options_(options), pool_(pool) {}
 
-md::StatusOr<std::string> PgJobStore::write_blob(std::string_view bytes) {
-  const std::string id = random_job_id();
-  MD_RETURN_IF_ERROR(pool_.run([&](pqxx::connection& c) {
-    pqxx::work tx(c);
-    tx.exec_params("INSERT INTO meshdenoise_blobs (id, bytes) VALUES ($1, $2)", id,
-                   static_cast<long>(bytes.size()));
-    for (std::size_t offset = 0, seq = 0; offset < bytes.size(); offset += options_.chunk_bytes, ++seq) {
-      const std::size_t n = std::min(options_.chunk_bytes, bytes.size() - offset);
-      tx.exec_params("INSERT INTO meshdenoise_chunks (blob, seq, data) VALUES ($1, $2, $3)", id,
-                     static_cast<long>(seq), pqxx::binarystring(bytes.data() + offset, n));
-    }
-    tx.commit();
-  }));
+std::string PgJobStore::write_blob(pqxx::dbtransaction& tx, std::string_view bytes) {
+  const std::string id = random_job_id();  // 128 random bits, as a job's id
+  pqxx::largeobjectaccess blob(tx, std::ios::out);
+  for (std::size_t offset = 0; offset < bytes.size(); offset += options_.chunk_bytes)
+    blob.write(bytes.data() + offset, static_cast<pqxx::largeobjectaccess::size_type>(
+                                          std::min(options_.chunk_bytes, bytes.size() - offset)));
+  tx.exec_params("INSERT INTO meshdenoise_blobs (id, object, bytes) VALUES ($1, $2, $3)", id, blob.id(),
+                 static_cast<long>(bytes.size()));
   return id;
 }
 
@@ -151,71 +163,65 @@ md::StatusOr<JobStore::Created> PgJobStore::create(const NewJob& request) {
     if (first) return Created{std::move(*first), true};
   }
   const md::Status queue_full = md::Unavailable("the job queue is full; retry later");
-  MD_ASSIGN_OR_RETURN(auto counts, count_by_state());
-  if (counts[JobState::kQueued] >= request.queue_capacity) return queue_full;  // before sending the bytes
-  auto blob = write_blob(request.input);
-  if (!blob.ok())
-    return md::Status(blob.status().code(), "cannot store the upload: " + blob.status().message());
+  std::size_t queued = 0;
+  MD_RETURN_IF_ERROR(pool_.run([&](pqxx::connection& c) {
+    pqxx::read_transaction tx(c);
+    queued = tx.exec1("SELECT count(*) FROM meshdenoise_jobs WHERE state = 'queued'")[0].as<std::size_t>();
+  }));
+  if (queued >= request.queue_capacity) return queue_full;  // before sending the bytes
   const JobRecord job =
       new_job_record(request.params, request.input_format, request.input.size(), request.idempotency_key);
   bool full = false, inserted = false;
   const md::Status s = pool_.run([&](pqxx::connection& c) {
     pqxx::work tx(c);
+    // The upload and its job row in one transaction: a failure anywhere leaves neither.
+    const std::string blob = write_blob(tx, request.input);
     // One bound for the whole cluster: creations take turns for the count and the insert only.
     tx.exec("SELECT pg_advisory_xact_lock(" + std::to_string(kCreateLock) + ")");
     full = tx.exec1("SELECT count(*) FROM meshdenoise_jobs WHERE state = 'queued'")[0].as<std::size_t>() >=
            request.queue_capacity;
-    if (full) return;
-    inserted =
-        !tx.exec_params(
-               "INSERT INTO meshdenoise_jobs (id, state, params, input_format, input_bytes, "
-               "input_blob, total_iterations, idempotency_key) VALUES ($1, 'queued', $2::jsonb, $3, "
-               "$4, $5, $6, NULLIF($7, '')) ON CONFLICT (idempotency_key) DO NOTHING RETURNING id",
-               job.id, to_wire(job.params.to_stored_json()), md::format_name(job.input_format),
-               static_cast<long>(job.input_bytes), blob.value(), job.total_iterations, job.idempotency_key)
-             .empty();
+    if (full) return;  // rolled back
+    inserted = !tx.exec_params(
+                      "INSERT INTO meshdenoise_jobs (id, state, params, input_format, input_bytes, "
+                      "input_blob, total_iterations, idempotency_key) VALUES ($1, 'queued', $2::jsonb, $3, "
+                      "$4, $5, $6, NULLIF($7, '')) ON CONFLICT (idempotency_key) DO NOTHING RETURNING id",
+                      job.id, to_wire(job.params.to_stored_json()), md::format_name(job.input_format),
+                      static_cast<long>(job.input_bytes), blob, job.total_iterations, job.idempotency_key)
+                    .empty();
     if (!inserted) return;
     notify(tx, kQueueTopic);
     tx.commit();
   });
-  if (!s.ok() || !inserted) {
-    pool_.run([&](pqxx::connection& c) {
-      pqxx::work tx(c);
-      tx.exec_params("DELETE FROM meshdenoise_blobs WHERE id = $1", blob.value());
-      tx.commit();
-    });
-    if (!s.ok()) return md::Status(s.code(), "cannot store the upload: " + s.message());
-    if (full) return queue_full;
+  if (!s.ok()) return md::Status(s.code(), "cannot store the upload: " + s.message());
+  if (full) return queue_full;
+  if (!inserted) {
     MD_ASSIGN_OR_RETURN(std::optional<JobRecord> first, find_by_key(request.idempotency_key));
     if (first) return Created{std::move(*first), true};  // a request with the same key won the race
     return md::Unavailable("the upload raced with a deletion of its key's job; retry");
   }
-  MD_ASSIGN_OR_RETURN(JobRecord queued, get(job.id));
-  return Created{std::move(queued), false};
+  MD_ASSIGN_OR_RETURN(JobRecord created, get(job.id));
+  return Created{std::move(created), false};
 }
 
 md::StatusOr<std::string> PgJobStore::read_input(const std::string& id) {
   std::string bytes;
-  bool complete = true;
-  std::optional<std::string> blob;
+  bool found = false;
   std::size_t size = 0;
   MD_RETURN_IF_ERROR(pool_.run([&](pqxx::connection& c) {
-    pqxx::read_transaction tx(c);
-    const pqxx::result r =
-        tx.exec_params("SELECT input_blob, input_bytes FROM meshdenoise_jobs WHERE id = $1", id);
+    pqxx::work tx(c);
+    const pqxx::result r = tx.exec_params(
+        "SELECT b.object, b.bytes FROM meshdenoise_jobs j JOIN meshdenoise_blobs b ON b.id = j.input_blob "
+        "WHERE j.id = $1",
+        id);
     if (r.empty()) return;
-    blob = r[0][0].as<std::string>();
+    found = true;
     size = r[0][1].as<std::size_t>();
+    bytes.reserve(size);  // the input is held once; read a window at a time into it
+    for (std::size_t offset = 0; offset < size; offset += options_.chunk_bytes)
+      append_bytes(tx, r[0][0].as<pqxx::oid>(), offset, std::min(options_.chunk_bytes, size - offset), bytes);
   }));
-  if (!blob) return no_such_job(id);
-  bytes.reserve(size);
-  // One chunk per round trip: the input is held once, plus a chunk in flight.
-  for (std::size_t seq = 0; bytes.size() < size && complete; ++seq)
-    MD_RETURN_IF_ERROR(pool_.run([&](pqxx::connection& c) {
-      pqxx::read_transaction tx(c);
-      complete = append_chunk(tx, *blob, seq, bytes);
-    }));
-  if (!complete || bytes.size() != size)
+  if (!found) return no_such_job(id);
+  if (bytes.size() != size)
     return md::Status(md::StatusCode::kInternal, "the job's input is incomplete in the database");
   return bytes;
 }
@@ -286,12 +292,10 @@ md::StatusOr<std::size_t> PgJobStore::expire() {
         static_cast<double>(options_.retention.count()));
     for (const pqxx::row& row : gone) notify(tx, row[0].as<std::string>());
     removed = gone.size();
-    // Blobs of deleted jobs, once downloads under way have had time to finish; uploads and
-    // results whose job row was never written (a replica lost mid-way).
+    // Blobs of deleted jobs, once downloads under way have had time to finish.
     tx.exec(
-        "DELETE FROM meshdenoise_blobs b WHERE b.orphaned < clock_timestamp() - interval '10 minutes' "
-        "OR (b.orphaned IS NULL AND b.created < clock_timestamp() - interval '1 hour' AND NOT EXISTS "
-        "(SELECT 1 FROM meshdenoise_jobs j WHERE j.input_blob = b.id OR j.result_blob = b.id))");
+        "WITH gone AS (DELETE FROM meshdenoise_blobs WHERE orphaned < clock_timestamp() - interval '10 minutes' "
+        "RETURNING object) SELECT lo_unlink(object) FROM gone");
     tx.commit();
   }));
   return removed;
@@ -324,6 +328,7 @@ md::StatusOr<std::optional<JobRecord>> PgJobStore::claim(const std::string& owne
   std::optional<md::StatusOr<JobRecord>> claimed;
   MD_RETURN_IF_ERROR(pool_.run([&](pqxx::connection& c) {
     pqxx::work tx(c);
+    tx.exec(kAsyncCommit);
     // SKIP LOCKED: workers of all replicas claim at once, each a different job, none waiting.
     const pqxx::result r = tx.exec_params(
         "UPDATE meshdenoise_jobs j SET state = 'running', stage = 'reading', owner = $1, "
@@ -348,6 +353,7 @@ md::Status PgJobStore::update(const JobRecord& job) {
   bool owned = false;
   MD_RETURN_IF_ERROR(pool_.run([&](pqxx::connection& c) {
     pqxx::work tx(c);
+    tx.exec(kAsyncCommit);
     owned = !tx.exec_params(
                    "UPDATE meshdenoise_jobs SET progress = GREATEST(progress, $4), stage = $5, "
                    "iteration = $6, total_iterations = $7, "
@@ -372,6 +378,7 @@ md::StatusOr<Heartbeat> PgJobStore::heartbeat(const std::string& owner,
     std::set<std::string> held;
     {
       pqxx::work tx(c);
+      tx.exec(kAsyncCommit);
       const pqxx::result r = tx.exec_params(
           "UPDATE meshdenoise_jobs SET lease_expires = clock_timestamp() + make_interval(secs => $3) "
           "WHERE owner = $1 AND state = 'running' AND id = ANY($2::text[]) RETURNING id, cancel_requested",
@@ -391,6 +398,7 @@ md::StatusOr<Heartbeat> PgJobStore::heartbeat(const std::string& owner,
 
 std::size_t PgJobStore::requeue_expired(pqxx::connection& c) {
   pqxx::work tx(c);
+  tx.exec(kAsyncCommit);
   const std::string last = "attempts >= " + std::to_string(options_.max_attempts);
   const std::string ends = "(cancel_requested OR " + last + ")";
   const std::string new_state =
@@ -419,16 +427,13 @@ std::size_t PgJobStore::requeue_expired(pqxx::connection& c) {
 }
 
 md::Status PgJobStore::finish(const JobRecord& job, const std::string* result) {
-  std::string blob;
-  if (result) {
-    MD_ASSIGN_OR_RETURN(blob, write_blob(*result));
-  }
-  bool owned = false, kept = false;
-  // The result becomes visible with the state that says it is there: one statement. A job whose
+  bool owned = false;
+  // The result and the state that says it is there, in one transaction. A job whose
   // cancellation was asked (202) ends cancelled, even when its run got to the end first.
   const std::string new_state = "(CASE WHEN cancel_requested THEN 'cancelled' ELSE $4 END)";
-  const md::Status s = pool_.run([&](pqxx::connection& c) {
+  MD_RETURN_IF_ERROR(pool_.run([&](pqxx::connection& c) {
     pqxx::work tx(c);
+    const std::string blob = result ? write_blob(tx, *result) : std::string();
     const pqxx::result r = tx.exec_params(
         "UPDATE meshdenoise_jobs SET state = " + new_state + ", stage = " + new_state +
             ", error = CASE WHEN cancel_requested THEN NULL ELSE NULLIF($5, '')::jsonb END, "
@@ -442,17 +447,15 @@ md::Status PgJobStore::finish(const JobRecord& job, const std::string* result) {
         job.error ? to_wire(job.error->to_json()) : std::string(), to_wire(job.statistics), blob,
         static_cast<long>(result ? result->size() : 0));
     owned = !r.empty();
-    kept = owned && r[0][0].as<bool>();
-    if (owned) notify(tx, job.id);
+    if (!owned) return;                        // rolled back, the result with it
+    if (!blob.empty() && !r[0][0].as<bool>())  // cancelled meanwhile: its result is not kept
+      tx.exec_params(
+          "WITH gone AS (DELETE FROM meshdenoise_blobs WHERE id = $1 RETURNING object) "
+          "SELECT lo_unlink(object) FROM gone",
+          blob);
+    notify(tx, job.id);
     tx.commit();
-  });
-  if ((!s.ok() || !kept) && !blob.empty())  // best effort; the retention sweep removes it otherwise
-    pool_.run([&](pqxx::connection& c) {
-      pqxx::work tx(c);
-      tx.exec_params("DELETE FROM meshdenoise_blobs WHERE id = $1", blob);
-      tx.commit();
-    });
-  MD_RETURN_IF_ERROR(s);
+  }));
   return owned ? md::Status::Ok() : no_such_job(job.id);
 }
 

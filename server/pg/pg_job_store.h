@@ -1,7 +1,8 @@
 // The job store of a cluster: every replica's API and workers share one PostgreSQL database.
-// One row per job (meshdenoise_jobs) holds its record; its input and result are blobs of
-// bounded chunks (meshdenoise_chunks, 4 MiB), written and read one chunk at a time, so that no
-// side holds a large mesh twice. Workers claim the oldest queued job with FOR UPDATE SKIP
+// One row per job (meshdenoise_jobs) holds its record; its input and result are large objects
+// (meshdenoise_blobs), written and read 4 MiB at a time in binary, so that no side holds a large
+// mesh twice; an upload is stored with its job row, and a result with its job's success, in
+// one transaction. Workers claim the oldest queued job with FOR UPDATE SKIP
 // LOCKED and hold it by a lease they renew; a job whose lease runs out is queued again (or
 // fails after its last attempt) by whichever replica's heartbeat sees it first. Every change is
 // announced with NOTIFY in its own transaction (PgJobEvents).
@@ -15,13 +16,17 @@
 #include "job_store.h"
 #include "pg_pool.h"
 
+namespace pqxx {
+class dbtransaction;
+}
+
 namespace mds {
 
 struct PgStoreOptions {
   std::chrono::seconds retention{24 * 3600};  // finished jobs are deleted this long after finishing
   std::chrono::seconds lease{15};             // a running job not renewed for this long is run again
   int max_attempts = 3;                       // runs cut off by a lost replica before a job fails
-  std::size_t chunk_bytes = 4u << 20;         // blob chunk size
+  std::size_t chunk_bytes = 4u << 20;         // bytes written or read in one large-object call
 };
 
 class PgJobStore final : public JobStore {
@@ -47,7 +52,7 @@ class PgJobStore final : public JobStore {
   md::Status release(const JobRecord& job) override;
 
  private:
-  md::StatusOr<std::string> write_blob(std::string_view bytes);  // its id
+  std::string write_blob(pqxx::dbtransaction& tx, std::string_view bytes);  // in `tx`; its id
   md::StatusOr<std::optional<JobRecord>> select_one(const std::string& where, const std::string& value);
   std::size_t requeue_expired(pqxx::connection& c);  // heartbeat(): the jobs of lost workers
 

@@ -14,6 +14,17 @@ bool is_transient(const std::string& sqlstate) {
 
 }  // namespace
 
+std::string one_line(const char* what) {
+  std::string text;
+  for (const char* p = what; *p; ++p) {
+    const bool space = *p == '\n' || *p == '\t' || *p == '\r';
+    if (space && (text.empty() || text.back() == ' ')) continue;
+    text += space ? ' ' : *p;
+  }
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
 std::string with_connect_timeout(const std::string& url) {
   if (url.find("connect_timeout=") != std::string::npos) return url;
   return url + (url.find('?') == std::string::npos ? "?" : "&") + "connect_timeout=3";
@@ -43,17 +54,19 @@ md::Status PgPool::run(const std::function<void(pqxx::connection&)>& work) {
     work(*connection);
   } catch (const pqxx::broken_connection& e) {
     keep = false;
-    outcome = md::Unavailable(std::string("the database cannot be reached: ") + e.what());
+    outcome = md::Unavailable(std::string("the database cannot be reached: ") + one_line(e.what()));
   } catch (const pqxx::in_doubt_error& e) {
     keep = false;
-    outcome = md::Unavailable(std::string("the database connection was lost during a commit: ") + e.what());
+    outcome = md::Unavailable(std::string("the database connection was lost during a commit: ") +
+                              one_line(e.what()));
   } catch (const pqxx::sql_error& e) {
     keep = !is_transient(e.sqlstate());
-    outcome = keep ? md::Status(md::StatusCode::kInternal, std::string("database error: ") + e.what())
-                   : md::Unavailable(std::string("the database is not available: ") + e.what());
+    outcome =
+        keep ? md::Status(md::StatusCode::kInternal, std::string("database error: ") + one_line(e.what()))
+             : md::Unavailable(std::string("the database is not available: ") + one_line(e.what()));
   } catch (const pqxx::failure& e) {
     keep = false;
-    outcome = md::Unavailable(std::string("database failure: ") + e.what());
+    outcome = md::Unavailable(std::string("database failure: ") + one_line(e.what()));
   }
   if (keep && connection && !connection->is_open()) keep = false;
   {
@@ -70,7 +83,7 @@ md::Status PgPool::open_all() {
   try {
     while (idle_.size() + lent_ < size_) idle_.push_back(std::make_unique<pqxx::connection>(url_));
   } catch (const pqxx::failure& e) {
-    return md::Unavailable(std::string("the database cannot be reached: ") + e.what());
+    return md::Unavailable(std::string("the database cannot be reached: ") + one_line(e.what()));
   }
   return md::Status::Ok();
 }
@@ -79,22 +92,15 @@ namespace {
 
 // Each entry takes the schema from its index to the next version; never edit one that shipped.
 const char* const kMigrations[] = {
-    // 1: jobs, and their bytes as blobs of bounded chunks.
+    // 1: jobs, and their input and result bytes as large objects.
     R"sql(
 CREATE TABLE meshdenoise_blobs (
   id text PRIMARY KEY,
-  bytes bigint NOT NULL DEFAULT 0,
+  object oid NOT NULL,  -- a large object: written and read 4 MiB at a time, in binary
+  bytes bigint NOT NULL,
   created timestamptz NOT NULL DEFAULT clock_timestamp(),
   orphaned timestamptz  -- its job was deleted: removed a while later, so open downloads finish
 );
-CREATE TABLE meshdenoise_chunks (
-  blob text NOT NULL REFERENCES meshdenoise_blobs(id) ON DELETE CASCADE,
-  seq integer NOT NULL,
-  data bytea NOT NULL,
-  PRIMARY KEY (blob, seq)
-);
--- Meshes (glb, Draco) barely compress: store chunks out of line without trying.
-ALTER TABLE meshdenoise_chunks ALTER COLUMN data SET STORAGE EXTERNAL;
 CREATE TABLE meshdenoise_jobs (
   id text PRIMARY KEY,
   state text NOT NULL,
@@ -123,6 +129,9 @@ CREATE TABLE meshdenoise_jobs (
 CREATE INDEX meshdenoise_jobs_queued ON meshdenoise_jobs (created, id) WHERE state = 'queued';
 CREATE INDEX meshdenoise_jobs_running ON meshdenoise_jobs (lease_expires) WHERE state = 'running';
 CREATE INDEX meshdenoise_jobs_finished ON meshdenoise_jobs (finished) WHERE finished IS NOT NULL;
+-- For the retention sweep's "is this blob still a job's?"
+CREATE INDEX meshdenoise_jobs_input_blob ON meshdenoise_jobs (input_blob);
+CREATE INDEX meshdenoise_jobs_result_blob ON meshdenoise_jobs (result_blob);
 )sql",
 };
 

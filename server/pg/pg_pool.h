@@ -46,6 +46,9 @@ class PgPool {
   std::size_t lent_ = 0;  // connections out of idle_ (open or about to be)
 };
 
+// A libpq message (which ends in a newline and may hold several lines) as one line.
+std::string one_line(const char* what);
+
 // The URI with connect_timeout=3 when it has none.
 std::string with_connect_timeout(const std::string& url);
 
