@@ -8,7 +8,7 @@
 #  2. the PostgreSQL store's overhead against the disk store for one server, one client, one job
 #     at a time, in alternating runs (the machine is shared and noisy: compare within a pair):
 #     the FanDisk (../shared, skipped when absent) and a 2.1M-triangle generated octahedron.
-# Usage: bench/cluster.sh [BUILD_DIR]   (about 6 minutes on 2 cores)
+# Usage: bench/cluster.sh [BUILD_DIR]   (about 12 minutes on 2 cores)
 set -euo pipefail
 build="${1:-build}"
 load="$build/bench/load"
@@ -33,4 +33,4 @@ overhead() {
 }
 fandisk="$(dirname "$0")/../../shared/data/corpus/fandisk/noisy_gauss_s0.20.glb"
 if [ -f "$fandisk" ]; then overhead "FanDisk (12,946 triangles)" "$fandisk" 20 5; else echo "== 2. FanDisk: ../shared is absent, skipped"; fi
-overhead "octahedron, 2,097,152 triangles" "octahedron:9" 2 3
+overhead "octahedron, 2,097,152 triangles" "octahedron:9" 2 2

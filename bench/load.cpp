@@ -127,10 +127,12 @@ void client_loop(const std::vector<int>& ports, int jobs, const std::vector<std:
   }
 }
 
-// Fills the queue for the warm-up and waits for it, without measuring.
+// Jobs run for the warm-up, waited for, not measured: 16 small ones, or one of a given mesh.
 void warm_up(int port, const std::vector<std::string>& inputs) {
   httplib::Client client("127.0.0.1", port);
-  for (int k = 0; k < 16; ++k) {
+  client.set_read_timeout(300);
+  const int jobs = inputs.size() == 1 ? 1 : 16;
+  for (int k = 0; k < jobs; ++k) {
     auto res = client.Post("/v1/jobs", inputs[k % inputs.size()], "model/gltf-binary");
     if (!res || res->status != 202) continue;
     client.Get(("/v1/jobs/" + json::parse(res->body)["id"].get<std::string>() + "/events").c_str(),

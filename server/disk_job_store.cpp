@@ -377,7 +377,8 @@ md::StatusOr<std::optional<JobRecord>> DiskJobStore::claim(const std::string& ow
   return std::optional<JobRecord>(e->record);
 }
 
-md::Status DiskJobStore::update(const JobRecord& job) {
+md::StatusOr<bool> DiskJobStore::update(const JobRecord& job) {
+  bool cancel = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     std::shared_ptr<Entry> e = owned(job);
@@ -388,9 +389,10 @@ md::Status DiskJobStore::update(const JobRecord& job) {
     stored.iteration = job.iteration;
     stored.total_iterations = job.total_iterations;
     ++stored.version;
+    cancel = stored.cancel_requested;
   }
   events_.publish(job.id);  // progress lives in memory only: a restart runs the job again anyway
-  return md::Status::Ok();
+  return cancel;
 }
 
 md::StatusOr<Heartbeat> DiskJobStore::heartbeat(const std::string& owner,

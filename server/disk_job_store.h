@@ -46,7 +46,7 @@ class DiskJobStore final : public JobStore {
   md::Status ready() override;
 
   md::StatusOr<std::optional<JobRecord>> claim(const std::string& owner) override;
-  md::Status update(const JobRecord& job) override;
+  md::StatusOr<bool> update(const JobRecord& job) override;
   md::StatusOr<Heartbeat> heartbeat(const std::string& owner,
                                     const std::vector<std::string>& running) override;
   md::Status finish(const JobRecord& job, const std::string* result) override;

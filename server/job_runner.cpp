@@ -164,16 +164,8 @@ md::Status JobRunner::execute(JobRecord& job, Active& active, std::string& resul
   md::RunControl control;
   control.threads = options_.threads_per_job;
   control.cancel = &active.stop;
-  // A DELETE on any replica is announced on the job's topic: looked at between iterations, so
-  // the run stops within one (the heartbeat would see it too, a moment later).
-  const std::unique_ptr<JobSubscription> changes = events_.subscribe(job.id);
   auto written = std::chrono::steady_clock::now() - std::chrono::hours(1);
   control.on_progress = [&](const md::Progress& p) {
-    if (changes->wait(std::chrono::milliseconds(0))) {
-      auto now = store_.get(job.id);
-      if (now.ok() && now.value().cancel_requested) active.stop = true;
-      if (!now.ok() && now.status().code() == md::StatusCode::kNotFound) active.lost = active.stop = true;
-    }
     job.progress = std::max(job.progress, overall_progress(p));
     const bool new_stage = job.stage != p.stage;
     job.stage = p.stage;
@@ -181,11 +173,14 @@ md::Status JobRunner::execute(JobRecord& job, Active& active, std::string& resul
       job.iteration = p.iteration;
       job.total_iterations = p.total;
     }
-    // Every stage is written; iterations at most once per progress_interval.
+    // Every stage is written; iterations at most once per progress_interval. A DELETE on any
+    // replica is learnt here (or by the heartbeat, whichever comes first).
     const auto now = std::chrono::steady_clock::now();
     if (!new_stage && now - written < options_.progress_interval) return;
     written = now;
-    if (store_.update(job).code() == md::StatusCode::kNotFound) active.lost = active.stop = true;
+    const auto cancel = store_.update(job);
+    if (cancel.ok() && cancel.value()) active.stop = true;
+    if (!cancel.ok() && cancel.status().code() == md::StatusCode::kNotFound) active.lost = active.stop = true;
   };
   md::ProcessOptions process;
   process.input_format = job.input_format;

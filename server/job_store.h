@@ -72,9 +72,10 @@ class JobStore {
   // --- The workers' side ---
   // The oldest queued job, now running as `owner`'s (attempts counted); none when none is queued.
   virtual md::StatusOr<std::optional<JobRecord>> claim(const std::string& owner) = 0;
-  // Progress of a running job (state, stage, iterations, progress) by the worker that claimed
-  // it; kNotFound when it is no longer that worker's.
-  virtual md::Status update(const JobRecord& job) = 0;
+  // Progress of a running job (stage, iterations, progress) by the worker that claimed it
+  // (renewing its lease); true when a cancellation was asked since (the worker stops), and
+  // kNotFound when the job is no longer that worker's.
+  virtual md::StatusOr<bool> update(const JobRecord& job) = 0;
   // Renews the lease of `running` (ids of `owner`'s jobs) and says which to stop. Also puts
   // back the jobs of workers whose lease ran out (or fails them after their last attempt).
   virtual md::StatusOr<Heartbeat> heartbeat(const std::string& owner,

@@ -118,7 +118,7 @@ TEST(DiskJobStore, AJobCutOffByARestartRunsAgainUntilItsLastAttempt) {
     // Another worker's view of it: not its job.
     JobRecord other = *claimed.value();
     other.owner = "replica-b";
-    EXPECT_EQ(store.update(other).code(), md::StatusCode::kNotFound);
+    EXPECT_EQ(store.update(other).status().code(), md::StatusCode::kNotFound);
     EXPECT_EQ(store.heartbeat("replica-b", {id}).value().lost, std::vector<std::string>{id});
   }
   std::filesystem::remove_all(dir);
@@ -185,6 +185,7 @@ TEST_P(StoreTest, CancelAndTheQueueBound) {
   EXPECT_EQ(asked.state, JobState::kRunning);
   EXPECT_TRUE(asked.cancel_requested);
   EXPECT_EQ(store.heartbeat("me", {first}).value().cancel, std::vector<std::string>{first});
+  EXPECT_TRUE(store.update(running).value());  // the worker's next progress write learns it too
   // A run that got to its end after the DELETE was answered still ends cancelled, without a result.
   JobRecord succeeded = running;
   succeeded.state = JobState::kSucceeded;
@@ -248,7 +249,7 @@ TEST(PgJobStore, AJobWhoseLeaseRunsOutRunsAgainUntilItsLastAttempt) {
     EXPECT_EQ(lost.attempts, attempt);
     std::this_thread::sleep_for(std::chrono::milliseconds(1300));
     const Heartbeat beat = store.heartbeat("other", {}).value();  // any replica's sweep
-    EXPECT_EQ(store.update(lost).code(), md::StatusCode::kNotFound);
+    EXPECT_EQ(store.update(lost).status().code(), md::StatusCode::kNotFound);
     EXPECT_EQ(store.finish(lost, nullptr).code(), md::StatusCode::kNotFound);
     EXPECT_EQ(store.heartbeat("frozen", {id}).value().lost, std::vector<std::string>{id});
     const JobRecord now = store.get(id).value();

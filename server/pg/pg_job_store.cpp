@@ -349,23 +349,26 @@ md::StatusOr<std::optional<JobRecord>> PgJobStore::claim(const std::string& owne
   return std::optional<JobRecord>(std::move(job));
 }
 
-md::Status PgJobStore::update(const JobRecord& job) {
-  bool owned = false;
+md::StatusOr<bool> PgJobStore::update(const JobRecord& job) {
+  bool owned = false, cancel = false;
   MD_RETURN_IF_ERROR(pool_.run([&](pqxx::connection& c) {
     pqxx::work tx(c);
     tx.exec(kAsyncCommit);
-    owned = !tx.exec_params(
-                   "UPDATE meshdenoise_jobs SET progress = GREATEST(progress, $4), stage = $5, "
-                   "iteration = $6, total_iterations = $7, "
-                   "lease_expires = clock_timestamp() + make_interval(secs => $8), version = version + 1" +
-                       kOwned + "RETURNING id",
-                   job.id, job.owner, job.attempts, job.progress, job.stage, job.iteration,
-                   job.total_iterations, static_cast<double>(options_.lease.count()))
-                 .empty();
-    if (owned) notify(tx, job.id);
+    const pqxx::result r = tx.exec_params(
+        "UPDATE meshdenoise_jobs SET progress = GREATEST(progress, $4), stage = $5, "
+        "iteration = $6, total_iterations = $7, "
+        "lease_expires = clock_timestamp() + make_interval(secs => $8), version = version + 1" +
+            kOwned + "RETURNING cancel_requested",
+        job.id, job.owner, job.attempts, job.progress, job.stage, job.iteration, job.total_iterations,
+        static_cast<double>(options_.lease.count()));
+    owned = !r.empty();
+    if (!owned) return;
+    cancel = r[0][0].as<bool>();
+    notify(tx, job.id);
     tx.commit();
   }));
-  return owned ? md::Status::Ok() : no_such_job(job.id);
+  if (!owned) return no_such_job(job.id);
+  return cancel;
 }
 
 md::StatusOr<Heartbeat> PgJobStore::heartbeat(const std::string& owner,
