@@ -38,10 +38,10 @@ constexpr int kDistinctMeshes = 8;
 
 struct Load {
   std::mutex mutex;
-  std::map<int, int> statuses;                        // HTTP status -> answers
-  int no_answer = 0;                                  // transport errors
-  std::vector<std::pair<std::string, int>> accepted;  // job id, which input
-  std::vector<double> poll_ms, latency_s;
+  std::map<int, int> statuses;                             // HTTP status -> answers
+  int no_answer = 0;                                       // transport errors
+  std::vector<std::pair<std::string, int>> accepted;       // job id, which input
+  std::vector<double> poll_ms, latency_s, outside_core_s;  // outside_core_s: latency minus the method's time
   int succeeded = 0, correct = 0;
   int streams_finished = 0, streams_without_end = 0;
   std::atomic<int> next{0};
@@ -113,10 +113,13 @@ void client_loop(const std::vector<int>& ports, int jobs, const std::vector<std:
       load.accepted.emplace_back(id, input);
     }
     std::string state;
+    double core_seconds = 0;  // the method's own time, as the job's statistics say
     for (int i = 0; i < 60000 && (state.empty() || state == "queued" || state == "running"); ++i) {
       if (i > 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
       auto res = poll.Get(("/v1/jobs/" + id).c_str());
-      state = res && res->status == 200 ? json::parse(res->body)["state"].get<std::string>() : "";
+      const json j = res && res->status == 200 ? json::parse(res->body) : json::object();
+      state = j.value("state", "");
+      if (state == "succeeded") core_seconds = j["statistics"]["seconds"].value("denoise", 0.0);
     }
     const bool correct = state == "succeeded" && result_is_correct(fetch, id, expected[input]);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -124,14 +127,16 @@ void client_loop(const std::vector<int>& ports, int jobs, const std::vector<std:
     load.succeeded += state == "succeeded";
     load.correct += correct;
     load.latency_s.push_back(seconds);
+    load.outside_core_s.push_back(seconds - core_seconds);
   }
 }
 
-// Jobs run for the warm-up, waited for, not measured: 16 small ones, or one of a given mesh.
+// Jobs run for the warm-up, waited for, not measured: 16 small ones, or two of a given mesh (the
+// allocator's caches grow over the first of a larger mesh).
 void warm_up(int port, const std::vector<std::string>& inputs) {
   httplib::Client client("127.0.0.1", port);
   client.set_read_timeout(300);
-  const int jobs = inputs.size() == 1 ? 1 : 16;
+  const int jobs = inputs.size() == 1 ? 2 : 16;
   for (int k = 0; k < jobs; ++k) {
     auto res = client.Post("/v1/jobs", inputs[k % inputs.size()], "model/gltf-binary");
     if (!res || res->status != 202) continue;
@@ -329,6 +334,10 @@ int main(int argc, char** argv) {
               load.accepted.size(), load.succeeded, load.correct, backpressure);
   std::printf("throughput: %.2f jobs/s; upload to result: p50 %.3f s, p99 %.3f s\n", jobs / seconds,
               percentile(load.latency_s, 0.50), percentile(load.latency_s, 0.99));
+  // What the service adds to the method (upload, store, queue, read, write, result): compute
+  // noise on a shared machine mostly cancels out of it.
+  std::printf("outside the method: p50 %.3f s, p99 %.3f s\n", percentile(load.outside_core_s, 0.50),
+              percentile(load.outside_core_s, 0.99));
   std::printf("event streams read to the end: %d (without the terminal event: %d)\n", load.streams_finished,
               load.streams_without_end);
   std::printf("status polls: %zu, p50 %.2f ms, p99 %.2f ms, max %.2f ms\n", load.poll_ms.size(),

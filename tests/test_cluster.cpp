@@ -2,7 +2,7 @@
 // any replica serves any job; a job whose replica is killed is finished by another; cancel and
 // delete reach across replicas; a database restart loses no job; concurrent clients over three
 // replicas all get exact results; idempotency keys hold across the cluster; replicas starting
-// together migrate the schema once.
+// together migrate the schema once; retention deletes each job once.
 // (md headers first: httplib.h's <resolv.h> breaks Eigen when included before it.)
 #include "helpers.h"
 #include "io/mesh_io.h"
@@ -347,6 +347,30 @@ TEST_F(Cluster, AnIdempotencyKeyMakesOneJobInTheWholeCluster) {
   ASSERT_TRUE(other);
   EXPECT_EQ(other->status, 422) << other->body;
   EXPECT_EQ(wait_done(1, ids[0])["state"], "succeeded");
+}
+
+// Retention runs on every replica; each finished job is deleted by one of them, once.
+TEST_F(Cluster, RetentionOnEveryReplicaDeletesEachJobOnce) {
+  ASSERT_NO_FATAL_FAILURE(start_replicas(3, {"--workers", "1", "--retention", "2"}));
+  const std::string mesh = test::noisy_octahedron_file(MeshFormat::kGlb);
+  std::vector<std::string> ids;
+  for (int i = 0; i < 6; ++i) ids.push_back(submit(i % 3, mesh, "?iterations=3")["id"]);
+  for (const std::string& id : ids) ASSERT_EQ(wait_done(0, id)["state"], "succeeded");
+  int gone = 0;
+  for (int i = 0; i < 100 && gone < 6; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    gone = 0;
+    for (const std::string& id : ids) gone += client(i % 3)->Get(("/v1/jobs/" + id).c_str())->status == 404;
+  }
+  EXPECT_EQ(gone, 6);
+  long removed = 0;
+  const std::string line = "retention: removed ";
+  for (const auto& replica : replicas_) {
+    const std::string log = replica->log();
+    for (std::size_t at = log.find(line); at != std::string::npos; at = log.find(line, at + 1))
+      removed += std::stol(log.substr(at + line.size()));
+  }
+  EXPECT_EQ(removed, 6) << "the replicas' sweeps removed " << removed << " jobs in all, for 6 jobs";
 }
 
 // Replicas that start together on an empty database: one migrates, the others wait for it; the
