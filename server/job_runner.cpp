@@ -148,14 +148,19 @@ void JobRunner::run(JobRecord job) {
   }
   if (active->lost) {
     log_warn("job " + job.id + " is no longer this replica's (its lease ran out or it was deleted)");
-  } else if (active->interrupted && !outcome.ok()) {
+  } else if (!outcome.ok() && (active->interrupted || outcome.code() == md::StatusCode::kUnavailable)) {
+    // Shut down, or its input could not be read from the store (a database restarting): the job
+    // is not at fault; it goes back to the queue (or, if even that fails, its lease runs out).
     if (md::Status released = store_.release(job); !released.ok())
       log_warn("job " + job.id + " could not be given back to the queue: " + released.message());
   } else {
     record(job, outcome, outcome.ok() ? &result : nullptr);
   }
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_lock<std::mutex> lock(mutex_);
   active_.erase(job.id);
+  // The store is struggling: let it be a moment before the next claim.
+  if (outcome.code() == md::StatusCode::kUnavailable && !active->interrupted)
+    stop_cv_.wait_for(lock, options_.idle_poll, [&] { return stopping_ || draining_.load(); });
 }
 
 md::Status JobRunner::execute(JobRecord& job, Active& active, std::string& result) {

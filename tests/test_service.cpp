@@ -92,6 +92,33 @@ TEST(JobRunner, ACoreThatThrowsOrRunsOutOfMemoryFailsOnlyItsJob) {
   std::filesystem::remove_all(dir);
 }
 
+// A store that cannot be read at the moment (a database restarting) is not the job's fault: the
+// job goes back to the queue, its attempt not counted, and runs once the store answers again.
+TEST(JobRunner, AJobWhoseInputCannotBeReadNowGoesBackToTheQueue) {
+  const auto dir = md::test::make_temp_dir("runner-unavailable");
+  LocalJobEvents events;
+  DiskJobStore store({dir, std::chrono::seconds(3600)}, events);
+  ASSERT_TRUE(store.open().ok());
+  Metrics metrics;
+  RunnerOptions options;
+  options.workers = 1;
+  options.idle_poll = std::chrono::milliseconds(50);
+  std::atomic<int> calls{0};
+  options.process = [&](std::string input, const md::ProcessOptions& process,
+                        const md::RunControl& control) -> md::StatusOr<md::ProcessResult> {
+    if (calls++ == 0) return md::Unavailable("the database cannot be reached");
+    return md::process(std::move(input), process, control);
+  };
+  JobRunner runner(options, store, events, metrics);
+  const std::string id = add_job(store);
+  runner.start();
+  const JobRecord done = wait_terminal(store, events, id);
+  EXPECT_EQ(done.state, JobState::kSucceeded);
+  EXPECT_EQ(done.attempts, 1);
+  EXPECT_EQ(calls.load(), 2);
+  std::filesystem::remove_all(dir);
+}
+
 // A job claimed by a worker that never finished (the process was killed) is queued again when
 // the store reopens, until it has had max_attempts runs; then it fails and says why.
 TEST(DiskJobStore, AJobCutOffByARestartRunsAgainUntilItsLastAttempt) {
