@@ -107,7 +107,7 @@ paths:
       summary: Cancel a queued or running job, or delete a finished one and its files.
       responses:
         '202':
-          description: Cancellation requested; a running job stops within one iteration.
+          description: Cancellation requested; a running job stops, on whichever replica runs it, within a quarter of a second and the iteration under way.
           content:
             application/json:
               schema: {$ref: '#/components/schemas/Job'}

@@ -2,7 +2,8 @@
 // any replica serves any job; a job whose replica is killed is finished by another; cancel and
 // delete reach across replicas; a database restart loses no job; concurrent clients over three
 // replicas all get exact results; idempotency keys hold across the cluster; replicas starting
-// together migrate the schema once; retention deletes each job once.
+// together migrate the schema once; retention deletes each job once; the queue bound is the
+// cluster's.
 // (md headers first: httplib.h's <resolv.h> breaks Eigen when included before it.)
 #include "helpers.h"
 #include "io/mesh_io.h"
@@ -347,6 +348,27 @@ TEST_F(Cluster, AnIdempotencyKeyMakesOneJobInTheWholeCluster) {
   ASSERT_TRUE(other);
   EXPECT_EQ(other->status, 422) << other->body;
   EXPECT_EQ(wait_done(1, ids[0])["state"], "succeeded");
+}
+
+// --queue-size bounds the cluster's queue: with it full, every replica refuses (503 with
+// Retry-After) and reports not ready, whichever replica the jobs were queued on.
+TEST_F(Cluster, TheQueueBoundIsTheClusters) {
+  ASSERT_NO_FATAL_FAILURE(start_replicas(2, {"--workers", "1", "--queue-size", "2"}));
+  const std::string mesh = test::noisy_octahedron_file(MeshFormat::kGlb, 6, 5);
+  std::vector<std::string> ids;
+  for (int i = 0; i < 2; ++i) ids.push_back(submit(i, mesh, "?iterations=1000")["id"]);
+  for (const std::string& id : ids) wait_running(0, id);  // one on each replica
+  for (int i = 0; i < 2; ++i) ids.push_back(submit(0, mesh, "?iterations=1000")["id"]);  // both on A's side
+  for (std::size_t r = 0; r < 2; ++r) {
+    auto refused = client(r)->Post("/v1/jobs", mesh, "model/gltf-binary");
+    ASSERT_TRUE(refused);
+    EXPECT_EQ(refused->status, 503) << "replica " << r << ": " << refused->body;
+    EXPECT_NE(refused->body.find("queue is full"), std::string::npos) << refused->body;
+    EXPECT_FALSE(refused->get_header_value("Retry-After").empty());
+    EXPECT_EQ(client(r)->Get("/readyz")->status, 503) << "replica " << r;
+  }
+  for (const std::string& id : ids) client(1)->Delete(("/v1/jobs/" + id).c_str());
+  for (const std::string& id : ids) EXPECT_EQ(wait_done(0, id)["state"], "cancelled");
 }
 
 // Retention runs on every replica; each finished job is deleted by one of them, once.

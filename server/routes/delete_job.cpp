@@ -10,7 +10,8 @@ ApiResponse delete_job(Api& api, const ApiRequest& r) {
   auto job = api.find_job(r);
   if (!job.ok()) return status_response(job.status(), r.path);
   if (!is_terminal(job.value().state)) {
-    // A running job stops within one iteration, on whichever replica runs it; the resource
+    // A running job stops within a quarter second and the iteration under way, on whichever
+    // replica runs it (its worker's next progress write or heartbeat); the resource
     // stays readable.
     auto cancelled = api.store.cancel(job.value().id);
     if (!cancelled.ok()) return status_response(cancelled.status(), r.path);
