@@ -121,11 +121,13 @@ class Cluster : public ::testing::Test {
     ADD_FAILURE() << "no replica " << id;
     return 0;
   }
-  // Polls until the job runs; returns the replica that runs it.
-  std::size_t wait_running(std::size_t replica, const std::string& id) const {
+  // Polls until the job runs (and, with `min_iteration`, has announced that iteration);
+  // returns the replica that runs it.
+  std::size_t wait_running(std::size_t replica, const std::string& id, int min_iteration = 0) const {
     for (int i = 0; i < 1000; ++i) {
       const json j = job(replica, id);
-      if (j["state"] == "running") return replica_named(j.value("replica", ""));
+      if (j["state"] == "running" && j.value("iteration", 0) >= min_iteration)
+        return replica_named(j.value("replica", ""));
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     ADD_FAILURE() << "job " << id << " never ran";
@@ -179,11 +181,12 @@ TEST_F(Cluster, AnyReplicaServesAJobThatAnotherRuns) {
 // the stored input, and its result is the CLI's.
 TEST_F(Cluster, AJobOfAKilledReplicaIsFinishedByAnother) {
   ASSERT_NO_FATAL_FAILURE(start_replicas(2, {"--workers", "1", "--lease-seconds", "2"}));
+  // Long enough (1000 iterations of 8k faces, over a second on a fast machine) that the kill,
+  // sent as soon as the job announces its first iteration, always lands mid-run.
   const std::string mesh = test::noisy_octahedron_file(MeshFormat::kGlb, 5, 3);
-  const json submitted = submit(0, mesh, "?iterations=300");
+  const json submitted = submit(0, mesh, "?iterations=1000");
   const std::string id = submitted["id"];
-  const std::size_t runner = wait_running(0, id), other = 1 - runner;
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // into its iterations
+  const std::size_t runner = wait_running(0, id, 1), other = 1 - runner;
   const auto killed = SteadyClock::now();
   replicas_[runner]->stop(SIGKILL);
   const json done = wait_done(other, id);
@@ -191,7 +194,7 @@ TEST_F(Cluster, AJobOfAKilledReplicaIsFinishedByAnother) {
               other, test::seconds_since(killed));
   ASSERT_EQ(done["state"], "succeeded") << done;
   EXPECT_EQ(done["attempts"], 2) << done;
-  EXPECT_TRUE(result(other, id) == cli_output(mesh, "--iterations 300"))
+  EXPECT_TRUE(result(other, id) == cli_output(mesh, "--iterations 1000"))
       << "the re-run's result differs from the CLI's output";
 }
 
