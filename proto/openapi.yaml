@@ -33,6 +33,31 @@ security:
   - apiKey: []
 paths:
   /v1/jobs:
+    get:
+      operationId: listJobs
+      summary: The most recent jobs (of the whole cluster), newest first, a page at a time.
+      description: |
+        Jobs are kept for the retention time (or until deleted). A job keeps its place between
+        pages: jobs submitted after the first page was read do not shift the later ones. Any
+        other query parameter is refused with 400.
+      parameters:
+        - name: page_size
+          in: query
+          description: Jobs per page.
+          schema: {type: integer, minimum: 1, maximum: 100, default: 20}
+        - name: page_token
+          in: query
+          description: The `next_page_token` of the page before; opaque.
+          schema: {type: string}
+      responses:
+        '200':
+          description: One page of jobs.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/JobList'}
+        '400': {$ref: '#/components/responses/Problem'}
+        '401': {$ref: '#/components/responses/Problem'}
+        '503': {$ref: '#/components/responses/Busy'}
     post:
       operationId: submitJob
       summary: Upload a mesh and queue a denoising job.
@@ -410,6 +435,19 @@ components:
           parameters: {method: ntf, crease_angle: 10, iterations: 40, tensor_iterations: 3, stop_tolerance: 0, output: glb, draco: false}
           input: {format: glb, bytes: 233800}
           links: {self: /v1/jobs/3f2a0c9e8b7d41c6a5e4f3b2a1c0d9e8, events: /v1/jobs/3f2a0c9e8b7d41c6a5e4f3b2a1c0d9e8/events}
+    JobList:
+      type: object
+      required: [jobs]
+      properties:
+        jobs:
+          type: array
+          items: {$ref: '#/components/schemas/Job'}
+        next_page_token: {type: string, description: Present when more jobs follow; pass it as page_token.}
+        links:
+          type: object
+          required: [next]
+          properties:
+            next: {type: string, description: The next page's URL.}
     Info:
       type: object
       required: [name, version, methods, input_formats, output_formats, limits, auth]

@@ -249,6 +249,28 @@ md::StatusOr<JobRecord> DiskJobStore::get(const std::string& id) {
   return record;
 }
 
+md::StatusOr<JobPage> DiskJobStore::list(std::size_t limit, const std::optional<JobCursor>& after) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::pair<JobCursor, const Entry*>> listed;
+  for (const auto& [id, e] : jobs_) {
+    JobCursor at = cursor_of(e->record);
+    if (!after || listed_after(at, *after)) listed.emplace_back(std::move(at), e.get());
+  }
+  const std::size_t shown = std::min(limit, listed.size());
+  const auto newer = [](const auto& a, const auto& b) { return listed_after(b.first, a.first); };
+  std::partial_sort(listed.begin(), listed.begin() + static_cast<std::ptrdiff_t>(shown), listed.end(), newer);
+  JobPage page;
+  for (std::size_t i = 0; i < shown; ++i) {
+    JobRecord record = listed[i].second->record;
+    if (record.state == JobState::kQueued)
+      record.queue_position =
+          static_cast<int>(std::find(queue_.begin(), queue_.end(), record.id) - queue_.begin());
+    page.jobs.push_back(std::move(record));
+  }
+  if (shown < listed.size() && shown > 0) page.next = listed[shown - 1].first;
+  return page;
+}
+
 md::StatusOr<std::optional<JobRecord>> DiskJobStore::find_by_key(const std::string& idempotency_key) {
   std::lock_guard<std::mutex> lock(mutex_);
   auto key = keys_.find(idempotency_key);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <ctime>
 #include <random>
+#include <tuple>
 
 namespace mds {
 
@@ -95,6 +96,28 @@ int64_t to_ms(Clock::time_point t) {
 Clock::time_point from_ms(int64_t ms) { return Clock::time_point(std::chrono::milliseconds(ms)); }
 
 }  // namespace
+
+JobCursor cursor_of(const JobRecord& job) { return {to_ms(job.created), job.id}; }
+
+bool listed_after(const JobCursor& job, const JobCursor& cursor) {
+  return std::tie(job.created_ms, job.id) < std::tie(cursor.created_ms, cursor.id);
+}
+
+std::string cursor_token(const JobCursor& cursor) {
+  return std::to_string(cursor.created_ms) + "." + cursor.id;
+}
+
+std::optional<JobCursor> cursor_from_token(const std::string& token) {
+  const std::size_t dot = token.find('.');
+  if (dot == 0 || dot > 19 || dot == std::string::npos) return std::nullopt;
+  JobCursor cursor{0, token.substr(dot + 1)};
+  for (std::size_t i = 0; i < dot; ++i) {
+    if (token[i] < '0' || token[i] > '9') return std::nullopt;
+    cursor.created_ms = cursor.created_ms * 10 + (token[i] - '0');  // at most 19 digits: no overflow
+  }
+  if (!is_valid_job_id(cursor.id)) return std::nullopt;
+  return cursor;
+}
 
 JobRecord new_job_record(const JobParams& params, md::MeshFormat input_format, std::size_t input_bytes,
                          const std::string& idempotency_key) {

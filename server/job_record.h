@@ -67,6 +67,18 @@ nlohmann::json statistics_to_json(const md::DocumentSummary& s, double queued_se
 // The job resource of the API (GET /v1/jobs/{id}).
 nlohmann::json job_to_json(const JobRecord& job);
 
+// Where a listing of jobs stands: they are listed newest first, by creation time (to the
+// millisecond) and then by id, so that a job keeps its place between pages.
+struct JobCursor {
+  int64_t created_ms = 0;
+  std::string id;
+};
+JobCursor cursor_of(const JobRecord& job);
+bool listed_after(const JobCursor& job, const JobCursor& cursor);  // `job` comes after `cursor`
+// The page_token of the API ("<created_ms>.<id>"), and back; none for text that is not one.
+std::string cursor_token(const JobCursor& cursor);
+std::optional<JobCursor> cursor_from_token(const std::string& token);
+
 // 32 lowercase hex digits from 128 bits of the OS random source.
 std::string random_job_id();
 bool is_valid_job_id(const std::string& id);

@@ -43,6 +43,12 @@ struct Heartbeat {
   std::vector<std::string> lost;    // no longer this worker's (lease lost, deleted): stop, record nothing
 };
 
+// One page of a listing: the jobs, and where the next page starts when there are more.
+struct JobPage {
+  std::vector<JobRecord> jobs;
+  std::optional<JobCursor> next;
+};
+
 class JobStore {
  public:
   virtual ~JobStore() = default;
@@ -59,6 +65,9 @@ class JobStore {
   virtual md::StatusOr<JobRecord> get(const std::string& id) = 0;
   virtual md::StatusOr<std::optional<JobRecord>> find_by_key(const std::string& idempotency_key) = 0;
   virtual md::StatusOr<std::string> read_input(const std::string& id) = 0;
+  // The most recent jobs, newest first (JobCursor's order): at most `limit`, those listed after
+  // `after` when it is given.
+  virtual md::StatusOr<JobPage> list(std::size_t limit, const std::optional<JobCursor>& after) = 0;
   // kNotFound when the job has no result (not succeeded, expired or deleted).
   virtual md::StatusOr<std::shared_ptr<const ByteSource>> open_result(const std::string& id) = 0;
   // Queued: cancelled at once. Running: cancel_requested, and its worker stops at its next

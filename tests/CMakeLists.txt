@@ -29,7 +29,8 @@ set_tests_properties(cli validate_outputs PROPERTIES TIMEOUT 600 SKIP_RETURN_COD
 if(TARGET meshdenoise-server)
   add_subdirectory(fuzz)
   add_executable(meshdenoise_server_tests helpers.cpp server_process.cpp postgres_server.cpp test_server.cpp
-    test_server_faults.cpp test_server_hostile.cpp test_proxy.cpp test_cluster.cpp)
+    test_server_listing.cpp test_api_description.cpp test_server_faults.cpp test_server_hostile.cpp test_proxy.cpp
+    test_cluster.cpp)
   target_link_libraries(meshdenoise_server_tests PRIVATE meshdenoise_pipeline PkgConfig::HTTPLIB GTest::gtest_main)
   target_include_directories(meshdenoise_server_tests PRIVATE /usr/include/nlohmann)
   target_compile_definitions(meshdenoise_server_tests PRIVATE MESHDENOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -168,6 +168,8 @@ TEST_F(Cluster, AnyReplicaServesAJobThatAnotherRuns) {
   const std::string expected = cli_output(mesh, "--iterations 40");
   EXPECT_TRUE(result(1, id) == expected) << "replica B's result differs from the CLI's output";
   EXPECT_TRUE(result(0, id) == expected) << "replica A's result differs from the CLI's output";
+  // The jobs list of any replica is the cluster's.
+  EXPECT_EQ(json_of(client(2)->Get("/v1/jobs"))["jobs"][0]["id"], id);
   // Each replica names itself in /metrics, and counts the cluster's jobs.
   for (std::size_t i = 0; i < 3; ++i) {
     const std::string metrics = client(i)->Get("/metrics")->body;

@@ -7,7 +7,7 @@
 #include "io/draco_codec.h"
 #include "io/gltf_model.h"
 #include "io/mesh_io.h"
-#include "server_fixture.h"
+#include "server_test.h"
 
 #include <gtest/gtest.h>
 #include <httplib.h>
@@ -25,15 +25,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const char* type_of(MeshFormat f) { return content_type(f); }
-
-// Responses and results the tests save for the schema and validator checks: one folder per run,
-// emptied before the first test and removed after the last.
-fs::path samples_dir() {
-  static const fs::path dir =
-      fs::temp_directory_path() / ("meshdenoise_api_samples_" + std::to_string(getpid()));
-  return dir;
-}
 struct SamplesFolder : ::testing::Environment {
   void SetUp() override {
     // The server may answer 413 and close while a client is still sending; like curl, the
@@ -45,76 +36,6 @@ struct SamplesFolder : ::testing::Environment {
   void TearDown() override { fs::remove_all(samples_dir()); }
 };
 const auto* const kSamplesFolder = ::testing::AddGlobalTestEnvironment(new SamplesFolder);
-
-// Body and status of a response; a missing response (no connection) fails the test instead of crashing it.
-std::string body_of(const httplib::Result& r) {
-  if (!r) ADD_FAILURE() << "no response: " << httplib::to_string(r.error());
-  return r ? r->body : std::string("{}");
-}
-int status_of(const httplib::Result& r) {
-  if (!r) ADD_FAILURE() << "no response: " << httplib::to_string(r.error());
-  return r ? r->status : -1;
-}
-
-class ServerTest : public test::ServerFixture {
- protected:
-  json submit(const std::string& body, MeshFormat f, const std::string& query = "") {
-    auto res = client_->Post(("/v1/jobs" + query).c_str(), body, type_of(f));
-    EXPECT_TRUE(res) << "no answer";
-    if (!res) return {};
-    EXPECT_EQ(res->status, 202) << res->body;
-    EXPECT_EQ(res->get_header_value("Location"), "/v1/jobs/" + json::parse(res->body).value("id", ""));
-    save_sample("Job", res->body);
-    return json::parse(res->body);
-  }
-  // Polls until a terminal state; checks that progress never decreases.
-  json wait_done(const std::string& id, double max_seconds = 60) {
-    double last = -1;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(max_seconds);
-    while (std::chrono::steady_clock::now() < deadline) {
-      auto res = client_->Get(("/v1/jobs/" + id).c_str());
-      if (!res || res->status != 200) return {};
-      const json j = json::parse(res->body);
-      EXPECT_GE(j["progress"].get<double>(), last) << "progress went down";
-      last = j["progress"];
-      const std::string state = j["state"];
-      if (state != "queued" && state != "running") {
-        save_sample("Job", res->body);
-        return j;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    ADD_FAILURE() << "job " << id << " did not finish in " << max_seconds << " s";
-    return {};
-  }
-  void save_sample(const std::string& schema, const std::string& body) {
-    static int n = 0;
-    const fs::path dir = samples_dir();
-    test::write_file(dir / (schema + "." + std::to_string(++n) + ".json"), body);
-  }
-  void expect_problem(const httplib::Result& res, int status, const std::string& words) {
-    ASSERT_TRUE(res);
-    EXPECT_EQ(res->status, status) << res->body;
-    EXPECT_EQ(res->get_header_value("Content-Type"), "application/problem+json");
-    const json p = json::parse(res->body);
-    EXPECT_EQ(p["status"], status);
-    EXPECT_NE(p["detail"].get<std::string>().find(words), std::string::npos) << p["detail"];
-    save_sample("Problem", res->body);
-  }
-  // An upload that passes the connection thread's look at its first bytes but that the worker
-  // cannot read: the job fails with the problem, and POST /v1/denoise answers with it.
-  void expect_job_fails(const std::string& body, const std::string& type, int status,
-                        const std::string& words) {
-    auto res = client_->Post("/v1/jobs", body, type);
-    ASSERT_TRUE(res);
-    ASSERT_EQ(res->status, 202) << res->body;
-    const json done = wait_done(json::parse(res->body)["id"]);
-    EXPECT_EQ(done["state"], "failed") << done.dump();
-    EXPECT_EQ(done["error"]["status"], status) << done.dump();
-    EXPECT_NE(done["error"]["detail"].get<std::string>().find(words), std::string::npos) << done.dump();
-    expect_problem(client_->Post("/v1/denoise", body, type), status, words);
-  }
-};
 
 TEST_F(ServerTest, UploadsInEveryFormatFinishWithSaliencyAndTheSameVertexCount) {
   ASSERT_NO_FATAL_FAILURE(start());
@@ -544,68 +465,6 @@ TEST_F(ServerTest, SigtermDrainsAndExitsZero) {
       json::parse(test::read_file(data_ / "jobs" / job["id"].get<std::string>() / "job.json"));
   EXPECT_TRUE(record["state"] == "succeeded" || record["state"] == "queued" || record["state"] == "failed")
       << record;
-}
-
-TEST_F(ServerTest, EveryRouteIsInTheOpenApiDescriptionAndResponsesMatchItsSchemas) {
-  ASSERT_NO_FATAL_FAILURE(start());
-  auto info = client_->Get("/v1/info");
-  save_sample("Info", info->body);
-  save_sample("Health", body_of(client_->Get("/healthz")));
-  save_sample("Health", body_of(client_->Get("/readyz")));
-  const fs::path node_modules = test::source_dir() / "node_modules";
-  if (test::run_command("command -v node > /dev/null") != 0 || !fs::exists(node_modules / "ajv"))
-    GTEST_SKIP()
-        << "node or node_modules (npm ci) missing: cannot check responses against proto/openapi.yaml";
-  const fs::path routes = samples_dir() / "routes.txt";
-  ASSERT_EQ(test::run_command((test::bin_dir() / "meshdenoise-server").string() + " --print-routes > " +
-                              routes.string()),
-            0);
-  std::string out;
-  const int rc = test::run_command("node " + (test::source_dir() / "tests/tools/check_openapi.mjs").string() +
-                                       " " + (test::source_dir() / "proto/openapi.yaml").string() + " " +
-                                       routes.string() + " " + samples_dir().string() + " 2>&1",
-                                   &out);
-  EXPECT_EQ(rc, 0) << out;
-  std::printf("%s", out.c_str());
-}
-
-// The method and format parts of the API description are the tables': a method or format added, a parameter
-// changed, fails here until the schema is written again.
-TEST(ApiDescription, ProtoTablesSchemaIsTheMethodAndFormatTables) {
-  std::string out;
-  ASSERT_EQ(
-      test::run_command((test::bin_dir() / "meshdenoise-server").string() + " --print-table-schema", &out),
-      0);
-  const json generated = json::parse(out);
-  const json checked_in = json::parse(test::read_file(test::source_dir() / "proto" / "tables.schema.json"));
-  EXPECT_TRUE(generated == checked_in)
-      << "proto/tables.schema.json is not what the method table gives; write it again with\n"
-         "  build/bin/meshdenoise-server --print-table-schema > proto/tables.schema.json";
-}
-
-TEST(ServerResults, PassTheKhronosValidatorAndDraco3d) {
-  const fs::path dir = samples_dir();
-  const fs::path tools = test::source_dir() / "tests" / "tools";
-  if (test::run_command("command -v node > /dev/null") != 0 ||
-      !fs::exists(test::source_dir() / "node_modules" / "gltf-validator"))
-    GTEST_SKIP() << "node or node_modules (npm ci) missing: cannot validate the server's results";
-  for (const char* name : {"result.glb", "result.gltf", "result_draco.glb"}) {
-    ASSERT_TRUE(fs::exists(dir / name)) << name << " was not saved by the upload tests";
-    std::string out;
-    EXPECT_EQ(test::run_command(
-                  "node " + (tools / "validate_gltf.mjs").string() + " " + (dir / name).string(), &out),
-              0)
-        << out;
-    EXPECT_NE(out.find("\"errors\":0"), std::string::npos) << out;
-  }
-  for (const char* name : {"result.drc", "result_draco.glb"}) {
-    std::string out;
-    EXPECT_EQ(
-        test::run_command("node " + (tools / "check_draco.mjs").string() + " " + (dir / name).string(), &out),
-        0)
-        << out;
-    EXPECT_NE(out.find("\"name\":\"_FEATURE_CLASS\""), std::string::npos) << out;
-  }
 }
 
 }  // namespace

@@ -153,6 +153,30 @@ md::StatusOr<JobRecord> PgJobStore::get(const std::string& id) {
   return std::move(*job);
 }
 
+md::StatusOr<JobPage> PgJobStore::list(std::size_t limit, const std::optional<JobCursor>& after) {
+  // The order of JobCursor: created_ms as the record codec has it, then id; one row past the
+  // page says whether another follows.
+  const std::string created_ms = "(extract(epoch from created) * 1000)::bigint";
+  std::vector<md::StatusOr<JobRecord>> rows;
+  MD_RETURN_IF_ERROR(pool_.run([&](pqxx::connection& c) {
+    rows.clear();
+    pqxx::read_transaction tx(c);
+    const pqxx::result r = tx.exec_params(
+        "SELECT " + kRecordJson + ", " + kQueuePosition + " FROM meshdenoise_jobs j WHERE $1 OR (" +
+            created_ms + ", id) < ($2, $3) ORDER BY " + created_ms + " DESC, id DESC LIMIT $4",
+        !after, after ? after->created_ms : 0, after ? after->id : std::string(),
+        static_cast<long>(limit + 1));
+    for (const pqxx::row& row : r) rows.push_back(parse_record(row[0], row[1].as<int>()));
+  }));
+  JobPage page;
+  for (std::size_t i = 0; i < rows.size() && i < limit; ++i) {
+    MD_ASSIGN_OR_RETURN(JobRecord record, std::move(rows[i]));
+    page.jobs.push_back(std::move(record));
+  }
+  if (rows.size() > limit && !page.jobs.empty()) page.next = cursor_of(page.jobs.back());
+  return page;
+}
+
 md::StatusOr<std::optional<JobRecord>> PgJobStore::find_by_key(const std::string& idempotency_key) {
   return select_one("idempotency_key", idempotency_key);
 }

@@ -37,6 +37,7 @@ class PgJobStore final : public JobStore {
   md::StatusOr<JobRecord> get(const std::string& id) override;
   md::StatusOr<std::optional<JobRecord>> find_by_key(const std::string& idempotency_key) override;
   md::StatusOr<std::string> read_input(const std::string& id) override;
+  md::StatusOr<JobPage> list(std::size_t limit, const std::optional<JobCursor>& after) override;
   md::StatusOr<std::shared_ptr<const ByteSource>> open_result(const std::string& id) override;
   md::StatusOr<JobRecord> cancel(const std::string& id) override;
   md::Status remove(const std::string& id) override;
