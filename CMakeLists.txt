@@ -39,6 +39,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 
 include(cmake/GenerateTable.cmake)
+include(cmake/EmbedFiles.cmake)
 add_subdirectory(core)
 add_subdirectory(tools)
 if(MESHDENOISE_BUILD_SERVER AND EXISTS ${CMAKE_SOURCE_DIR}/server/CMakeLists.txt)

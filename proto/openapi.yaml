@@ -9,7 +9,7 @@ info:
     attributes `_SALIENCY`, `_FEATURE_CLASS` and `_PRINCIPAL_DIR`.
 
     Errors are RFC 9457 problem documents (`application/problem+json`). When the server runs with
-    an API key, every route but `/healthz`, `/readyz` and `/metrics` requires it, as
+    an API key, every route but `/healthz`, `/readyz`, `/metrics` and the page (`/`, `/ui/`) requires it, as
     `Authorization: Bearer KEY` or `X-API-Key: KEY`; a request to an unknown path without the key
     gets 401, not 404.
 
@@ -217,6 +217,36 @@ paths:
             application/json:
               schema: {$ref: '#/components/schemas/Info'}
         '401': {$ref: '#/components/responses/Problem'}
+  /:
+    get:
+      operationId: page
+      summary: The browser page (HTML). Needs no key; it sends the key the user types with each API request.
+      security: [{}]
+      responses:
+        '200':
+          description: The page, with an ETag (revalidated on every load).
+          content:
+            text/html: {schema: {type: string}}
+        '304': {description: Unchanged (If-None-Match).}
+  /ui/{file}:
+    get:
+      operationId: pageFile
+      summary: The page's scripts and styles and the three.js files it imports, embedded in the server at build time.
+      security: [{}]
+      parameters:
+        - name: file
+          in: path
+          required: true
+          schema: {type: string, pattern: '^[A-Za-z0-9_./-]+$', examples: [app.js, three/build/three.module.js]}
+      responses:
+        '200':
+          description: The file, with an ETag (revalidated on every load).
+          content:
+            text/javascript: {schema: {type: string}}
+            text/css: {schema: {type: string}}
+            application/wasm: {schema: {type: string}}
+        '304': {description: Unchanged (If-None-Match).}
+        '404': {$ref: '#/components/responses/Problem'}
   /healthz:
     get:
       operationId: healthz

@@ -24,7 +24,8 @@ if [ "${1:-}" = "--fuzz" ]; then PACKAGES+=(clang-14 libclang-rt-14-dev libomp-1
 # clang-format: the test command fails on a file not formatted by .clang-format.
 # postgresql: the tests of the cluster's store start a private server of their own (no service is
 # started by the package here).
-if [ "${1:-}" = "--test" ]; then PACKAGES+=(nginx clang-format postgresql); fi
+# chromium: the page's tests drive it (puppeteer-core, from npm).
+if [ "${1:-}" = "--test" ]; then PACKAGES+=(nginx clang-format postgresql chromium); fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -35,13 +36,19 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-if [ "${1:-}" = "--test" ]; then
+# npm packages, pinned by package-lock.json: three.js, which the build embeds in the server for
+# the page, and with --test the test tools. (docker/Dockerfile runs this before the sources are
+# copied in, so there is no lock file then: the image's build takes node_modules/three from the
+# build context.)
+if [ -f package-lock.json ]; then
   # Node 20 comes with these machines; a plain Debian 12 has none, so install Debian's there.
   if ! command -v node >/dev/null 2>&1; then
     $SUDO apt-get update -q
     $SUDO apt-get install -y -q --no-install-recommends nodejs npm
   fi
-  if [ -f package-lock.json ]; then
+  if [ "${1:-}" = "--test" ]; then
     npm ci --no-audit --no-fund --loglevel=error
+  elif [ ! -f node_modules/three/package.json ]; then
+    npm ci --omit=dev --no-audit --no-fund --loglevel=error  # three only (the test tools come with --test)
   fi
 fi

@@ -7,7 +7,28 @@ pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET GLOBAL libpqxx)  # the cluster's
 generate_table(ROUTE_SOURCES DIR ${CMAKE_CURRENT_SOURCE_DIR}/routes TYPE RouteSpec SUFFIX route
   TEMPLATE route_list.cpp.in OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/route_list.cpp)
 
+# The browser page (ui/) and the three.js files it imports (npm `three`, pinned in
+# package-lock.json, installed by scripts/setup.sh), embedded in the server; names under /ui/.
+set(THREE ${CMAKE_SOURCE_DIR}/node_modules/three)
+file(GLOB UI_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/ui/*)
+list(SORT UI_FILES)
+set(UI_ASSETS "")
+foreach(f ${UI_FILES})
+  get_filename_component(name ${f} NAME)
+  list(APPEND UI_ASSETS ${name} ${f})
+endforeach()
+foreach(f build/three.module.js build/three.core.js LICENSE)
+  list(APPEND UI_ASSETS three/${f} ${THREE}/${f})
+endforeach()
+foreach(f loaders/GLTFLoader.js loaders/DRACOLoader.js loaders/PLYLoader.js loaders/OBJLoader.js
+    controls/OrbitControls.js utils/BufferGeometryUtils.js utils/SkeletonUtils.js
+    libs/draco/draco_decoder.wasm libs/draco/draco_wasm_wrapper.js)
+  list(APPEND UI_ASSETS three/addons/${f} ${THREE}/examples/jsm/${f})
+endforeach()
+embed_files(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/ui_assets.cpp TEMPLATE ui_assets.cpp.in FILES ${UI_ASSETS})
+
 add_library(meshdenoise_service STATIC
+  ${CMAKE_CURRENT_BINARY_DIR}/ui_assets.cpp
   ${ROUTE_SOURCES}
   ${CMAKE_CURRENT_BINARY_DIR}/route_list.cpp
   problem.cpp

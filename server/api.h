@@ -86,6 +86,8 @@ class Api {
 };
 
 ApiResponse json_response(int status, const nlohmann::json& j);
+// The page's embedded file `name` (ui_assets.h), with its ETag; 304 when the request has it.
+ApiResponse ui_asset_response(const std::string& name, const ApiRequest& r);
 ApiResponse job_response(const JobRecord& job, int status);  // the job resource
 
 }  // namespace mds

@@ -52,7 +52,10 @@ if(TARGET meshdenoise-server)
   # Replicas sharing one PostgreSQL: any replica serves any job; a killed replica, a database restart.
   add_test(NAME cluster COMMAND meshdenoise_server_tests --gtest_filter=Cluster.*)
   add_test(NAME server_curl COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server_curl_test.sh ${CMAKE_BINARY_DIR}/bin)
-  set_tests_properties(server server_postgres cluster server_curl PROPERTIES TIMEOUT 600)
+  # The page in Debian's chromium (puppeteer-core), against the real server.
+  add_test(NAME page COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/browser/page_test.mjs ${CMAKE_BINARY_DIR}/bin
+    ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-output)
+  set_tests_properties(server server_postgres cluster server_curl page PROPERTIES TIMEOUT 600)
 endif()
 if(TARGET meshdenoise-server AND NOT MESHDENOISE_SANITIZE)  # sanitizer runtimes are not image packages
   add_test(NAME docker_image COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_test.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})

@@ -124,6 +124,10 @@ health() { docker inspect -f '{{.State.Health.Status}}' "$container"; }
 for _ in $(seq 60); do [ "$(health)" = healthy ] && break; sleep 0.5; done
 check "healthy on port $port (not 8080)" '[ "$(health)" = healthy ]'
 check "runs as uid 10001" '[ "$(docker exec "$container" id -u)" = 10001 ]'
+curl -fs -o "$work/page.html" "$url/" || true
+curl -fs -o "$work/three.module.js" "$url/ui/three/build/three.module.js" || true
+check "the page is served from the image, with its three.js" \
+  'grep -q "<title>meshdenoise</title>" "$work/page.html" && cmp -s "$work/three.module.js" "$src/node_modules/three/build/three.module.js"'
 job=$(curl -s -H 'Authorization: Bearer k' -H 'Content-Type: model/x-off' --data-binary @"$src/examples/noisy_octahedron.off" "$url/v1/jobs")
 id=$(grep -oE '"id":"[0-9a-f]{32}"' <<< "$job" | cut -d'"' -f4 || true)
 check "a job is accepted through the container" '[ -n "$id" ]'
