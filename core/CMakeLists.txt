@@ -76,3 +76,13 @@ add_library(meshdenoise_pipeline STATIC
   pipeline/process.cpp
 )
 target_link_libraries(meshdenoise_pipeline PUBLIC meshdenoise_io meshdenoise_core)
+
+# meshdenoise_render: pictures without a display (meshdenoise-render, the service's preview.png);
+# PNG through Debian's libstb (stb_image_write's implementation).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET GLOBAL stb)
+add_library(meshdenoise_render STATIC
+  render/raster.cpp
+  render/preview.cpp
+)
+target_link_libraries(meshdenoise_render PUBLIC meshdenoise_io PRIVATE PkgConfig::STB)

@@ -181,6 +181,36 @@ paths:
         '401': {$ref: '#/components/responses/Problem'}
         '404': {$ref: '#/components/responses/Problem'}
         '409': {$ref: '#/components/responses/Problem'}
+  /v1/jobs/{id}/preview.png:
+    parameters:
+      - $ref: '#/components/parameters/id'
+    get:
+      operationId: jobPreview
+      summary: A picture of the result, drawn on the server (for reports and thumbnails).
+      description: |
+        The result's parts from one camera (looking down from front-right-above at the whole
+        mesh, orthographic), flat-shaded on a light grey background, coloured by the feature
+        classes the result carries (surface grey, crease orange, corner blue, none dark), by its
+        saliency triples (those three colours mixed in proportion) or plain. Drawn once per
+        colour and size and kept while the job is (least recently used pictures first out).
+      parameters:
+        - name: color
+          in: query
+          schema: {type: string, enum: [class, saliency, plain], default: class}
+        - name: size
+          in: query
+          description: The square picture's side.
+          schema: {type: integer, minimum: 16, maximum: 1024, default: 256}
+      responses:
+        '200':
+          description: The picture.
+          content:
+            image/png: {schema: {type: string, contentMediaType: image/png}}
+        '400': {$ref: '#/components/responses/Problem'}
+        '401': {$ref: '#/components/responses/Problem'}
+        '404': {$ref: '#/components/responses/Problem'}
+        '409': {$ref: '#/components/responses/Problem'}
+        '503': {$ref: '#/components/responses/Busy'}
   /v1/denoise:
     post:
       operationId: denoiseSync

@@ -38,6 +38,7 @@ add_library(meshdenoise_service STATIC
   disk_job_store.cpp
   job_events.cpp
   job_runner.cpp
+  preview_renderer.cpp
   backend.cpp
   pg/pg_pool.cpp
   pg/pg_job_events.cpp
@@ -50,7 +51,7 @@ add_library(meshdenoise_service STATIC
   log.cpp
 )
 target_include_directories(meshdenoise_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(meshdenoise_service PUBLIC meshdenoise_pipeline nlohmann_json::nlohmann_json spdlog::spdlog CLI11::CLI11
+target_link_libraries(meshdenoise_service PUBLIC meshdenoise_pipeline meshdenoise_render nlohmann_json::nlohmann_json spdlog::spdlog CLI11::CLI11
   PRIVATE PkgConfig::PQXX)
 
 add_executable(meshdenoise-server main.cpp http_server.cpp)

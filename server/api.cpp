@@ -59,12 +59,13 @@ std::string ApiRequest::header(const std::string& lower_name) const {
 }
 
 Api::Api(const ServerConfig& server_config, JobStore& job_store, JobRunner& job_runner, JobEvents& job_events,
-         Metrics& server_metrics)
+         Metrics& server_metrics, PreviewRenderer& preview_renderer)
     : config(server_config),
       store(job_store),
       runner(job_runner),
       events(job_events),
-      metrics(server_metrics) {}
+      metrics(server_metrics),
+      previews(preview_renderer) {}
 
 bool Api::authorized(const ApiRequest& r) const {
   if (config.api_key.empty()) return true;

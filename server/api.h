@@ -12,6 +12,7 @@
 #include "job_runner.h"
 #include "job_store.h"
 #include "metrics.h"
+#include "preview_renderer.h"
 
 namespace mds {
 
@@ -50,12 +51,13 @@ ApiResponse problem_response(const Problem& p, const std::string& instance = "")
 // else the magic bytes of an application/octet-stream body. None when nothing names one.
 std::optional<md::MeshFormat> upload_format(const ApiRequest& r);
 
-// What every endpoint shares: the configuration, the store, the runner, the metrics and the
-// event streams. The endpoints themselves are one file each in server/routes/ (route.h).
+// What every endpoint shares: the configuration, the store, the runner, the metrics, the
+// event streams and the preview renderer. The endpoints themselves are one file each in server/routes/
+// (route.h).
 class Api {
  public:
   Api(const ServerConfig& server_config, JobStore& job_store, JobRunner& job_runner, JobEvents& job_events,
-      Metrics& server_metrics);
+      Metrics& server_metrics, PreviewRenderer& preview_renderer);
 
   // With an API key configured: true when the request carries it (constant-time comparison).
   bool authorized(const ApiRequest& r) const;
@@ -81,6 +83,7 @@ class Api {
   JobRunner& runner;
   JobEvents& events;
   Metrics& metrics;
+  PreviewRenderer& previews;
   std::atomic<std::size_t> sse_clients{0};  // open event streams
   std::atomic<bool> closing{false};         // close_streams() was called
 };

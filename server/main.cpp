@@ -56,7 +56,10 @@ int main(int argc, char** argv) {
   mds::JobRunner runner(runner_options, store, events, metrics);
   runner.start();
 
-  mds::Api api(*config, store, runner, events, metrics);
+  mds::PreviewRendererOptions preview_options;
+  preview_options.limits = runner_options.limits;
+  mds::PreviewRenderer previews(store, preview_options);
+  mds::Api api(*config, store, runner, events, metrics, previews);
   mds::HttpServer http(*config, api, metrics);
   if (!http.bind()) return 1;
   mds::log_info("meshdenoise-server listening on http://" + config->host + ":" + std::to_string(http.port()) +

@@ -11,10 +11,11 @@ add_executable(meshdenoise_tests
   test_methods.cpp
   test_shared.cpp
   test_draco_limits.cpp
+  test_render.cpp
   ${METHOD_TESTS}
 )
 target_include_directories(meshdenoise_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(meshdenoise_tests PRIVATE meshdenoise_pipeline GTest::gtest_main)
+target_link_libraries(meshdenoise_tests PRIVATE meshdenoise_pipeline meshdenoise_render PkgConfig::STB GTest::gtest_main)
 # The I/O tests look inside the glTF/Draco documents: same tinygltf macros as meshdenoise_io.
 target_include_directories(meshdenoise_tests PRIVATE /usr/include/nlohmann)
 target_compile_definitions(meshdenoise_tests PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE
@@ -29,9 +30,10 @@ set_tests_properties(cli validate_outputs PROPERTIES TIMEOUT 600 SKIP_RETURN_COD
 if(TARGET meshdenoise-server)
   add_subdirectory(fuzz)
   add_executable(meshdenoise_server_tests helpers.cpp server_process.cpp postgres_server.cpp test_server.cpp
-    test_server_listing.cpp test_api_description.cpp test_server_faults.cpp test_server_hostile.cpp test_proxy.cpp
+    test_server_listing.cpp test_server_preview.cpp test_api_description.cpp test_server_faults.cpp test_server_hostile.cpp test_proxy.cpp
     test_cluster.cpp)
-  target_link_libraries(meshdenoise_server_tests PRIVATE meshdenoise_pipeline PkgConfig::HTTPLIB GTest::gtest_main)
+  target_link_libraries(meshdenoise_server_tests PRIVATE meshdenoise_pipeline PkgConfig::HTTPLIB PkgConfig::STB
+    GTest::gtest_main)
   target_include_directories(meshdenoise_server_tests PRIVATE /usr/include/nlohmann)
   target_compile_definitions(meshdenoise_server_tests PRIVATE MESHDENOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     MESHDENOISE_BIN_DIR="${CMAKE_BINARY_DIR}/bin" TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE

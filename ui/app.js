@@ -6,7 +6,9 @@ import { CLASSES, Viewer, classCounts, loadMeshFile } from './viewer.js';
 const $ = (id) => document.getElementById(id);
 const TERMINAL = new Set(['succeeded', 'failed', 'cancelled']);
 // inputs: the bytes of the uploads made from this page (job id -> {bytes, format}), for their input view.
-const state = { info: null, file: null, fileBytes: null, inputs: new Map(), job: null, follow: null, resultUrl: null, nextPage: null };
+const state = {
+  info: null, file: null, fileBytes: null, inputs: new Map(), thumbs: new Map(), job: null, follow: null, resultUrl: null, nextPage: null,
+};
 let viewer = null;
 
 function notice(text) {
@@ -182,7 +184,12 @@ async function showResult(job) {
   link.download = fileNameOf(res, `${job.id}.${job.result.format}`);
   link.textContent = `Download ${job.result.format} (${kib(bytes.byteLength)})`;
   $('result-panel').hidden = false;
-  viewer ??= new Viewer($('view-input'), $('view-result'));
+  if (!viewer) {
+    viewer = new Viewer($('view-input'), $('view-result'));
+    // The controls as they stand (a reload may have kept their values).
+    viewer.apply({ color: $('color').value, shading: $('shading').value, wireframe: $('wireframe').checked });
+    $('ramp').hidden = !$('color').value.startsWith('saliency');
+  }
   const input = state.inputs.get(job.id);
   $('input-missing').hidden = Boolean(input);
   viewer.set(0, input ? await loadMeshFile(input.bytes, input.format) : null);
@@ -250,7 +257,23 @@ function wireResultControls() {
   };
 }
 
-// --- The jobs list: newest first, a page at a time.
+// --- The jobs list: newest first, a page at a time, a picture of each result (preview.png,
+// fetched with the key; an <img src> could not send it), fetched once per job.
+function thumbnail(job) {
+  const img = document.createElement('img');
+  img.className = 'thumb';
+  img.width = img.height = 48;
+  img.alt = `picture of job ${job.id.slice(0, 8)}'s result`;
+  if (!state.thumbs.has(job.id)) {
+    state.thumbs.set(job.id, call(`/v1/jobs/${job.id}/preview.png?size=96`)
+      .then(async (res) => URL.createObjectURL(await res.blob())).catch(() => ''));
+  }
+  state.thumbs.get(job.id).then((url) => {
+    if (url) img.src = url;
+  });
+  return img;
+}
+
 function jobRow(job) {
   const tr = document.createElement('tr');
   tr.dataset.id = job.id;
@@ -258,6 +281,9 @@ function jobRow(job) {
     job.state === 'running' ? `running ${Math.round(job.progress * 100)} %` : job.state,
     job.parameters.method, `${job.input.format}, ${kib(job.input.bytes)}`,
     job.statistics?.faces?.toLocaleString('en') ?? '', job.result ? `${job.result.format}, ${kib(job.result.bytes)}` : ''];
+  const thumb = document.createElement('td');
+  if (job.state === 'succeeded') thumb.append(thumbnail(job));
+  tr.append(thumb);
   for (const text of cells) {
     const td = document.createElement('td');
     td.textContent = text;

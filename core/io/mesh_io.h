@@ -55,6 +55,11 @@ struct WriteOptions {
 // Reads `bytes` as `format`. Never reads anything but `bytes` (no external URIs, no files).
 StatusOr<MeshDocument> read_mesh(std::string_view bytes, MeshFormat format, const ReadLimits& limits = {});
 
+// The saliency a meshdenoise output carries for part `part` (_SALIENCY and _FEATURE_CLASS, as
+// the writers store them; directions are not read); none when the file has neither or they do
+// not fit the part (a file from elsewhere, OFF/PLY/OBJ).
+std::optional<VertexSaliency> read_saliency(const MeshDocument& doc, std::size_t part);
+
 // Writes `doc` with its parts replaced by `outputs` (one per part, same vertex counts).
 StatusOr<std::string> write_mesh(const MeshDocument& doc, const std::vector<PartOutput>& outputs,
                                  const WriteOptions& options);

@@ -19,6 +19,7 @@ ApiResponse delete_job(Api& api, const ApiRequest& r) {
   }
   if (md::Status removed = api.store.remove(job.value().id); !removed.ok())
     return status_response(removed, r.path);
+  api.previews.forget(job.value().id);
   ApiResponse res;
   res.status = 204;
   res.content_type.clear();

@@ -157,6 +157,7 @@ async function run() {
     await page.click('#wireframe');
     await page.click('#reset-view');
     await page.select('#color', 'saliency1');
+    check(await page.$eval('#ramp', (e) => getComputedStyle(e).display !== 'none'), 'saliency colours show their 0-1 ramp');
     await page.screenshot({ path: join(outDir, 'page_saliency.png') });
     await page.select('#color', 'class');
 
@@ -220,9 +221,13 @@ async function run() {
       }
       await page.click('#refresh');
       await waitFor(page, 'the jobs list shows the job', (jobId) => document.querySelector(`#jobs tr[data-id="${jobId}"]`) !== null, id);
+      await waitFor(page, 'the jobs list shows a picture of each result', () => [...document.querySelectorAll('#jobs tr')]
+        .filter((tr) => tr.cells[2]?.textContent === 'succeeded').every((tr) => tr.querySelector('img.thumb')?.naturalWidth === 96));
       await page.evaluate(() => { document.body.dataset.view = ''; });
       await page.$eval(`#jobs tr[data-id="${id}"] button`, (b) => b.click());  // the list may be redrawn meanwhile
       await waitFor(page, 'a reopened job shows its result', () => document.body.dataset.view === 'ready');
+      check(await page.$eval('#ramp', (e) => e.hidden && getComputedStyle(e).display === 'none') ===
+        !(await page.$eval('#color', (e) => e.value.startsWith('saliency'))), 'the saliency ramp is shown only with saliency colours');
       check(await page.$eval('#input-missing', (e) => e.hidden) !== reload,
         reload ? 'after a reload, a reopened job says where its input is' : 'a reopened job shows the input sent from this page');
     }
