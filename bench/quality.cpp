@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,8 @@
 
 #include "bench_common.h"
 #include "denoise/adaptive.h"
+#include "denoise/tensor_field.h"
+#include "eval/feature_accuracy.h"
 #include "eval/metrics.h"
 #include "io/file_bytes.h"
 #include "io/mesh_io.h"
@@ -33,7 +36,19 @@ std::string slurp(const fs::path& p) {
 struct Row {
   md::QualityFigures q;
   double seconds = 0;
+  // The output's classes against the same method's classes of the clean mesh, and against the
+  // clean mesh's dihedral features above the case's crease threshold.
+  md::FeatureAccuracy vs_clean, vs_dihedral;
+  double sigma_rel = 0;  // the case's noise level
 };
+
+// A score as a percentage, "-" where it is undefined (no vertex given or having the class).
+std::string pct(double v) {
+  if (std::isnan(v)) return "-";
+  char text[16];
+  std::snprintf(text, sizeof text, "%.1f", 100 * v);
+  return text;
+}
 
 void print_case(const std::string& name, const std::vector<std::pair<std::string, Row>>& rows,
                 const md::QualityFigures& noisy) {
@@ -48,6 +63,57 @@ void print_case(const std::string& name, const std::vector<std::pair<std::string
   };
   line("(noisy input)", noisy, 0.0);
   for (const auto& [method, row] : rows) line(method.c_str(), row.q, row.seconds);
+  std::printf(
+      "\nFeature classes of the output (%%), against the method's own classes of the clean mesh and against "
+      "the clean mesh's dihedral features:\n\n| method | crease P | crease R | crease F1 | corner P | corner R | "
+      "corner F1 | feature F1 | dihedral: crease F1 | corner F1 | feature F1 |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [method, row] : rows) {
+    const md::FeatureAccuracy &a = row.vs_clean, &d = row.vs_dihedral;
+    std::printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", method.c_str(),
+                pct(a.crease.precision()).c_str(), pct(a.crease.recall()).c_str(), pct(a.crease.f1()).c_str(),
+                pct(a.corner.precision()).c_str(), pct(a.corner.recall()).c_str(), pct(a.corner.f1()).c_str(),
+                pct(a.feature.f1()).c_str(), pct(d.crease.f1()).c_str(), pct(d.corner.f1()).c_str(),
+                pct(d.feature.f1()).c_str());
+  }
+}
+
+// Per method: the mean feature F1 (crease or corner, against the method's classes of the clean
+// mesh and against the dihedral features) over all cases and per noise level, over the cases
+// where it is defined (a case without features, found or given, has none).
+void print_feature_summary(const std::map<std::string, std::vector<std::pair<std::string, Row>>>& cases) {
+  // method -> sigma -> sums and counts of the defined F1s, vs clean and vs dihedral
+  std::map<std::string, std::map<double, std::array<double, 4>>> sums;
+  for (const auto& [name, rows] : cases)
+    for (const auto& [method, row] : rows)
+      for (double level : {-1.0, row.sigma_rel}) {  // -1: all cases
+        auto& s = sums[method][level];
+        const double f = row.vs_clean.feature.f1(), g = row.vs_dihedral.feature.f1();
+        if (!std::isnan(f)) {
+          s[0] += f;
+          s[1] += 1;
+        }
+        if (!std::isnan(g)) {
+          s[2] += g;
+          s[3] += 1;
+        }
+      }
+  std::printf(
+      "\n### Feature-class F1 (crease or corner, %%): all cases, then per noise level (sigma / mean edge)\n\n"
+      "| method | all: vs clean | all: vs dihedral |");
+  const auto& levels = sums.begin()->second;
+  for (const auto& [level, s] : levels)
+    if (level >= 0) std::printf(" %.2f: vs clean | %.2f: vs dihedral |", level, level);
+  std::printf("\n|---|---|---|");
+  for (const auto& [level, s] : levels)
+    if (level >= 0) std::printf("---|---|");
+  std::printf("\n");
+  for (const auto& [method, by_level] : sums) {
+    std::printf("| %s |", method.c_str());
+    for (const auto& [level, s] : by_level)
+      std::printf(" %s | %s |", pct(s[0] / s[1]).c_str(), pct(s[2] / s[3]).c_str());  // 0/0: "-"
+    std::printf("\n");
+  }
 }
 
 // Per method: means of Ea, Ev, crease error, |volume change| and the mean over cases of the
@@ -164,6 +230,8 @@ int main(int argc, char** argv) {
     if (!noisy.ok() || !truth.ok())
       return std::fprintf(stderr, "%s: cannot read the case\n", name.c_str()), 1;
     const md::TriMesh& gt = truth.value().parts[0];
+    const std::vector<md::FeatureClass> dihedral_reference =
+        md::dihedral_classes(gt, c.value("crease_deg", 30.0));
     std::vector<std::pair<std::string, Row>> rows;
     for (const auto& [label, variant] : variants) {
       auto result = md::denoise_document(noisy.value(), {variant.method.get(), variant.values}, control);
@@ -172,12 +240,20 @@ int main(int argc, char** argv) {
                             result.status().message().c_str()),
                1;
       const md::TriMesh out{result.value().outputs[0].positions, gt.triangles};
-      rows.push_back({label, {md::evaluate_quality(out, gt), result.value().summary.seconds}});
+      Row row{
+          md::evaluate_quality(out, gt), result.value().summary.seconds, {}, {}, c.value("sigma_rel", 0.0)};
+      const std::vector<md::FeatureClass>& classes = result.value().outputs[0].saliency.classes;
+      const double crease_angle =
+          variant.values.count("crease_angle") ? variant.values.at("crease_angle") : 10.0;
+      row.vs_clean = md::feature_accuracy(classes, md::compute_saliency(gt, crease_angle, threads).classes);
+      row.vs_dihedral = md::feature_accuracy(classes, dihedral_reference);
+      rows.push_back({label, row});
     }
     print_case(name, rows, md::evaluate_quality(noisy.value().parts[0], gt));
     std::fflush(stdout);
     cases[name] = std::move(rows);
   }
   print_summary(cases);
+  print_feature_summary(cases);
   return 0;
 }

@@ -28,6 +28,7 @@ add_library(meshdenoise_core STATIC
   ${METHOD_SOURCES}
   ${CMAKE_CURRENT_BINARY_DIR}/method_list.cpp
   eval/metrics.cpp
+  eval/feature_accuracy.cpp
   eval/surface_distance.cpp
 )
 target_link_libraries(meshdenoise_core PUBLIC meshdenoise_mesh)

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <random>
 
+#include "eval/feature_accuracy.h"
 #include "eval/metrics.h"
 #include "eval/surface_distance.h"
 #include "helpers.h"
+#include "mesh/shapes.h"
 
 namespace md {
 namespace {
@@ -71,6 +73,55 @@ TEST(Metrics, FlippedFaceAndHingeByHand) {
   const QualityFigures f = evaluate_quality(flipped, truth);
   EXPECT_EQ(f.flipped_faces, 1u);
   EXPECT_NEAR(f.ea_max_deg, 180.0, 1e-6);
+}
+
+// A grid cube's features by hand: 8 corners, 12 edges of n - 1 crease vertices between them.
+TEST(FeatureAccuracy, TheCubesDihedralFeaturesAreItsEdgesAndCorners) {
+  const int n = 6;
+  const TriMesh cube = shapes::grid_cube(n);
+  const std::vector<FeatureClass> classes = dihedral_classes(cube, 30.0);
+  std::size_t corners = 0, creases = 0;
+  for (std::size_t v = 0; v < classes.size(); ++v) {
+    const Vec3& p = cube.positions[v];
+    const int on_faces = (std::abs(std::abs(p.x()) - 1) < 1e-9) + (std::abs(std::abs(p.y()) - 1) < 1e-9) +
+                         (std::abs(std::abs(p.z()) - 1) < 1e-9);
+    const FeatureClass expected = on_faces == 3   ? FeatureClass::kCorner
+                                  : on_faces == 2 ? FeatureClass::kCrease
+                                                  : FeatureClass::kSurface;
+    EXPECT_EQ(classes[v], expected) << v;
+    corners += classes[v] == FeatureClass::kCorner;
+    creases += classes[v] == FeatureClass::kCrease;
+  }
+  EXPECT_EQ(corners, 8u);
+  EXPECT_EQ(creases, 12u * (n - 1));
+  // A classification compared with itself scores 1 everywhere; everything called surface
+  // finds nothing (recall 0, precision undefined).
+  const FeatureAccuracy same = feature_accuracy(classes, classes);
+  EXPECT_EQ(same.crease.f1(), 1.0);
+  EXPECT_EQ(same.corner.f1(), 1.0);
+  EXPECT_EQ(same.feature.f1(), 1.0);
+  const FeatureAccuracy none = feature_accuracy(std::vector<FeatureClass>(classes.size()), classes);
+  EXPECT_EQ(none.feature.recall(), 0.0);
+  EXPECT_TRUE(std::isnan(none.feature.precision()));
+}
+
+// Counts by hand: a corner taken for a crease is wrong for both classes, right as a feature.
+TEST(FeatureAccuracy, PrecisionRecallAndF1ByHand) {
+  using C = FeatureClass;
+  const std::vector<C> reference = {C::kCorner, C::kCrease, C::kCrease, C::kSurface, C::kSurface, C::kNone};
+  const std::vector<C> predicted = {C::kCrease, C::kCrease, C::kSurface, C::kCrease, C::kSurface, C::kCorner};
+  const FeatureAccuracy a = feature_accuracy(predicted, reference);
+  EXPECT_EQ(a.crease.predicted, 3u);
+  EXPECT_EQ(a.crease.actual, 2u);
+  EXPECT_EQ(a.crease.correct, 1u);
+  EXPECT_DOUBLE_EQ(a.crease.f1(), 2 * (1.0 / 3) * 0.5 / (1.0 / 3 + 0.5));
+  EXPECT_EQ(a.corner.correct, 0u);
+  EXPECT_EQ(a.corner.f1(), 0.0);
+  EXPECT_EQ(a.feature.predicted, 4u);
+  EXPECT_EQ(a.feature.actual, 3u);
+  EXPECT_EQ(a.feature.correct, 2u);  // vertices 0 and 1
+  EXPECT_DOUBLE_EQ(a.feature.precision(), 0.5);
+  EXPECT_DOUBLE_EQ(a.feature.recall(), 2.0 / 3);
 }
 
 }  // namespace

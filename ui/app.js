@@ -175,8 +175,10 @@ function openJob(job) {
 
 // --- The result: fetched once, shown beside the input, offered for download as those bytes.
 async function showResult(job) {
+  const t0 = performance.now();
   const res = await call(job.links.result);
   const bytes = await res.arrayBuffer();
+  const t1 = performance.now();
   if (state.resultUrl) URL.revokeObjectURL(state.resultUrl);
   state.resultUrl = URL.createObjectURL(new Blob([bytes], { type: res.headers.get('Content-Type') }));
   const link = $('download');
@@ -193,13 +195,18 @@ async function showResult(job) {
   const input = state.inputs.get(job.id);
   $('input-missing').hidden = Boolean(input);
   viewer.set(0, input ? await loadMeshFile(input.bytes, input.format) : null);
+  const t2 = performance.now();
   const result = await loadMeshFile(bytes, job.result.format, true);
+  const t3 = performance.now();
   viewer.set(1, result);
   viewer.resetView();
   $('view-input').dataset.triangles = viewer.triangles(0);
   $('view-result').dataset.triangles = viewer.triangles(1);
   showLegend(classCounts(result));
   showStatistics(job.statistics);
+  const t4 = performance.now();
+  // Where the time went, for bench/page.mjs: download, input parse, result parse, colour and counts.
+  document.body.dataset.timing = JSON.stringify({ download_ms: t1 - t0, input_ms: t2 - t1, parse_ms: t3 - t2, colour_ms: t4 - t3 });
   document.body.dataset.view = 'ready';
 }
 

@@ -74,13 +74,14 @@ export async function loadMeshFile(buffer, format, result = false) {
   return new THREE.Mesh(geometry);
 }
 
-// A colour for t in [0, 1]: blue, through teal, to yellow.
+// Writes the colour of t in [0, 1] (blue, through teal, to yellow) at out[at..at+2]: no
+// allocation per vertex.
 const RAMP = [[0.23, 0.30, 0.75], [0.13, 0.66, 0.60], [0.99, 0.91, 0.14]];
-function ramp(t) {
+function ramp(t, out, at) {
   const s = Math.min(1, Math.max(0, t)) * 2;
   const [a, b] = s < 1 ? [RAMP[0], RAMP[1]] : [RAMP[1], RAMP[2]];
   const f = s < 1 ? s : s - 1;
-  return [a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f, a[2] + (b[2] - a[2]) * f];
+  for (let k = 0; k < 3; ++k) out[at + k] = a[k] + (b[k] - a[k]) * f;
 }
 
 // Fills the geometry's colour attribute for `mode`; false when the mesh lacks what it needs.
@@ -94,11 +95,12 @@ function paint(geometry, mode) {
   const out = color.array;
   const classes = geometry.getAttribute('_feature_class'), saliency = geometry.getAttribute('_saliency');
   if (mode === 'class' && classes) {
-    const table = new Map(CLASSES.map((c) => [c.value, c.color]));
-    for (let i = 0; i < n; ++i) out.set(table.get(classes.getX(i)) ?? PLAIN, 3 * i);
+    const table = new Array(256).fill(PLAIN);
+    for (const c of CLASSES) table[c.value] = c.color;
+    for (let i = 0; i < n; ++i) out.set(table[classes.getX(i)], 3 * i);
   } else if (mode.startsWith('saliency') && saliency) {
     const k = Number(mode.slice(8));
-    for (let i = 0; i < n; ++i) out.set(ramp(saliency.getComponent(i, k)), 3 * i);
+    for (let i = 0; i < n; ++i) ramp(saliency.getComponent(i, k), out, 3 * i);
   } else {
     return false;
   }
@@ -114,8 +116,11 @@ export function classCounts(object) {
     const classes = o.isMesh && o.geometry.getAttribute('_feature_class');
     if (!classes) return;
     any = true;
-    const names = new Map(CLASSES.map((c) => [c.value, c.name]));
-    for (let i = 0; i < classes.count; ++i) counts[names.get(classes.getX(i)) ?? 'none'] += 1;
+    const perValue = new Float64Array(256);  // counted by byte value, then named
+    for (let i = 0; i < classes.count; ++i) perValue[classes.getX(i)] += 1;
+    for (let v = 0; v < 256; ++v) {
+      if (perValue[v]) counts[CLASSES.find((c) => c.value === v)?.name ?? 'none'] += perValue[v];
+    }
   });
   return any ? counts : null;
 }
@@ -163,6 +168,7 @@ export class Viewer {
     new ResizeObserver(() => this.requestRender()).observe(resultCanvas);
     this.pending = false;
     this.frames = 0;
+    this.lastFrameMs = 0;
   }
   requestRender() {
     if (this.pending) return;
@@ -172,8 +178,11 @@ export class Viewer {
       const { clientWidth: w, clientHeight: h } = this.views[1].canvas;
       if (w && h) this.camera.aspect = w / h;
       this.camera.updateProjectionMatrix();
+      const start = performance.now();
       this.views.forEach((v) => v.render(this.controls[0].target));
       this.frames += 1;
+      this.lastFrameMs = performance.now() - start;
+      document.body.dataset.frames = this.frames;  // for the page's benchmark (bench/page.mjs)
     });
   }
   // Shows `object` in view 0 (input) or 1 (result), with our materials on its meshes.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "eval/interior_edges.h"
 #include "eval/surface_distance.h"
 #include "mesh/adjacency.h"
 
@@ -33,27 +34,17 @@ void dihedral_errors(const TriMesh& result, const TriMesh& truth, const Adjacenc
   const std::vector<Vec3> nr = face_normals(result), ng = face_normals(truth);
   double crease_sum = 0, other_sum = 0;
   std::size_t crease_n = 0, other_n = 0;
-  for (std::size_t i = 0; i < truth.vertex_count(); ++i) {
-    for (uint32_t s = adj.neighbor_offsets[i]; s < adj.neighbor_offsets[i + 1]; ++s) {
-      const uint32_t j = adj.neighbors[s];
-      if (j < i || adj.edge_face_count[s] != 2) continue;
-      uint32_t faces[2], n = 0;
-      for (uint32_t fs = adj.face_offsets[i]; fs < adj.face_offsets[i + 1] && n < 2; ++fs) {
-        const Triangle& t = truth.triangles[adj.face_ids[fs]];
-        if (t[0] == j || t[1] == j || t[2] == j) faces[n++] = adj.face_ids[fs];
-      }
-      if (n != 2) continue;
-      const double g = angle_deg(ng[faces[0]], ng[faces[1]]);
-      const double err = std::abs(angle_deg(nr[faces[0]], nr[faces[1]]) - g);
-      if (g > 30.0) {
-        crease_sum += err;
-        ++crease_n;
-      } else {
-        other_sum += err;
-        ++other_n;
-      }
+  for_each_interior_edge(truth, adj, [&](uint32_t, uint32_t, uint32_t f0, uint32_t f1) {
+    const double g = angle_deg(ng[f0], ng[f1]);
+    const double err = std::abs(angle_deg(nr[f0], nr[f1]) - g);
+    if (g > 30.0) {
+      crease_sum += err;
+      ++crease_n;
+    } else {
+      other_sum += err;
+      ++other_n;
     }
-  }
+  });
   q.crease_mae_deg = crease_n ? crease_sum / static_cast<double>(crease_n) : 0.0;
   q.noncrease_mae_deg = other_n ? other_sum / static_cast<double>(other_n) : 0.0;
 }

@@ -191,9 +191,24 @@ async function run() {
     await page.select('#output', '');
     await page.$eval('#draco', (e) => { e.checked = false; });
 
-    // 6. A long job cancelled from the page.
+    // 6. A long job, and one dropped on the page behind it (one worker): the second shows its
+    //    place in the queue and is cancelled from there, then the long one while it runs.
     await upload(page, files.long, 1000);
     await waitFor(page, 'the long job runs', () => document.body.dataset.job === 'running');
+    const longId = await page.$eval('#job-id', (e) => e.textContent);
+    await page.evaluate((text) => {
+      const drop = new DataTransfer();
+      drop.items.add(new File([text], 'dropped.off'));
+      document.getElementById('drop').dispatchEvent(new DragEvent('drop', { dataTransfer: drop, bubbles: true }));
+    }, readFileSync(files.cube, 'utf8'));
+    await waitFor(page, 'a dropped file is taken', () => document.getElementById('file-name').textContent.startsWith('dropped.off'));
+    await page.$eval('#param-iterations', (e) => { e.value = '40'; });
+    await page.click('#submit');
+    await waitFor(page, 'the job behind it shows its place', () => /^queued, 1 in line$/.test(document.getElementById('job-state').textContent));
+    await page.click('#cancel');
+    await waitFor(page, 'the queued job is cancelled', () => document.body.dataset.job === 'cancelled', undefined, 30000);
+    await page.$eval(`#jobs tr[data-id="${longId}"] button`, (b) => b.click());
+    await waitFor(page, 'the long job reopened runs', () => document.body.dataset.job === 'running');
     await page.click('#cancel');
     await waitFor(page, 'the long job is cancelled', () => document.body.dataset.job === 'cancelled', undefined, 30000);
 
