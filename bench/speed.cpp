@@ -2,7 +2,9 @@
 // triangles (ntf also on the corpus FanDisk), at 1 thread and at all threads (Google
 // Benchmark). Counters: seconds per iteration of the method, triangle-iterations per second,
 // peak resident memory of the run. Filter with --benchmark_filter (e.g. 'ntf/' or '/1000' for
-// the 1M mesh). Ends with Markdown tables, the last one the scan-scale targets.
+// the 1M mesh). Also the 1M and 3.7M cubes in a scanner's order (vertices shuffled), run by the
+// core in that order and as the pipeline runs them (sorted for locality first). Ends with
+// Markdown tables, the last ones the scan-scale targets and the scan-ordered cases.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -14,6 +16,7 @@
 #include <iterator>
 #include <map>
 #include <memory>
+#include <random>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -22,6 +25,7 @@
 #include "denoise/methods.h"
 #include "io/simple_formats.h"
 #include "mesh/shapes.h"
+#include "pipeline/spatial_order.h"
 #include "util/huge_pages.h"
 
 namespace {
@@ -37,7 +41,21 @@ double peak_memory_mb() {
 
 // Grid resolution per size label (thousands of triangles): 12 n^2 triangles.
 const std::map<int, int> kGrid = {{13, 33}, {200, 129}, {1000, 289}, {3700, 555}};
-constexpr int kFanDisk = 0;  // size label of the FanDisk case (ntf only; read from ../shared)
+constexpr int kFanDisk = 0;        // size label of the FanDisk case (ntf only; read from ../shared)
+constexpr int kShuffled = 100000;  // added to a size label: the same cube, its vertices in a random order
+
+// `mesh` with its vertices in a random (fixed) order and its triangles renumbered: the order a
+// scanner or a subdivision writes is as far from the grid's as this.
+md::TriMesh shuffled(const md::TriMesh& mesh) {
+  std::vector<uint32_t> to(mesh.vertex_count());
+  for (uint32_t v = 0; v < to.size(); ++v) to[v] = v;
+  std::shuffle(to.begin(), to.end(), std::mt19937(11));
+  md::TriMesh out;
+  out.positions.resize(mesh.vertex_count());
+  for (std::size_t v = 0; v < to.size(); ++v) out.positions[to[v]] = mesh.positions[v];
+  for (const md::Triangle& t : mesh.triangles) out.triangles.push_back({to[t[0]], to[t[1]], to[t[2]]});
+  return out;
+}
 
 std::string fandisk_path() {
   return (std::filesystem::path(MESHDENOISE_SOURCE_DIR).parent_path() / "shared" / "data" / "corpus" /
@@ -53,8 +71,9 @@ const md::TriMesh* mesh_of(int kilo_triangles, std::string& why) {
   cache.clear();  // keep one mesh in memory at a time
   auto& fresh = cache[kilo_triangles];
   if (kilo_triangles != kFanDisk) {
-    fresh = std::make_unique<md::TriMesh>(
-        md::shapes::add_noise(md::shapes::grid_cube(kGrid.at(kilo_triangles)), 0.2, 7));
+    const int grid = kGrid.at(kilo_triangles % kShuffled);
+    md::TriMesh cube = md::shapes::add_noise(md::shapes::grid_cube(grid), 0.2, 7);
+    fresh = std::make_unique<md::TriMesh>(kilo_triangles >= kShuffled ? shuffled(cube) : std::move(cube));
     return fresh.get();
   }
   std::ifstream file(fandisk_path(), std::ios::binary);
@@ -66,7 +85,8 @@ const md::TriMesh* mesh_of(int kilo_triangles, std::string& why) {
   return fresh.get();
 }
 
-void run_method(benchmark::State& state, const md::MethodSpec& method) {
+// `sort_first`: as the pipeline runs a file, renumbered for locality first (that time included).
+void run_method(benchmark::State& state, const md::MethodSpec& method, bool sort_first = false) {
   const int kilo = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   std::string why;
@@ -88,9 +108,12 @@ void run_method(benchmark::State& state, const md::MethodSpec& method) {
   std::vector<md::StageTime> stages;  // summed over the runs
   int outer_iterations = 0;
   for (auto _ : state) {
+    md::WeldedMesh local;
+    if (sort_first) local = {mesh, std::vector<uint32_t>(mesh.vertex_count(), 0)};  // the map is not used
     reset_peak_memory();
     const auto start = std::chrono::steady_clock::now();
-    auto result = md::denoise(mesh, method, values, control);
+    if (sort_first) md::sort_spatially(local);
+    auto result = md::denoise(sort_first ? local.mesh : mesh, method, values, control);
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     if (!result.ok()) state.SkipWithError(result.status().message().c_str());
     benchmark::DoNotOptimize(result);
@@ -163,6 +186,23 @@ void register_target_rounds() {
   }
 }
 
+// The scan-ordered cases: ntf at all threads on the shuffled 1M and 3.7M cubes, in that order
+// and sorted first, after the grid-order rounds they are compared with.
+void register_scan_order() {
+  for (int kilo : {1000, 3700}) {
+    for (bool sort_first : {false, true}) {
+      const std::string name = "ntf/" + std::to_string(kilo) + "k-shuffled" + (sort_first ? "-sorted" : "");
+      auto* b = benchmark::RegisterBenchmark(name.c_str(), [sort_first](benchmark::State& s) {
+        run_method(s, *md::find_method("ntf"), sort_first);
+      });
+      b->Args({kShuffled + kilo, md::resolved_thread_count(0)})->ArgNames({"ktri", "threads"});
+      b->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+    }
+  }
+}
+
+bool is_scan_case(const std::string& name) { return name.find("-shuffled") != std::string::npos; }
+
 // Console output as usual, then the same runs as one Markdown table (the README's speed table).
 class MarkdownReporter : public benchmark::ConsoleReporter {
  public:
@@ -195,6 +235,7 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
         "\n| method | triangles | threads | seconds | s per iteration | triangle-iterations/s | peak MB |\n"
         "|---|---|---|---|---|---|---|\n");
     for (const Run& r : rows_) {
+      if (is_scan_case(r.benchmark_name())) continue;  // a table of their own
       auto counter = [&](const char* name) {
         auto it = r.counters.find(name);
         if (it == r.counters.end()) return 0.0;
@@ -211,13 +252,34 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
         "classes; edges: rho; smoothing: T = 3 passes of Eq. 17-18; update: §4.6):\n\n"
         "| triangles | threads | tensors | edges | smoothing | update |\n|---|---|---|---|---|---|\n");
     for (const Run& r : rows_) {
-      if (r.benchmark_name().rfind("ntf/", 0) != 0) continue;
+      if (r.benchmark_name().rfind("ntf/", 0) != 0 || is_scan_case(r.benchmark_name())) continue;
       auto value = [&](const char* name) { return r.counters.at(name).value; };
       std::printf("| %.0f | %.0f | %.4f | %.4f | %.4f | %.4f |\n", value("triangles"), value("threads"),
                   value("tensors_s"), value("edges_s"), value("smoothing_s"), value("update_s"));
     }
     print_memory_floor();
     print_targets();
+    print_scan_order();
+  }
+
+  // The shuffled cubes against the grid's order: what the file's order costs the core, and
+  // what is left of it once the pipeline has sorted the mesh (fastest single runs).
+  void print_scan_order() const {
+    const int all = md::resolved_thread_count(0);
+    std::printf(
+        "\nScan-ordered inputs (ntf, %d threads; the cube's vertices shuffled; sorted: "
+        "pipeline/spatial_order first, its time included):\n\n"
+        "| mesh | grid order | shuffled | shuffled, sorted | sorted / grid |\n|---|---|---|---|---|\n",
+        all);
+    for (const char* size : {"1000k", "3700k"}) {
+      const Run* grid = find(std::string("ntf/") + size, all);
+      const Run* file = find(std::string("ntf/") + size + "-shuffled", all);
+      const Run* sorted = find(std::string("ntf/") + size + "-shuffled-sorted", all);
+      if (!grid || !file || !sorted) continue;
+      const double g = grid->counters.at("best_s").value, s = sorted->counters.at("best_s").value;
+      std::printf("| %.0f triangles | %.3f s | %.3f s | %.3f s | %.2fx |\n",
+                  grid->counters.at("triangles").value, g, file->counters.at("best_s").value, s, s / g);
+    }
   }
 
   // The scan-scale issue's table: ntf's wall time at 2 threads against the targets, and the
@@ -271,7 +333,7 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
         "= bytes / (12 GB/s on 1 thread, 17 GB/s on 2); x = measured / floor):\n\n"
         "| triangles | threads | tensors MB, floor ms, x | edges | smoothing | update |\n|---|---|---|---|---|---|\n");
     for (const Run& r : rows_) {
-      if (r.benchmark_name().rfind("ntf/", 0) != 0) continue;
+      if (r.benchmark_name().rfind("ntf/", 0) != 0 || is_scan_case(r.benchmark_name())) continue;
       auto value = [&](const char* name) { return r.counters.at(name).value; };
       const double v = value("vertices"), f = value("triangles"),
                    e = 3.0 * f;                       // directed edges of a closed mesh
@@ -309,6 +371,7 @@ int main(int argc, char** argv) {
   std::printf("bench/speed: %s\n", md::bench::machine_line(0).c_str());
   register_grid();
   register_target_rounds();
+  register_scan_order();
   benchmark::Initialize(&argc, argv);
   MarkdownReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);

@@ -75,6 +75,7 @@ set_source_files_properties(io/gltf_tinygltf.cpp PROPERTIES COMPILE_OPTIONS "-w"
 add_library(meshdenoise_pipeline STATIC
   pipeline/denoise_document.cpp
   pipeline/process.cpp
+  pipeline/spatial_order.cpp
 )
 target_link_libraries(meshdenoise_pipeline PUBLIC meshdenoise_io meshdenoise_core)
 

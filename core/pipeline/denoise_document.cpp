@@ -4,6 +4,7 @@
 
 #include "io/simple_formats.h"
 #include "mesh/weld.h"
+#include "pipeline/spatial_order.h"
 
 namespace md {
 
@@ -49,7 +50,8 @@ StatusOr<DocumentResult> denoise_document(const MeshDocument& doc, const MethodR
     if (!valid.ok())
       return parts == 1 ? valid : Status(valid.code(), "part " + std::to_string(p) + ": " + valid.message());
     add_report(summary.report, report);
-    const WeldedMesh welded = weld_by_position(part);
+    WeldedMesh welded = weld_by_position(part);
+    sort_spatially(welded);  // the file's vertex order need not be one the caches like
     // Progress over all parts: part p's iteration k is overall step p*N + k of parts*N.
     RunControl part_control = control;
     part_control.on_progress = [&, p](const Progress& pr) {
