@@ -1,8 +1,8 @@
 // node bench/page.mjs BIN_DIR [N]: the page with a large result, in Debian's chromium.
 // A noisy cube of 12 N^2 triangles (N = 400: 1.92 M) is made here, turned into a glb by the
 // server (iterations=0), then dropped on the page and denoised (ntf, 5 iterations). Prints the
-// page's own times (download, parse, colouring and class counts), the first frame, the frames
-// of 20 orbit drags and of a colour switch, and the page's JS heap. WebGL here is software
+// page's own times (download, parse, colouring and class counts), the frames of 20 orbit drags
+// and of a colour switch, and the page's JS heap (typed arrays live outside it). WebGL here is software
 // (SwiftShader: no GPU on this machine), so frame times are an upper bound of what a GPU gives;
 // download, parse and colouring are the page's CPU work wherever it runs.
 import puppeteer from 'puppeteer-core';
@@ -62,12 +62,12 @@ try {
   await page.waitForFunction(() => !document.getElementById('submit').disabled, { timeout: 600000 });
   await page.$eval('#param-iterations', (e) => { e.value = '5'; });
   await page.click('#submit');
-  await page.waitForFunction(() => document.body.dataset.job === 'succeeded', { timeout: 600000, polling: 100 });
-  const succeeded = Date.now();
   await page.waitForFunction(() => document.body.dataset.view === 'ready' && Number(document.body.dataset.frames) > 0, { timeout: 600000, polling: 50 });
   const timing = JSON.parse(await page.evaluate(() => document.body.dataset.timing));
-  console.log(`result shown ${((Date.now() - succeeded) / 1000).toFixed(2)} s after the job succeeded: download ${timing.download_ms.toFixed(0)} ms, ` +
-    `input parse ${timing.input_ms.toFixed(0)} ms, result parse ${timing.parse_ms.toFixed(0)} ms, colouring and class counts ${timing.colour_ms.toFixed(0)} ms`);
+  // (The page's own clock: a poll from here would wait for its busy main thread.)
+  console.log(`the page, once the job succeeded: download ${timing.download_ms.toFixed(0)} ms, input view ` +
+    `(the two WebGL views made on the first result, the input parsed) ${timing.input_ms.toFixed(0)} ms, ` +
+    `result parse ${timing.parse_ms.toFixed(0)} ms, colouring and class counts ${timing.colour_ms.toFixed(0)} ms`);
 
   // Orbit: 20 drags on the result view, each waited for until its frame is drawn.
   const box = await (await page.$('#view-result')).boundingBox();
