@@ -109,11 +109,11 @@ std::string cursor_token(const JobCursor& cursor) {
 
 std::optional<JobCursor> cursor_from_token(const std::string& token) {
   const std::size_t dot = token.find('.');
-  if (dot == 0 || dot > 19 || dot == std::string::npos) return std::nullopt;
+  if (dot == 0 || dot > 18 || dot == std::string::npos) return std::nullopt;  // 18 digits fit int64_t
   JobCursor cursor{0, token.substr(dot + 1)};
   for (std::size_t i = 0; i < dot; ++i) {
     if (token[i] < '0' || token[i] > '9') return std::nullopt;
-    cursor.created_ms = cursor.created_ms * 10 + (token[i] - '0');  // at most 19 digits: no overflow
+    cursor.created_ms = cursor.created_ms * 10 + (token[i] - '0');
   }
   if (!is_valid_job_id(cursor.id)) return std::nullopt;
   return cursor;

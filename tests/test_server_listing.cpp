@@ -79,8 +79,8 @@ TEST_F(ServerTest, AListingQueryThatIsNotOneIs400) {
   for (const char* size : {"0", "101", "-1", "ten", "1e2", "", "0020x"})
     expect_problem(client_->Get((std::string("/v1/jobs?page_size=") + size).c_str()), 400, "page_size");
   const std::string id(32, 'a');
-  for (const std::string& token :
-       {std::string("x"), "12." + id.substr(1), "." + id, "12x." + id, id, "99999999999999999999." + id})
+  for (const std::string& token : {std::string("x"), "12." + id.substr(1), "." + id, "12x." + id, id,
+                                   "99999999999999999999." + id, "9999999999999999999." + id})
     expect_problem(client_->Get(("/v1/jobs?page_token=" + token).c_str()), 400, "page_token");
   expect_problem(client_->Get("/v1/jobs?page_size=2&page_size=3"), 400, "more than once");
   expect_problem(client_->Get("/v1/jobs?pagesize=2"), 400, "page_size and page_token");
