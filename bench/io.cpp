@@ -12,7 +12,7 @@
 #include "io/file_bytes.h"
 #include "io/mesh_io.h"
 #include "mesh/shapes.h"
-#include "util/huge_pages.h"
+#include "util/process_settings.h"
 
 namespace {
 
@@ -22,7 +22,7 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 }  // namespace
 
 int main(int argc, char** argv) {
-  md::reexec_with_huge_pages(argv);
+  md::reexec_with_process_settings(argv);
   CLI::App app{"mesh I/O speed on a generated noisy cube"};
   int grid = 555;  // 12 n^2 triangles: 555 -> 3.7M
   std::string keep;

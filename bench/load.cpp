@@ -16,7 +16,7 @@
 #include "pipeline/denoise_document.h"
 #include "postgres_server.h"
 #include "server_process.h"
-#include "util/huge_pages.h"
+#include "util/process_settings.h"
 
 #include <httplib.h>
 #include <CLI/CLI.hpp>
@@ -238,7 +238,7 @@ std::vector<std::unique_ptr<md::test::ServerProcess>> start_servers(int replicas
 }  // namespace
 
 int main(int argc, char** argv) {
-  md::reexec_with_huge_pages(argv);
+  md::reexec_with_process_settings(argv);
   CLI::App app{"bounded load test of meshdenoise-server on loopback"};
   int jobs = 200, clients = 16, pollers = 4, followers = 4, workers = 2, replicas = 0;
   std::string database_url, mesh;

@@ -21,7 +21,7 @@
 #include "io/file_bytes.h"
 #include "io/mesh_io.h"
 #include "pipeline/denoise_document.h"
-#include "util/huge_pages.h"
+#include "util/process_settings.h"
 
 namespace fs = std::filesystem;
 
@@ -187,7 +187,7 @@ void add_ablation_variants(std::vector<std::pair<std::string, Variant>>& variant
 }  // namespace
 
 int main(int argc, char** argv) {
-  md::reexec_with_huge_pages(argv);
+  md::reexec_with_process_settings(argv);
   std::string corpus = fs::path(MESHDENOISE_SOURCE_DIR).parent_path() / "shared" / "data" / "corpus";
   std::string methods_arg, filter;
   int threads = 0;

@@ -12,7 +12,7 @@
 #include "denoise/methods.h"
 #include "eval/metrics.h"
 #include "mesh/shapes.h"
-#include "util/huge_pages.h"
+#include "util/process_settings.h"
 
 namespace {
 
@@ -53,7 +53,7 @@ std::vector<std::pair<std::string, TriMesh>> clean_shapes() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  md::reexec_with_huge_pages(argv);
+  md::reexec_with_process_settings(argv);
   std::string methods_arg = "adaptive,ntf,bilateral-normal";
   int threads = 0;
   CLI::App app{"bench/robustness: denoisers on generated meshes and noise outside the dev corpus"};

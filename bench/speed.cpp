@@ -5,17 +5,27 @@
 // the 1M mesh). Also the 1M and 3.7M cubes in a scanner's order (vertices shuffled), run by the
 // core in that order and as the pipeline runs them (sorted for locality first). Ends with
 // Markdown tables, the last ones the scan-scale targets and the scan-ordered cases.
+// With --contended, runs instead ntf and adaptive at FanDisk, 200k, 1M and 3.7M at 1 thread and
+// at all threads, on the quiet machine and then with one busy-looping process of its own beside
+// them, and ends with that table (what a shared build box or a second job does to the loops).
 #include <benchmark/benchmark.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
@@ -26,7 +36,7 @@
 #include "io/simple_formats.h"
 #include "mesh/shapes.h"
 #include "pipeline/spatial_order.h"
-#include "util/huge_pages.h"
+#include "util/process_settings.h"
 
 namespace {
 
@@ -85,6 +95,30 @@ const md::TriMesh* mesh_of(int kilo_triangles, std::string& why) {
   return fresh.get();
 }
 
+// One busy-looping process beside the runs of a contended case, as another job or a build on a
+// shared machine: forked for the case and killed after it; it also dies with this process, and
+// after an hour in any case.
+class BusyNeighbour {
+ public:
+  BusyNeighbour() : pid_(::fork()) {
+    if (pid_ != 0) return;
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    ::alarm(3600);
+    std::atomic<unsigned long> spins{0};
+    for (;;) spins.fetch_add(1, std::memory_order_relaxed);
+  }
+  ~BusyNeighbour() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+  }
+  BusyNeighbour(const BusyNeighbour&) = delete;
+  BusyNeighbour& operator=(const BusyNeighbour&) = delete;
+
+ private:
+  pid_t pid_;
+};
+
 // `sort_first`: as the pipeline runs a file, renumbered for locality first (that time included).
 void run_method(benchmark::State& state, const md::MethodSpec& method, bool sort_first = false) {
   const int kilo = static_cast<int>(state.range(0));
@@ -107,6 +141,8 @@ void run_method(benchmark::State& state, const md::MethodSpec& method, bool sort
   double peak = 0, best = INFINITY;
   std::vector<md::StageTime> stages;  // summed over the runs
   int outer_iterations = 0;
+  std::optional<BusyNeighbour> neighbour;
+  if (state.range(2) != 0) neighbour.emplace();
   for (auto _ : state) {
     md::WeldedMesh local;
     if (sort_first) local = {mesh, std::vector<uint32_t>(mesh.vertex_count(), 0)};  // the map is not used
@@ -131,6 +167,7 @@ void run_method(benchmark::State& state, const md::MethodSpec& method, bool sort
   state.counters["triangles"] = static_cast<double>(mesh.face_count());
   state.counters["vertices"] = static_cast<double>(mesh.vertex_count());
   state.counters["threads"] = md::resolved_thread_count(threads);
+  state.counters["busy"] = static_cast<double>(state.range(2));
   state.counters["s_per_iter"] =
       benchmark::Counter(per_run * iterations, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["tri_iter_per_s"] = benchmark::Counter(
@@ -156,7 +193,10 @@ void register_grid() {
         const std::string name = method->name + "/" + std::to_string(kilo) + "k";
         auto* b = benchmark::RegisterBenchmark(name.c_str(),
                                                [method](benchmark::State& s) { run_method(s, *method); });
-        b->Args({kilo, threads})->ArgNames({"ktri", "threads"})->Unit(benchmark::kSecond)->UseRealTime();
+        b->Args({kilo, threads, 0})
+            ->ArgNames({"ktri", "threads", "busy"})
+            ->Unit(benchmark::kSecond)
+            ->UseRealTime();
         b->Iterations(kilo >= 1000 ? 1 : (kilo >= 200 ? 2 : 10));
       }
     }
@@ -179,7 +219,10 @@ void register_target_rounds() {
         auto* b =
             benchmark::RegisterBenchmark((std::string("ntf/") + label).c_str(),
                                          [](benchmark::State& s) { run_method(s, *md::find_method("ntf")); });
-        b->Args({kilo, threads})->ArgNames({"ktri", "threads"})->Unit(benchmark::kSecond)->UseRealTime();
+        b->Args({kilo, threads, 0})
+            ->ArgNames({"ktri", "threads", "busy"})
+            ->Unit(benchmark::kSecond)
+            ->UseRealTime();
         b->Iterations(kilo == kFanDisk ? 20 : 1);
       }
     }
@@ -195,8 +238,31 @@ void register_scan_order() {
       auto* b = benchmark::RegisterBenchmark(name.c_str(), [sort_first](benchmark::State& s) {
         run_method(s, *md::find_method("ntf"), sort_first);
       });
-      b->Args({kShuffled + kilo, md::resolved_thread_count(0)})->ArgNames({"ktri", "threads"});
+      b->Args({kShuffled + kilo, md::resolved_thread_count(0), 0})->ArgNames({"ktri", "threads", "busy"});
       b->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+    }
+  }
+}
+
+// --contended: ntf and adaptive at each size, the quiet pair of runs (1 thread, the default) and
+// then the pair with a busy process beside them, one size after the other so that the four runs
+// of a row land in the same spell of the shared machine.
+void register_contended() {
+  const std::pair<const char*, int> cases[] = {
+      {"fandisk", kFanDisk}, {"200k", 200}, {"1000k", 1000}, {"3700k", 3700}};
+  for (const char* method_name : {"ntf", "adaptive"}) {
+    const md::MethodSpec* method = md::find_method(method_name);
+    for (const auto& [label, kilo] : cases) {
+      for (int busy : {0, 1}) {
+        for (int threads : {1, 0}) {  // 0: the default, all cores (one below 50k triangles)
+          auto* b = benchmark::RegisterBenchmark((std::string(method_name) + "/" + label).c_str(),
+                                                 [method](benchmark::State& s) { run_method(s, *method); });
+          b->Args({kilo, threads, busy})->ArgNames({"ktri", "threads", "busy"});
+          b->Unit(benchmark::kSecond)
+              ->UseRealTime()
+              ->Iterations(kilo == kFanDisk ? 10 : (kilo < 1000 ? 3 : 1));
+        }
+      }
     }
   }
 }
@@ -206,6 +272,8 @@ bool is_scan_case(const std::string& name) { return name.find("-shuffled") != st
 // Console output as usual, then the same runs as one Markdown table (the README's speed table).
 class MarkdownReporter : public benchmark::ConsoleReporter {
  public:
+  explicit MarkdownReporter(bool contended) : contended_(contended) {}
+
   // Keeps one row per case: the fastest repetition (aggregates and skipped cases are left out).
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
@@ -222,6 +290,7 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
+    if (contended_) return print_contended();
     auto key = [](const Run& r) {
       const std::string name = r.benchmark_name();
       const md::MethodSpec* method = md::find_method(name.substr(0, name.find('/')));
@@ -316,12 +385,45 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
     }
   }
 
-  const Run* find(const std::string& case_name, int threads) const {
+  const Run* find(const std::string& case_name, int threads, int busy = 0) const {
     for (const Run& r : rows_) {
       const std::string name = r.benchmark_name();
-      if (name.rfind(case_name + "/", 0) == 0 && r.counters.at("threads").value == threads) return &r;
+      if (name.rfind(case_name + "/", 0) == 0 && r.counters.at("threads").value == threads &&
+          r.counters.at("busy").value == busy)
+        return &r;
     }
     return nullptr;
+  }
+
+  // The --contended table: mean seconds of a run (under contention the typical run is the
+  // figure, not the luckiest), quiet and beside a busy process, with the two targets: beside a
+  // busy process the default (all cores) is never slower than one thread; quiet, it gives >= 1.8x
+  // from 1M up.
+  void print_contended() const {
+    const int all = md::resolved_thread_count(0);
+    const char* policy = std::getenv("OMP_WAIT_POLICY");
+    std::printf(
+        "\nA busy process beside the method (mean seconds per run; OMP_WAIT_POLICY=%s):\n\n"
+        "| method | mesh | quiet, 1 thread | quiet, default | speed-up | busy, 1 thread | busy, default | "
+        "default / 1, busy |\n|---|---|---|---|---|---|---|---|\n",
+        policy ? policy : "(unset)");
+    for (const char* method : {"ntf", "adaptive"}) {
+      for (const char* size : {"fandisk", "200k", "1000k", "3700k"}) {
+        const std::string name = std::string(method) + "/" + size;
+        const Run *q1 = find(name, 1), *q2 = find(name, all), *b1 = find(name, 1, 1),
+                  *b2 = find(name, all, 1);
+        if (!q1 || !q2 || !b1 || !b2) continue;
+        const double quiet = q1->GetAdjustedRealTime() / q2->GetAdjustedRealTime();
+        const double busy = b2->GetAdjustedRealTime() / b1->GetAdjustedRealTime();
+        const bool large = q1->counters.at("triangles").value >= 1e6;
+        std::printf("| %s | %.0f triangles | %.3f s | %.3f s | %.2fx%s | %.3f s | %.3f s | %.2f%s |\n",
+                    method, q1->counters.at("triangles").value, q1->GetAdjustedRealTime(),
+                    q2->GetAdjustedRealTime(), quiet,
+                    large ? (quiet >= 1.8 ? " (>= 1.8x: met)" : " (>= 1.8x: **not met**)") : "",
+                    b1->GetAdjustedRealTime(), b2->GetAdjustedRealTime(), busy,
+                    busy <= 1.0 ? " (<= 1: met)" : " (<= 1: **not met**)");
+      }
+    }
   }
 
   // The least each ntf stage must move through memory per outer iteration (every array it reads
@@ -361,19 +463,28 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
   }
 
  private:
+  bool contended_;
   std::vector<Run> rows_;
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  md::reexec_with_huge_pages(argv);
+  md::reexec_with_process_settings(argv);
   std::printf("bench/speed: %s\n", md::bench::machine_line(0).c_str());
-  register_grid();
-  register_target_rounds();
-  register_scan_order();
+  const auto contended_flag = std::find(argv + 1, argv + argc, std::string("--contended"));
+  const bool contended = contended_flag != argv + argc;
+  if (contended) {
+    std::rotate(contended_flag, contended_flag + 1, argv + argc);  // not a Google Benchmark flag
+    --argc;
+    register_contended();
+  } else {
+    register_grid();
+    register_target_rounds();
+    register_scan_order();
+  }
   benchmark::Initialize(&argc, argv);
-  MarkdownReporter reporter;
+  MarkdownReporter reporter(contended);
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
   return 0;

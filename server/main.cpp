@@ -14,10 +14,10 @@
 #include "job_runner.h"
 #include "log.h"
 #include "table_json.h"
-#include "util/huge_pages.h"
+#include "util/process_settings.h"
 
 int main(int argc, char** argv) {
-  md::reexec_with_huge_pages(argv);
+  md::reexec_with_process_settings(argv);
   int exit_code = 0;
   const auto config = mds::parse_config(argc, argv, exit_code);
   if (!config) return exit_code;

@@ -32,7 +32,7 @@ if(TARGET meshdenoise-server)
   add_subdirectory(fuzz)
   add_executable(meshdenoise_server_tests helpers.cpp server_process.cpp postgres_server.cpp test_server.cpp
     test_server_listing.cpp test_server_preview.cpp test_api_description.cpp test_server_faults.cpp test_server_hostile.cpp test_proxy.cpp
-    test_cluster.cpp)
+    test_cluster.cpp test_process_settings.cpp)
   target_link_libraries(meshdenoise_server_tests PRIVATE meshdenoise_pipeline PkgConfig::HTTPLIB PkgConfig::STB
     GTest::gtest_main)
   target_include_directories(meshdenoise_server_tests PRIVATE /usr/include/nlohmann)

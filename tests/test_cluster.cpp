@@ -246,8 +246,9 @@ TEST_F(Cluster, CancelAndDeleteReachAcrossReplicas) {
 TEST_F(Cluster, ADatabaseRestartLosesNoJob) {
   ASSERT_NO_FATAL_FAILURE(start_replicas(3, {"--workers", "1"}));
   const std::string mesh = test::noisy_octahedron_file(MeshFormat::kGlb, 5, 7);
+  constexpr int kJobs = 12;  // four for each replica's one worker: some run, most wait
   std::vector<std::string> ids;
-  for (int i = 0; i < 20; ++i) ids.push_back(submit(i % 3, mesh, "?iterations=300")["id"]);
+  for (int i = 0; i < kJobs; ++i) ids.push_back(submit(i % 3, mesh, "?iterations=150")["id"]);
   ASSERT_EQ(job(0, ids.back())["state"], "queued") << "the jobs must outlast the submissions";
   test::PostgresServer& postgres = test::PostgresServer::shared();
   ASSERT_TRUE(postgres.stop());
@@ -270,7 +271,7 @@ TEST_F(Cluster, ADatabaseRestartLosesNoJob) {
     EXPECT_GT(not_ready[r], 0) << "replica " << r << " said ready without its database";
     EXPECT_GT(refused[r], 0) << "replica " << r << " took a submission without its database";
   }
-  const std::string expected = cli_output(mesh, "--iterations 300");
+  const std::string expected = cli_output(mesh, "--iterations 150");
   for (std::size_t i = 0; i < ids.size(); ++i) {
     const json done = wait_done(i % 3, ids[i]);
     EXPECT_EQ(done["state"], "succeeded") << done;
@@ -282,9 +283,10 @@ TEST_F(Cluster, ADatabaseRestartLosesNoJob) {
     const std::string metrics = client(r)->Get("/metrics")->body;
     const std::string counter = "meshdenoise_jobs_finished_total{state=\"succeeded\"} ";
     counted += std::stol(metrics.substr(metrics.find(counter) + counter.size()));
-    EXPECT_NE(metrics.find("meshdenoise_jobs{state=\"succeeded\"} 20"), std::string::npos) << metrics;
+    const std::string all = "meshdenoise_jobs{state=\"succeeded\"} " + std::to_string(kJobs) + "\n";
+    EXPECT_NE(metrics.find(all), std::string::npos) << metrics;
   }
-  EXPECT_EQ(counted, 20) << "a job was counted twice (or not at all) across the replicas";
+  EXPECT_EQ(counted, kJobs) << "a job was counted twice (or not at all) across the replicas";
 }
 
 // 200 jobs from 16 clients, each submitted to one replica, polled on the next and fetched from

@@ -10,7 +10,7 @@
 #include "io/file_bytes.h"
 #include "io/mesh_io.h"
 #include "pipeline/process.h"
-#include "util/huge_pages.h"
+#include "util/process_settings.h"
 
 namespace {
 
@@ -126,7 +126,7 @@ int run(const CliArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  md::reexec_with_huge_pages(argv);
+  md::reexec_with_process_settings(argv);
   CliArgs args;
   CLI::App app{
       "meshdenoise: feature-preserving mesh denoising (normal tensor framework, Tsuchie & Higashi 2012)"};

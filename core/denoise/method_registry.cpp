@@ -159,9 +159,11 @@ StatusOr<DenoiseResult> add_saliency(StatusOr<DenoiseResult> r, double crease_an
 
 StatusOr<DenoiseResult> denoise(const TriMesh& mesh, const MethodSpec& method, const ParamValues& values,
                                 const RunControl& control) {
-  StatusOr<DenoiseResult> r = method.run(mesh, values, control);
+  RunControl run = control;
+  if (run.threads == 0 && mesh.face_count() < kOneThreadBelowFaces) run.threads = 1;
+  StatusOr<DenoiseResult> r = method.run(mesh, values, run);
   if (!r.ok() || !r.value().saliency.classes.empty()) return r;  // ntf computes §5 with its own tensors
-  return add_saliency(std::move(r), values.at("crease_angle"), control);
+  return add_saliency(std::move(r), values.at("crease_angle"), run);
 }
 
 }  // namespace md

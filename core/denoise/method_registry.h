@@ -87,6 +87,12 @@ StatusOr<MethodRequest> method_request(std::string_view name, const ParamValues&
 // Runs `method` on a validated mesh with resolved `values` and computes the §5 saliency of its
 // output with the crease angle when the method has not. Boundary and non-manifold vertices stay
 // fixed in every method (ALGORITHM.md §7 says so for ntf), so methods compare on equal terms.
+// With control.threads 0 (all cores), a mesh of fewer than kOneThreadBelowFaces triangles runs on
+// one thread: its loops last tens of microseconds, and whenever another process takes a core
+// from a second thread for a time slice the first waits for it (FanDisk beside a busy process:
+// 0.07 s on one thread, 0.08-0.21 s on two; bench/speed --contended). Quiet, two threads saved
+// 0.02 s of its 0.07 s. An explicit thread count is always honoured.
+inline constexpr std::size_t kOneThreadBelowFaces = 50000;
 StatusOr<DenoiseResult> denoise(const TriMesh& mesh, const MethodSpec& method, const ParamValues& values,
                                 const RunControl& control = {});
 inline StatusOr<DenoiseResult> denoise(const TriMesh& mesh, const MethodRequest& request,
