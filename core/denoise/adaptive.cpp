@@ -310,6 +310,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   const std::vector<Vec3> start_positions = mesh.positions;  // the discrepancy is measured from here
   FaceGeometry& g = setup.geometry;
   std::vector<Vec3> normals, next;
+  VertexUpdateBuffers buffers;
   std::vector<double> convergence;
   const int total = o.max_outer_iterations;
   for (int it = 0; it < total; ++it) {
@@ -322,7 +323,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
       normals.swap(next);
     }
     const std::vector<Vec3> before = mesh.positions;
-    for (int p = 0; p < o.vertex_passes; ++p) vertex_update_from_normals(mesh, adj, normals, threads);
+    for (int p = 0; p < o.vertex_passes; ++p) vertex_update_from_normals(mesh, adj, normals, threads, buffers);
     const bool reached =
         o.use_discrepancy_stop && rms_movement(start_positions, mesh.positions, adj) >= target;
     if (reached) land_on_target(start_positions, before, target, adj, mesh.positions);

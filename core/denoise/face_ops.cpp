@@ -75,8 +75,10 @@ void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const st
     Vec3 sum = g.areas[f] * in[f];  // the face itself: distance 0, normal difference 0
     for (uint32_t s = ring.offsets[f]; s < ring.offsets[f + 1]; ++s) {
       const uint32_t h = ring.faces[s];
-      const double w = g.areas[h] * std::exp(-(g.centroids[f] - g.centroids[h]).squaredNorm() * inv_c) *
-                       std::exp(-(guide[f] - guide[h]).squaredNorm() * inv_s);
+      // Ws Wr as one exponential of the summed exponents: half the calls (which were 40 % of
+      // adaptive's time), the same weight to a few units in the last place.
+      const double w = g.areas[h] * std::exp(-((g.centroids[f] - g.centroids[h]).squaredNorm() * inv_c +
+                                               (guide[f] - guide[h]).squaredNorm() * inv_s));
       sum += w * in[h];
     }
     const double len = sum.norm();
@@ -85,19 +87,28 @@ void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const st
 }
 
 void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& face_normals,
-                                int threads) {
-  std::vector<Vec3> next = mesh.positions;
+                                int threads, VertexUpdateBuffers& buffers) {
+  std::vector<Vec3>& centroids = buffers.centroids;
+  std::vector<Vec3>& next = buffers.next;
+  centroids.resize(mesh.face_count());
+  next.resize(mesh.vertex_count());
+  parallel_for(mesh.face_count(), threads, [&](std::size_t f) {
+    const Triangle& t = mesh.triangles[f];
+    centroids[f] = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
+  });
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
+    const Vec3& p = mesh.positions[v];
     const uint32_t b = adj.face_offsets[v], e = adj.face_offsets[v + 1];
-    if (adj.fixed[v] || b == e) return;
+    if (adj.fixed[v] || b == e) {
+      next[v] = p;
+      return;
+    }
     Vec3 delta = Vec3::Zero();
     for (uint32_t s = b; s < e; ++s) {
-      const Triangle& t = mesh.triangles[adj.face_ids[s]];
-      const Vec3 c = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
       const Vec3& n = face_normals[adj.face_ids[s]];
-      delta += n * n.dot(c - mesh.positions[v]);
+      delta += n * n.dot(centroids[adj.face_ids[s]] - p);
     }
-    next[v] += delta / static_cast<double>(e - b);
+    next[v] = p + delta / static_cast<double>(e - b);
   });
   mesh.positions.swap(next);
 }

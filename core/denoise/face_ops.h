@@ -33,10 +33,17 @@ void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const st
                            double sigma_c, double sigma_s, int threads, const std::vector<Vec3>& normals_in,
                            std::vector<Vec3>& normals_out);
 
+// What vertex_update_from_normals writes besides the mesh, kept by the caller across passes so
+// that no pass allocates: the face centroids and the next positions.
+struct VertexUpdateBuffers {
+  std::vector<Vec3> centroids, next;
+};
+
 // One vertex update towards the planes of the filtered normals (Sun et al. 2007):
-// V_i += (1/|F_i|) sum_{f in F_i} n_f (n_f . (c_f - V_i)); fixed vertices do not move.
+// V_i += (1/|F_i|) sum_{f in F_i} n_f (n_f . (c_f - V_i)); fixed vertices do not move. The
+// centroids are computed once per face, not once per corner.
 void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& face_normals,
-                                int threads);
+                                int threads, VertexUpdateBuffers& buffers);
 
 // What the normal filters set up once: adjacency, face ring, face geometry of the input, and
 // the mean distance between centroids of edge-adjacent faces (the unit of their sigmas).
