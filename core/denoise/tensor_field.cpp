@@ -261,6 +261,59 @@ void compute_tensor_field(const TriMesh& mesh, const Adjacency& adj, double epsi
   });
 }
 
+namespace {
+
+// Measured on the dev corpus (bench/quality, mean crease-or-corner F1 of ntf against the clean
+// mesh's dihedral features): no speck rule 60.2 %, at most 2 vertices 60.7, 4: 61.5, 8: 62.2, 16:
+// 62.5, with the FanDisk sigma 0.2's crease recall 92.4 % at every size; 8 takes most of the gain
+// and keeps shorter real creases than 16 would.
+constexpr std::size_t kCreaseSpeckVertices = 8;
+
+bool is_feature(FeatureClass c) { return c == FeatureClass::kCrease || c == FeatureClass::kCorner; }
+
+// Per vertex, 1 where it is in a speck: a connected set (over mesh edges) of at most `kSpeck`
+// crease-or-corner vertices with no corner among them. Serial flood fill, O(V + E).
+std::vector<uint8_t> find_crease_specks(const Adjacency& adj, const std::vector<FeatureClass>& classes) {
+  const std::size_t n = classes.size();
+  std::vector<uint8_t> speck(n, 0), seen(n, 0);
+  std::vector<uint32_t> component;
+  for (std::size_t start = 0; start < n; ++start) {
+    if (seen[start] || classes[start] != FeatureClass::kCrease) continue;
+    component.assign(1, static_cast<uint32_t>(start));
+    seen[start] = 1;
+    bool has_corner = false;
+    for (std::size_t next = 0; next < component.size(); ++next) {
+      const uint32_t v = component[next];
+      has_corner = has_corner || classes[v] == FeatureClass::kCorner;
+      for (uint32_t s = adj.neighbor_offsets[v]; s < adj.neighbor_offsets[v + 1]; ++s) {
+        const uint32_t u = adj.neighbors[s];
+        if (seen[u] || !is_feature(classes[u])) continue;
+        seen[u] = 1;
+        component.push_back(u);
+      }
+    }
+    if (!has_corner && component.size() <= kCreaseSpeckVertices)
+      for (uint32_t v : component) speck[v] = 1;
+  }
+  return speck;
+}
+
+}  // namespace
+
+void drop_crease_specks(const TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& face_normals,
+                        double epsilon, int threads, VertexSaliency& out) {
+  const std::vector<uint8_t> speck = find_crease_specks(adj, out.classes);
+  parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
+    if (!speck[v]) return;
+    Mat3 tensor, frame;
+    Vec3 normal, sigma;
+    accumulate_tensor(mesh, adj, face_normals, v, tensor, normal);
+    analyse_tensor(epsilon, normal, tensor, sigma, frame);
+    out.classes[v] = FeatureClass::kSurface;
+    out.directions[v] = frame.col(0);
+  });
+}
+
 VertexSaliency compute_saliency(const TriMesh& mesh, const Adjacency& adj, double epsilon, int threads,
                                 std::vector<Vec3>& face_normals) {
   face_normals.resize(mesh.face_count());
@@ -285,6 +338,7 @@ VertexSaliency compute_saliency(const TriMesh& mesh, const Adjacency& adj, doubl
     if (cls == FeatureClass::kSurface) out.directions[v] = frame.col(0);
     if (cls == FeatureClass::kCrease) out.directions[v] = frame.col(2);
   });
+  drop_crease_specks(mesh, adj, face_normals, epsilon, threads, out);
   return out;
 }
 

@@ -75,6 +75,47 @@ TriMesh folded_sheet(double dihedral_deg) {
   return m;
 }
 
+// Crease specks of up to eight vertices in the middle of a face of the clean cube go back to
+// surface with the face's normal; a crease of nine stays, and so do the cube's own creases and
+// corners.
+TEST(Ntf, CreaseSpecksOfUpToEightVerticesBecomeSurface) {
+  const int n = 16;
+  const TriMesh cube = test::grid_cube(n);
+  const Adjacency adj = build_adjacency(cube, 1);
+  const double epsilon = crease_epsilon(10.0);
+  const VertexSaliency clean = compute_saliency(cube, 10.0);
+  std::vector<Vec3> face_normals;
+  for (const Triangle& t : cube.triangles)
+    face_normals.push_back((cube.positions[t[1]] - cube.positions[t[0]])
+                               .cross(cube.positions[t[2]] - cube.positions[t[0]])
+                               .normalized());
+  // Vertices k = first..last of the row y = 0 on the face z = 1, in the middle of that face.
+  auto row = [&](int first, int last) {
+    std::vector<uint32_t> ids;
+    for (uint32_t v = 0; v < cube.vertex_count(); ++v) {
+      const Vec3& p = cube.positions[v];
+      const double k = (p.x() + 1.0) * n / 2.0;
+      if (std::abs(p.z() - 1.0) < 1e-12 && std::abs(p.y()) < 1e-12 && k > first - 0.5 && k < last + 0.5)
+        ids.push_back(v);
+    }
+    return ids;
+  };
+  for (const auto& [first, last] : {std::pair{8, 8}, {7, 8}, {4, 11}}) {
+    const std::vector<uint32_t> speck = row(first, last);
+    ASSERT_EQ(speck.size(), static_cast<std::size_t>(last - first + 1));
+    VertexSaliency s = clean;
+    for (uint32_t x : speck) s.classes[x] = FeatureClass::kCrease;
+    drop_crease_specks(cube, adj, face_normals, epsilon, 1, s);
+    EXPECT_EQ(s.classes, clean.classes) << speck.size() << " crease vertices on a face";
+    for (uint32_t x : speck) EXPECT_NEAR(std::abs(s.directions[x].dot(clean.directions[x])), 1.0, 1e-12);
+  }
+  VertexSaliency crease = clean;
+  for (uint32_t x : row(4, 12)) crease.classes[x] = FeatureClass::kCrease;
+  const std::vector<FeatureClass> before = crease.classes;
+  drop_crease_specks(cube, adj, face_normals, epsilon, 1, crease);
+  EXPECT_EQ(crease.classes, before) << "a crease of nine vertices is kept";
+}
+
 TEST(Ntf, DihedralAngleAroundTheCreaseAngleFlipsTheClass) {
   const uint32_t fold_center = 4 * 9 + 4;
   for (double phi : {10.0, 30.0}) {
