@@ -271,8 +271,8 @@ constexpr std::size_t kCreaseSpeckVertices = 8;
 
 bool is_feature(FeatureClass c) { return c == FeatureClass::kCrease || c == FeatureClass::kCorner; }
 
-// Per vertex, 1 where it is in a speck: a connected set (over mesh edges) of at most `kSpeck`
-// crease-or-corner vertices with no corner among them. Serial flood fill, O(V + E).
+// Per vertex, 1 where it is in a speck: a connected set (over mesh edges) of at most
+// kCreaseSpeckVertices crease-or-corner vertices with no corner among them. Serial flood fill, O(V + E).
 std::vector<uint8_t> find_crease_specks(const Adjacency& adj, const std::vector<FeatureClass>& classes) {
   const std::size_t n = classes.size();
   std::vector<uint8_t> speck(n, 0), seen(n, 0);

@@ -12,9 +12,10 @@
 //
 // Passive waiting: libgomp's threads spin for about 3 ms (300,000 rounds) at the end of every
 // loop before they sleep. On a machine with other work (a second job, a build), the spinning
-// thread takes the core that the thread it waits for needs, and two threads ran 2-14x slower
-// than one (bench/speed --contended). Sleeping at once costs a wake-up per loop instead: a few
-// microseconds against loops of milliseconds. GOMP_SPINCOUNT, if set, also opts out.
+// thread takes the core that the thread it waits for needs: beside one busy process, two
+// threads ran the FanDisk 2.9x slower than one, and passive waiting took that to 1.1x
+// (bench/speed --contended). Sleeping at once costs a wake-up per loop instead: microseconds
+// against the milliseconds of a large mesh's loop. GOMP_SPINCOUNT, if set, also opts out.
 #pragma once
 
 #include <cstdlib>
