@@ -323,7 +323,8 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
       normals.swap(next);
     }
     const std::vector<Vec3> before = mesh.positions;
-    for (int p = 0; p < o.vertex_passes; ++p) vertex_update_from_normals(mesh, adj, normals, threads, buffers);
+    for (int p = 0; p < o.vertex_passes; ++p)
+      vertex_update_from_normals(mesh, adj, normals, threads, buffers);
     const bool reached =
         o.use_discrepancy_stop && rms_movement(start_positions, mesh.positions, adj) >= target;
     if (reached) land_on_target(start_positions, before, target, adj, mesh.positions);
