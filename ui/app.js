@@ -7,7 +7,7 @@ const $ = (id) => document.getElementById(id);
 const TERMINAL = new Set(['succeeded', 'failed', 'cancelled']);
 // inputs: the bytes of the uploads made from this page (job id -> {bytes, format}), for their input view.
 const state = {
-  info: null, file: null, fileBytes: null, inputs: new Map(), thumbs: new Map(), job: null, follow: null, resultUrl: null, nextPage: null,
+  info: null, file: null, fileBytes: null, inputs: new Map(), thumbs: new Map(), shown: null, job: null, follow: null, resultUrl: null, nextPage: null,
 };
 let viewer = null;
 
@@ -123,6 +123,7 @@ function problem(text) {
 }
 
 function showJobPanel(job) {
+  state.shown = job?.id ?? null;  // the job whose progress the panel shows
   $('job-panel').hidden = false;
   $('job-id').textContent = job?.id ?? '';
   problem(null);
@@ -133,7 +134,9 @@ function seconds(from, to = Date.now()) {
 }
 
 function showProgress(job) {
-  // A late answer (the DELETE's, sent before the stream's end) never takes a finished job back.
+  // A late answer about another job (a DELETE's, or a poll's, sent before another job was
+  // opened) never takes the panel over, and one about this job never takes a finished job back.
+  if (job.id !== state.shown) return;
   if (state.job?.id === job.id && TERMINAL.has(state.job.state) && !TERMINAL.has(job.state)) return;
   state.job = job;
   const stage = job.stage === 'denoise' && job.iterations_total ? `denoise, iteration ${job.iteration} of ${job.iterations_total}` : job.stage;
