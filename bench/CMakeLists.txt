@@ -5,9 +5,10 @@ target_compile_definitions(quality PRIVATE MESHDENOISE_SOURCE_DIR="${CMAKE_SOURC
   MESHDENOISE_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 set_target_properties(quality PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
-add_executable(robustness robustness.cpp)
-target_link_libraries(robustness PRIVATE meshdenoise_core CLI11::CLI11)
-target_compile_definitions(robustness PRIVATE MESHDENOISE_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+add_executable(robustness robustness.cpp robustness_cases.cpp)
+target_link_libraries(robustness PRIVATE meshdenoise_pipeline CLI11::CLI11)
+target_compile_definitions(robustness PRIVATE MESHDENOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  MESHDENOISE_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 set_target_properties(robustness PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
 add_executable(io io.cpp)

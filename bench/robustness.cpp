@@ -1,100 +1,179 @@
-// bench/robustness: meshes and noise the dev corpus does not have, generated here: Gaussian
-// noise along the normals, impulse noise (spikes), 4:1 anisotropic triangles, strongly
-// non-uniform triangle sizes and an open mesh, each denoised by the methods asked for (default
-// adaptive, ntf, bilateral-normal) and scored against the clean mesh (Ea, Ev, volume).
-// Prints Markdown; a '!' marks a result worse than its noisy input on Ea or Ev.
+// bench/robustness: the families of meshes and noise where feature-preserving filters fail
+// (bench/robustness_cases.h: coarse organic meshes, an open sheet with a fold, isotropic noise on
+// sharp shapes, anisotropic triangles, corners, and the first round's other noise and sampling),
+// each case denoised by every method (or those asked for) and scored against its clean mesh.
+// Prints Markdown: per family, each method's Ea with the figures it made worse than the noisy
+// input; the candidate method's every figure; and the summary by family against the quality
+// issue's rule: no case worse than its input on Ea, Ev, crease error or symmetric Hausdorff
+// distance, and first or within 5 % of the first method on mean Ea in every family.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "bench_common.h"
 #include "denoise/methods.h"
 #include "eval/metrics.h"
-#include "mesh/shapes.h"
+#include "robustness_cases.h"
 #include "util/process_settings.h"
 
 namespace {
 
-using md::TriMesh;
-using md::Vec3;
+using md::QualityFigures;
 
-std::vector<std::pair<std::string, TriMesh>> clean_shapes() {
-  namespace s = md::shapes;
-  std::vector<std::pair<std::string, TriMesh>> out = {{"cube 16x16", s::grid_cube(16)},
-                                                      {"octahedron", s::subdivided_octahedron(4)},
-                                                      {"torus", s::torus(1.0, 0.4, 64, 32)}};
-  TriMesh box = s::grid_cube(16);  // 4:1 triangles: the box stretched along x
-  for (Vec3& p : box.positions) p[0] *= 4.0;
-  out.emplace_back("box, 4:1 triangles", box);
-  TriMesh graded = s::grid_cube(16);  // x -> sign(x) x^2 keeps every face planar, sizes vary 30:1
-  for (Vec3& p : graded.positions) p[0] = std::copysign(p[0] * p[0], p[0]);
-  out.emplace_back("cube, graded sizes", graded);
-  TriMesh open = s::grid_cube(16);  // the top face removed: a boundary loop
-  std::vector<md::Triangle> kept;
-  for (const md::Triangle& t : open.triangles)
-    if (open.positions[t[0]][2] + open.positions[t[1]][2] + open.positions[t[2]][2] < 2.999)
-      kept.push_back(t);
-  std::vector<uint32_t> index(open.vertex_count(), UINT32_MAX);
-  TriMesh compact;  // without the top's now unused vertices (they would count in Ev)
-  for (md::Triangle& t : kept)
-    for (uint32_t& v : t) {
-      if (index[v] == UINT32_MAX) {
-        index[v] = static_cast<uint32_t>(compact.positions.size());
-        compact.positions.push_back(open.positions[v]);
-      }
-      v = index[v];
+// The figures the never-worse rule reads, each with its name, higher being worse.
+struct RuleFigure {
+  const char* name;
+  double QualityFigures::*field;
+};
+constexpr RuleFigure kRuleFigures[] = {{"Ea", &QualityFigures::ea_deg},
+                                       {"Ev", &QualityFigures::ev},
+                                       {"crease", &QualityFigures::crease_mae_deg},
+                                       {"Hd", &QualityFigures::hd_sym}};
+
+// The rule's figures of `q` that are worse than the noisy input's, comma-separated ("" if none).
+std::string worse_than_input(const QualityFigures& q, const QualityFigures& noisy) {
+  std::string names;
+  for (const RuleFigure& f : kRuleFigures)
+    if (q.*f.field > noisy.*f.field) names += (names.empty() ? "" : ",") + std::string(f.name);
+  return names;
+}
+
+struct CaseResult {
+  const md::bench::RobustnessCase* c;
+  QualityFigures noisy;
+  std::vector<QualityFigures> by_method;  // in the order of the methods
+};
+
+void print_family_table(const std::string& family, const std::vector<CaseResult>& results,
+                        const std::vector<const md::MethodSpec*>& methods) {
+  std::printf("\n### %s\n\nEa (deg) of each output; after '!', the figures it made worse than the input.\n\n",
+              family.c_str());
+  std::printf("| mesh | noise | input Ea |");
+  for (const md::MethodSpec* m : methods) std::printf(" %s |", m->name.c_str());
+  std::printf("\n|---|---|---|");
+  for (std::size_t k = 0; k < methods.size(); ++k) std::printf("---|");
+  std::printf("\n");
+  for (const CaseResult& r : results) {
+    if (r.c->family != family) continue;
+    std::printf("| %s | %s | %.2f |", r.c->mesh.c_str(), r.c->noise.c_str(), r.noisy.ea_deg);
+    for (const QualityFigures& q : r.by_method) {
+      const std::string worse = worse_than_input(q, r.noisy);
+      std::printf(" %.2f%s |", q.ea_deg, worse.empty() ? "" : (" !" + worse).c_str());
     }
-  compact.triangles = kept;
-  out.emplace_back("open box", compact);
-  return out;
+    std::printf("\n");
+  }
+}
+
+// Every figure of the candidate method beside the noisy input's, case by case.
+void print_candidate_table(const std::vector<CaseResult>& results, std::size_t candidate, const char* name) {
+  std::printf(
+      "\n### %s, every figure (input -> output; '!' where the output is worse)\n\n"
+      "| family | mesh | noise | Ea (deg) | Ev (1e-3) | crease (deg) | Hd_sym (1e-3) | volume %% |\n"
+      "|---|---|---|---|---|---|---|---|\n",
+      name);
+  for (const CaseResult& r : results) {
+    const QualityFigures &in = r.noisy, &out = r.by_method[candidate];
+    auto cell = [](double before, double after, double scale) {
+      char text[48];
+      std::snprintf(text, sizeof text, "%.2f -> %.2f%s", before * scale, after * scale,
+                    after > before ? " !" : "");
+      return std::string(text);
+    };
+    char volume[32] = "open";
+    if (std::isfinite(out.volume_change_pct))
+      std::snprintf(volume, sizeof volume, "%+.2f", out.volume_change_pct);
+    std::printf("| %s | %s | %s | %s | %s | %s | %s | %s |\n", r.c->family.c_str(), r.c->mesh.c_str(),
+                r.c->noise.c_str(), cell(in.ea_deg, out.ea_deg, 1).c_str(), cell(in.ev, out.ev, 1e3).c_str(),
+                cell(in.crease_mae_deg, out.crease_mae_deg, 1).c_str(),
+                cell(in.hd_sym, out.hd_sym, 1e3).c_str(), volume);
+  }
+}
+
+// Mean Ea per family and method, the first method, and the candidate against the rule. Returns
+// whether the candidate meets it in every family.
+bool print_summary(const std::vector<std::string>& families, const std::vector<CaseResult>& results,
+                   const std::vector<const md::MethodSpec*>& methods, std::size_t candidate) {
+  std::printf("\n### By family: mean Ea (deg); the rule for %s\n\n| family | cases |",
+              methods[candidate]->name.c_str());
+  for (const md::MethodSpec* m : methods) std::printf(" %s |", m->name.c_str());
+  std::printf(" first | %s / first | %s worse than input |\n|---|---|", methods[candidate]->name.c_str(),
+              methods[candidate]->name.c_str());
+  for (std::size_t k = 0; k < methods.size() + 3; ++k) std::printf("---|");
+  std::printf("\n");
+  bool all_met = true;
+  for (const std::string& family : families) {
+    std::vector<double> mean(methods.size(), 0.0);
+    int cases = 0, worse = 0;
+    for (const CaseResult& r : results) {
+      if (r.c->family != family) continue;
+      ++cases;
+      for (std::size_t k = 0; k < methods.size(); ++k) mean[k] += r.by_method[k].ea_deg;
+      worse += !worse_than_input(r.by_method[candidate], r.noisy).empty();
+    }
+    for (double& m : mean) m /= std::max(cases, 1);
+    const std::size_t first = std::min_element(mean.begin(), mean.end()) - mean.begin();
+    const double ratio = mean[candidate] / mean[first];
+    all_met = all_met && ratio <= 1.05 && worse == 0;
+    std::printf("| %s | %d |", family.c_str(), cases);
+    for (double m : mean) std::printf(" %.2f |", m);
+    std::printf(" %s | %.2f%s | %d of %d%s |\n", methods[first]->name.c_str(), ratio,
+                ratio <= 1.05 ? "" : " (**> 1.05**)", worse, cases, worse ? " (**not met**)" : "");
+  }
+  return all_met;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   md::reexec_with_process_settings(argv);
-  std::string methods_arg = "adaptive,ntf,bilateral-normal";
+  std::string methods_arg, candidate_name = "adaptive";
   int threads = 0;
-  CLI::App app{"bench/robustness: denoisers on generated meshes and noise outside the dev corpus"};
-  app.add_option("--methods", methods_arg, "comma-separated methods")->capture_default_str();
+  CLI::App app{
+      "bench/robustness: denoisers on generated families of meshes and noise outside the dev corpus"};
+  app.add_option("--methods", methods_arg, "comma-separated methods (default: all)");
+  app.add_option("--candidate", candidate_name, "the method the rule is checked for")->capture_default_str();
   app.add_option("--threads", threads, "threads (0 = all)");
   CLI11_PARSE(app, argc, argv);
-  const auto parsed = md::bench::parse_methods(methods_arg);
-  if (!parsed) return 2;
-  const std::vector<const md::MethodSpec*> methods = *parsed;
-  std::printf(
-      "bench/robustness: %s\n\nEach cell: Ea (deg) / Ev (1e-3) / volume %%; '!' = worse than the noisy input on Ea or Ev.\n\n"
-      "| mesh | noise | noisy input |",
-      md::bench::machine_line(threads).c_str());
-  for (const md::MethodSpec* m : methods) std::printf(" %s |", m->name.c_str());
-  std::printf("\n|---|---|---|");
-  for (std::size_t k = 0; k < methods.size(); ++k) std::printf("---|");
-  std::printf("\n");
+  std::vector<const md::MethodSpec*> methods = md::all_methods();
+  if (!methods_arg.empty()) {
+    const auto parsed = md::bench::parse_methods(methods_arg);
+    if (!parsed) return 2;
+    methods = *parsed;
+  }
+  const auto candidate_at = std::find(methods.begin(), methods.end(), md::find_method(candidate_name));
+  if (candidate_at == methods.end())
+    return std::fprintf(stderr, "--candidate %s is not among the methods\n", candidate_name.c_str()), 2;
+  const std::size_t candidate = candidate_at - methods.begin();
+
+  std::vector<std::string> skipped;
+  const auto cases = md::bench::robustness_cases(
+      std::filesystem::path(MESHDENOISE_SOURCE_DIR).parent_path() / "shared" / "data", skipped);
+  std::printf("bench/robustness: %s; %zu cases\n", md::bench::machine_line(threads).c_str(), cases.size());
+  for (const std::string& s : skipped) std::printf("skipped: %s\n", s.c_str());
   md::RunControl control;
   control.threads = threads;
-  for (const auto& [name, clean] : clean_shapes()) {
-    const std::pair<const char*, TriMesh> noisy_versions[] = {
-        {"Gaussian 0.3, random direction", md::shapes::add_noise(clean, 0.3, 7)},
-        {"Gaussian 0.3 along the normal", md::shapes::add_normal_noise(clean, 0.3, 8)},
-        {"impulse: 10 % of vertices, 1 edge", md::shapes::add_spikes(clean, 0.1, 1.0, 9)}};
-    for (const auto& [noise, noisy] : noisy_versions) {
-      const md::QualityFigures before = md::evaluate_quality(noisy, clean);
-      std::printf("| %s | %s | %.2f / %.3f |", name.c_str(), noise, before.ea_deg, before.ev * 1e3);
-      for (const md::MethodSpec* m : methods) {
-        auto r = md::denoise(noisy, *m, md::default_params(*m), control);
-        if (!r.ok())
-          return std::fprintf(stderr, "%s: %s\n", m->name.c_str(), r.status().message().c_str()), 1;
-        const md::QualityFigures q = md::evaluate_quality(r.value().mesh, clean);
-        const bool worse = q.ea_deg > before.ea_deg || q.ev > before.ev;
-        char volume[32] = "open";  // no enclosed volume
-        if (std::isfinite(q.volume_change_pct))
-          std::snprintf(volume, sizeof volume, "%+.2f", q.volume_change_pct);
-        std::printf(" %.2f / %.3f / %s%s |", q.ea_deg, q.ev * 1e3, volume, worse ? " !" : "");
-      }
-      std::printf("\n");
-      std::fflush(stdout);
+  std::vector<CaseResult> results;
+  std::vector<std::string> families;
+  for (const auto& c : cases) {
+    if (std::find(families.begin(), families.end(), c.family) == families.end()) families.push_back(c.family);
+    CaseResult r{&c, md::evaluate_quality(c.noisy, c.clean), {}};
+    for (const md::MethodSpec* m : methods) {
+      auto out = md::denoise(c.noisy, *m, md::default_params(*m), control);
+      if (!out.ok())
+        return std::fprintf(stderr, "%s on %s: %s\n", m->name.c_str(), c.mesh.c_str(),
+                            out.status().message().c_str()),
+               1;
+      r.by_method.push_back(md::evaluate_quality(out.value().mesh, c.clean));
     }
+    results.push_back(std::move(r));
   }
+  for (const std::string& family : families) print_family_table(family, results, methods);
+  print_candidate_table(results, candidate, methods[candidate]->name.c_str());
+  const bool met = print_summary(families, results, methods, candidate);
+  std::printf("\nThe rule for %s: %s\n", methods[candidate]->name.c_str(),
+              met ? "met in every family" : "**not met**");
   return 0;
 }

@@ -2,7 +2,8 @@
 // triangles (ntf also on the corpus FanDisk), at 1 thread and at all threads (Google
 // Benchmark). Counters: seconds per iteration of the method, triangle-iterations per second,
 // peak resident memory of the run. Filter with --benchmark_filter (e.g. 'ntf/' or '/1000' for
-// the 1M mesh). Also the 1M and 3.7M cubes in a scanner's order (vertices shuffled), run by the
+// the 1M mesh). Also the 1M and 3.7M cubes in a scanner's order (vertices shuffled) and the
+// bunny of ../shared Loop-subdivided to 3.76M triangles in the subdivider's order, run by the
 // core in that order and as the pipeline runs them (sorted for locality first). Ends with
 // Markdown tables, the last ones the scan-scale targets and the scan-ordered cases.
 // With --contended, runs instead ntf and adaptive at FanDisk, 200k, 1M and 3.7M at 1 thread and
@@ -51,8 +52,10 @@ double peak_memory_mb() {
 
 // Grid resolution per size label (thousands of triangles): 12 n^2 triangles.
 const std::map<int, int> kGrid = {{13, 33}, {200, 129}, {1000, 289}, {3700, 555}};
-constexpr int kFanDisk = 0;        // size label of the FanDisk case (ntf only; read from ../shared)
-constexpr int kShuffled = 100000;  // added to a size label: the same cube, its vertices in a random order
+constexpr int kFanDisk = 0;          // size label of the FanDisk case (ntf only; read from ../shared)
+constexpr int kShuffled = 100000;    // added to a size label: the same cube, its vertices in a random order
+constexpr int kBunny = -1;           // the Loop-subdivided bunny in the subdivider's order (../shared)
+constexpr int kBunnyPresorted = -2;  // the same mesh, renumbered for locality beforehand
 
 // `mesh` with its vertices in a random (fixed) order and its triangles renumbered: the order a
 // scanner or a subdivision writes is as far from the grid's as this.
@@ -67,10 +70,32 @@ md::TriMesh shuffled(const md::TriMesh& mesh) {
   return out;
 }
 
-std::string fandisk_path() {
-  return (std::filesystem::path(MESHDENOISE_SOURCE_DIR).parent_path() / "shared" / "data" / "corpus" /
-          "fandisk" / "noisy_gauss_s0.20.off")
-      .string();
+std::filesystem::path shared_data() {
+  return std::filesystem::path(MESHDENOISE_SOURCE_DIR).parent_path() / "shared" / "data";
+}
+
+// An OFF file of ../shared, or nothing (with the reason in `why`).
+std::optional<md::TriMesh> read_shared_off(const std::filesystem::path& path, std::string& why) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return why = "../shared is absent: no " + path.string(), std::nullopt;
+  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  auto mesh = md::read_off(bytes);
+  if (!mesh.ok()) return why = mesh.status().message(), std::nullopt;
+  return std::move(mesh).value();
+}
+
+// The bunny of ../shared (3,674 triangles) after five rounds of Loop subdivision (3.76M), noisy
+// (sigma 0.2 of the mean edge), in the subdivider's order; `presorted`: renumbered beforehand as
+// the pipeline renumbers a file.
+std::optional<md::TriMesh> subdivided_bunny(bool presorted, std::string& why) {
+  auto bunny = read_shared_off(shared_data() / "sources" / "bunny_npm.off", why);
+  if (!bunny) return std::nullopt;
+  md::TriMesh noisy = md::shapes::add_noise(md::shapes::loop_subdivided(*bunny, 5), 0.2, 7);
+  if (!presorted) return noisy;
+  md::WeldedMesh sorted{std::move(noisy), {}};
+  sorted.to_welded.assign(sorted.mesh.vertex_count(), 0);  // the map is not used
+  md::sort_spatially(sorted);
+  return std::move(sorted.mesh);
 }
 
 // The mesh of a size label, or null (with the reason in `why`) when it cannot be had.
@@ -79,20 +104,18 @@ const md::TriMesh* mesh_of(int kilo_triangles, std::string& why) {
   auto& slot = cache[kilo_triangles];
   if (slot) return slot.get();
   cache.clear();  // keep one mesh in memory at a time
-  auto& fresh = cache[kilo_triangles];
-  if (kilo_triangles != kFanDisk) {
+  std::optional<md::TriMesh> mesh;
+  if (kilo_triangles == kFanDisk) {
+    mesh = read_shared_off(shared_data() / "corpus" / "fandisk" / "noisy_gauss_s0.20.off", why);
+  } else if (kilo_triangles == kBunny || kilo_triangles == kBunnyPresorted) {
+    mesh = subdivided_bunny(kilo_triangles == kBunnyPresorted, why);
+  } else {
     const int grid = kGrid.at(kilo_triangles % kShuffled);
     md::TriMesh cube = md::shapes::add_noise(md::shapes::grid_cube(grid), 0.2, 7);
-    fresh = std::make_unique<md::TriMesh>(kilo_triangles >= kShuffled ? shuffled(cube) : std::move(cube));
-    return fresh.get();
+    mesh = kilo_triangles >= kShuffled ? shuffled(cube) : std::move(cube);
   }
-  std::ifstream file(fandisk_path(), std::ios::binary);
-  if (!file) return why = "../shared is absent: no FanDisk (" + fandisk_path() + ")", nullptr;
-  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  auto mesh = md::read_off(bytes);
-  if (!mesh.ok()) return why = mesh.status().message(), nullptr;
-  fresh = std::make_unique<md::TriMesh>(std::move(mesh).value());
-  return fresh.get();
+  if (!mesh) return nullptr;
+  return (cache[kilo_triangles] = std::make_unique<md::TriMesh>(std::move(*mesh))).get();
 }
 
 // One busy-looping process beside the runs of a contended case, as another job or a build on a
@@ -166,6 +189,7 @@ void run_method(benchmark::State& state, const md::MethodSpec& method, bool sort
   const double per_run = state.iterations();
   state.counters["triangles"] = static_cast<double>(mesh.face_count());
   state.counters["vertices"] = static_cast<double>(mesh.vertex_count());
+  state.counters["edge_index_distance"] = md::mean_edge_index_distance(mesh);
   state.counters["threads"] = md::resolved_thread_count(threads);
   state.counters["busy"] = static_cast<double>(state.range(2));
   state.counters["s_per_iter"] =
@@ -229,18 +253,31 @@ void register_target_rounds() {
   }
 }
 
-// The scan-ordered cases: ntf at all threads on the shuffled 1M and 3.7M cubes, in that order
-// and sorted first, after the grid-order rounds they are compared with.
+// The scan-ordered cases at all threads, after the grid-order rounds they are compared with: ntf
+// on the shuffled 1M and 3.7M cubes and on the Loop-subdivided bunny, in the file's order and
+// sorted first as the pipeline runs them, and the bunny renumbered beforehand (what a file in a
+// good order costs; the pipeline's check that leaves it alone included).
 void register_scan_order() {
+  struct ScanCase {
+    std::string name;
+    int label;
+    bool sort_first;
+  };
+  std::vector<ScanCase> cases;
   for (int kilo : {1000, 3700}) {
-    for (bool sort_first : {false, true}) {
-      const std::string name = "ntf/" + std::to_string(kilo) + "k-shuffled" + (sort_first ? "-sorted" : "");
-      auto* b = benchmark::RegisterBenchmark(name.c_str(), [sort_first](benchmark::State& s) {
-        run_method(s, *md::find_method("ntf"), sort_first);
-      });
-      b->Args({kShuffled + kilo, md::resolved_thread_count(0), 0})->ArgNames({"ktri", "threads", "busy"});
-      b->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
-    }
+    const std::string name = "ntf/" + std::to_string(kilo) + "k-shuffled";
+    cases.push_back({name, kShuffled + kilo, false});
+    cases.push_back({name + "-sorted", kShuffled + kilo, true});
+  }
+  cases.push_back({"ntf/bunny-loop5-shuffled", kBunny, false});
+  cases.push_back({"ntf/bunny-loop5-shuffled-sorted", kBunny, true});
+  cases.push_back({"ntf/bunny-loop5-presorted", kBunnyPresorted, true});
+  for (const ScanCase& c : cases) {
+    auto* b = benchmark::RegisterBenchmark(c.name.c_str(), [sort_first = c.sort_first](benchmark::State& s) {
+      run_method(s, *md::find_method("ntf"), sort_first);
+    });
+    b->Args({c.label, md::resolved_thread_count(0), 0})->ArgNames({"ktri", "threads", "busy"});
+    b->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
   }
 }
 
@@ -267,7 +304,9 @@ void register_contended() {
   }
 }
 
-bool is_scan_case(const std::string& name) { return name.find("-shuffled") != std::string::npos; }
+bool is_scan_case(const std::string& name) {
+  return name.find("-shuffled") != std::string::npos || name.find("-presorted") != std::string::npos;
+}
 
 // Console output as usual, then the same runs as one Markdown table (the README's speed table).
 class MarkdownReporter : public benchmark::ConsoleReporter {
@@ -331,23 +370,32 @@ class MarkdownReporter : public benchmark::ConsoleReporter {
     print_scan_order();
   }
 
-  // The shuffled cubes against the grid's order: what the file's order costs the core, and
-  // what is left of it once the pipeline has sorted the mesh (fastest single runs).
+  // The scan-ordered meshes against the same meshes in a good order (the cube's grid, the bunny
+  // renumbered beforehand): what the file's order costs the core, and what is left of it once the
+  // pipeline has sorted the mesh (fastest single runs; the target: sorted / good <= 1.2).
   void print_scan_order() const {
     const int all = md::resolved_thread_count(0);
     std::printf(
-        "\nScan-ordered inputs (ntf, %d threads; the cube's vertices shuffled; sorted: "
-        "pipeline/spatial_order first, its time included):\n\n"
-        "| mesh | grid order | shuffled | shuffled, sorted | sorted / grid |\n|---|---|---|---|---|\n",
+        "\nScan-ordered inputs (ntf, %d threads; the cubes' vertices shuffled, the bunny in the Loop "
+        "subdivider's order; sorted: pipeline/spatial_order first, its time included; d: mean index "
+        "distance along an edge):\n\n"
+        "| mesh | good order | file order | file order, sorted | sorted / good |\n|---|---|---|---|---|\n",
         all);
-    for (const char* size : {"1000k", "3700k"}) {
-      const Run* grid = find(std::string("ntf/") + size, all);
-      const Run* file = find(std::string("ntf/") + size + "-shuffled", all);
-      const Run* sorted = find(std::string("ntf/") + size + "-shuffled-sorted", all);
-      if (!grid || !file || !sorted) continue;
-      const double g = grid->counters.at("best_s").value, s = sorted->counters.at("best_s").value;
-      std::printf("| %.0f triangles | %.3f s | %.3f s | %.3f s | %.2fx |\n",
-                  grid->counters.at("triangles").value, g, file->counters.at("best_s").value, s, s / g);
+    const std::pair<std::string, std::string> meshes[] = {
+        {"ntf/1000k", "ntf/1000k-shuffled"},
+        {"ntf/3700k", "ntf/3700k-shuffled"},
+        {"ntf/bunny-loop5-presorted", "ntf/bunny-loop5-shuffled"}};
+    for (const auto& [good_name, file_name] : meshes) {
+      const Run *good = find(good_name, all), *file = find(file_name, all),
+                *sorted = find(file_name + "-sorted", all);
+      if (!good || !file || !sorted) continue;
+      auto seconds = [](const Run* r) { return r->counters.at("best_s").value; };
+      auto distance = [](const Run* r) { return r->counters.at("edge_index_distance").value; };
+      std::printf("| %s, %.0f triangles | %.3f s (d %.0f) | %.3f s (d %.0f) | %.3f s | %.2fx%s |\n",
+                  file_name.substr(4, file_name.find('-') - 4).c_str(), file->counters.at("triangles").value,
+                  seconds(good), distance(good), seconds(file), distance(file), seconds(sorted),
+                  seconds(sorted) / seconds(good),
+                  seconds(sorted) / seconds(good) <= 1.2 ? "" : " (**> 1.2x**)");
     }
   }
 

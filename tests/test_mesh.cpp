@@ -5,6 +5,7 @@
 
 #include "helpers.h"
 #include "mesh/adjacency.h"
+#include "mesh/shapes.h"
 #include "mesh/weld.h"
 #include "util/parallel.h"
 
@@ -132,6 +133,40 @@ TEST(Geometry, CubeVolumeAndMeanEdge) {
   EXPECT_NEAR(bounding_box_diagonal(cube.positions), 2.0 * std::sqrt(3.0), 1e-12);
   EXPECT_GT(mean_edge_length(cube), 0.5);
   EXPECT_LT(mean_edge_length(cube), 0.5 * std::sqrt(2.0));
+}
+
+// One round on the octahedron: an old vertex of valence 4 keeps 1 - 4 beta of itself (beta =
+// 31/256) and its opposite neighbours cancel; an edge point is 3/8 of its ends, 1/8 of the two
+// opposite vertices (here opposite each other); the result is closed and outward.
+TEST(LoopSubdivision, OctahedronFollowsLoopsWeights) {
+  const TriMesh octahedron = shapes::subdivided_octahedron(0);
+  const TriMesh once = shapes::loop_subdivided(octahedron, 1);
+  ASSERT_EQ(once.vertex_count(), 6u + 12u);
+  ASSERT_EQ(once.face_count(), 32u);
+  EXPECT_NEAR((once.positions[0] - Vec3(132.0 / 256.0, 0, 0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((once.positions[6] - Vec3(0.375, 0.375, 0)).norm(), 0.0, 1e-15);  // edge (0, 2), first
+  MeshReport report;
+  ASSERT_TRUE(validate_mesh(once, &report).ok());
+  EXPECT_EQ(report.boundary_edges, 0u);
+  EXPECT_GT(signed_volume(once), 0.0);
+  EXPECT_LT(signed_volume(once), signed_volume(octahedron));  // Loop shrinks a convex shape
+  const TriMesh thrice = shapes::loop_subdivided(octahedron, 3);
+  EXPECT_EQ(thrice.face_count(), 8u * 64u);
+  EXPECT_EQ(thrice.vertex_count(), thrice.face_count() / 2 + 2);  // closed, genus 0
+}
+
+// An open square of two triangles: the boundary follows 1/8 3/4 1/8, nothing leaves the plane.
+TEST(LoopSubdivision, OpenMeshKeepsItsBoundaryRuleAndPlane) {
+  TriMesh square;
+  square.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  square.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const TriMesh once = shapes::loop_subdivided(square, 1);
+  ASSERT_EQ(once.vertex_count(), 4u + 5u);
+  EXPECT_NEAR((once.positions[0] - Vec3(0.125, 0.125, 0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((once.positions[1] - Vec3(0.875, 0.125, 0)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((once.positions[4] - Vec3(0.5, 0, 0)).norm(), 0.0, 1e-15);    // edge (0, 1): a midpoint
+  EXPECT_NEAR((once.positions[5] - Vec3(0.5, 0.5, 0)).norm(), 0.0, 1e-15);  // (0, 2): interior
+  for (const Vec3& p : shapes::loop_subdivided(square, 3).positions) EXPECT_EQ(p.z(), 0.0);
 }
 
 }  // namespace

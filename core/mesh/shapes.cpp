@@ -1,5 +1,6 @@
 #include "mesh/shapes.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -33,6 +34,82 @@ TriMesh subdivided_octahedron(int levels) {
     m.triangles = std::move(next);
   }
   return m;
+}
+
+namespace {
+
+// Loop's weight of each neighbour of an interior vertex of valence n (Loop 1987).
+double loop_beta(std::size_t n) {
+  const double c = 0.375 + 0.25 * std::cos(2.0 * M_PI / static_cast<double>(n));
+  return (0.625 - c * c) / static_cast<double>(n);
+}
+
+// One round of Loop subdivision (see shapes.h).
+TriMesh loop_round(const TriMesh& mesh) {
+  const std::size_t vertex_count = mesh.vertex_count(), face_count = mesh.face_count();
+  // Every corner's edge (corner k of a face: from its vertex k to k + 1) keyed by its end points,
+  // sorted so that the corners of one edge are adjacent; an edge's id is its place in that order.
+  std::vector<std::pair<uint64_t, uint32_t>> corners(3 * face_count);
+  for (std::size_t f = 0; f < face_count; ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const auto [lo, hi] = std::minmax(mesh.triangles[f][k], mesh.triangles[f][(k + 1) % 3]);
+      corners[3 * f + k] = {(uint64_t{lo} << 32) | hi, static_cast<uint32_t>(3 * f + k)};
+    }
+  }
+  std::sort(corners.begin(), corners.end());
+  TriMesh out;
+  out.positions.assign(mesh.positions.begin(), mesh.positions.end());  // replaced below
+  std::vector<uint32_t> edge_point_of_corner(3 * face_count);
+  std::vector<Vec3> ring_sum(vertex_count, Vec3::Zero()), boundary_sum(vertex_count, Vec3::Zero());
+  std::vector<uint32_t> valence(vertex_count, 0), boundary_valence(vertex_count, 0);
+  const auto& p = mesh.positions;
+  for (std::size_t first = 0; first < corners.size();) {
+    std::size_t last = first;
+    while (last < corners.size() && corners[last].first == corners[first].first) ++last;
+    const uint32_t a = static_cast<uint32_t>(corners[first].first >> 32);
+    const uint32_t b = static_cast<uint32_t>(corners[first].first & 0xffffffffu);
+    const uint32_t point = static_cast<uint32_t>(out.positions.size());
+    if (last - first == 2) {  // interior edge: its two opposite vertices join in
+      auto opposite = [&](std::size_t c) { return p[mesh.triangles[c / 3][(c % 3 + 2) % 3]]; };
+      out.positions.push_back(0.375 * (p[a] + p[b]) + 0.125 * (opposite(corners[first].second) +
+                                                               opposite(corners[first + 1].second)));
+    } else {  // boundary (or non-manifold) edge: its midpoint, and its ends follow the boundary
+      out.positions.push_back(0.5 * (p[a] + p[b]));
+      boundary_sum[a] += p[b], boundary_sum[b] += p[a];
+      ++boundary_valence[a], ++boundary_valence[b];
+    }
+    ring_sum[a] += p[b], ring_sum[b] += p[a];
+    ++valence[a], ++valence[b];
+    for (std::size_t c = first; c < last; ++c) edge_point_of_corner[corners[c].second] = point;
+    first = last;
+  }
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    if (boundary_valence[v] == 2) {
+      out.positions[v] = 0.75 * p[v] + 0.125 * boundary_sum[v];
+    } else if (boundary_valence[v] == 0 && valence[v] > 0) {
+      const double beta = loop_beta(valence[v]);
+      out.positions[v] = (1.0 - static_cast<double>(valence[v]) * beta) * p[v] + beta * ring_sum[v];
+    }  // a boundary vertex of more than two boundary edges, or an isolated one, stays
+  }
+  out.triangles.reserve(4 * face_count);
+  for (std::size_t f = 0; f < face_count; ++f) {
+    const Triangle& t = mesh.triangles[f];
+    const uint32_t ab = edge_point_of_corner[3 * f], bc = edge_point_of_corner[3 * f + 1],
+                   ca = edge_point_of_corner[3 * f + 2];
+    out.triangles.push_back({t[0], ab, ca});
+    out.triangles.push_back({ab, t[1], bc});
+    out.triangles.push_back({ca, bc, t[2]});
+    out.triangles.push_back({ab, bc, ca});
+  }
+  return out;
+}
+
+}  // namespace
+
+TriMesh loop_subdivided(const TriMesh& mesh, int levels) {
+  TriMesh out = mesh;
+  for (int level = 0; level < levels; ++level) out = loop_round(out);
+  return out;
 }
 
 TriMesh grid_cube(int n) {

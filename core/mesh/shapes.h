@@ -12,6 +12,14 @@ namespace md::shapes {
 // edges). levels = 4 gives the paper's Fig. 1 mesh: |V| = 1026, |F| = 2048.
 TriMesh subdivided_octahedron(int levels);
 
+// `mesh` after `levels` rounds of Loop subdivision (each triangle into four; new edge points
+// 3/8 (a + b) + 1/8 (c + d), old vertices moved by Loop's valence weights; on a boundary, edge
+// midpoints and the 1/8 3/4 1/8 rule). Each round keeps the old vertices first and appends one per
+// edge, in the order of the edges' end points, as subdividers write them: neighbours far apart in
+// the arrays, the order of a scanned or subdivided file. An edge of more than two triangles is
+// treated as a boundary edge.
+TriMesh loop_subdivided(const TriMesh& mesh, int levels);
+
 // Axis-aligned cube [-1,1]^3, every face an n x n grid of quads split into triangles
 // (12 n^2 triangles).
 TriMesh grid_cube(int n);

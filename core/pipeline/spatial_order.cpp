@@ -8,16 +8,14 @@
 
 namespace md {
 
-namespace {
-
-// The mean index distance between the ends of a triangle's edges: about 1-300 for a mesh
-// written row by row or sorted, n / 3 for a shuffled one.
 double mean_edge_index_distance(const TriMesh& mesh) {
   double sum = 0;
   for (const Triangle& t : mesh.triangles)
     for (int k = 0; k < 3; ++k) sum += std::abs(double(t[k]) - double(t[(k + 1) % 3]));
   return mesh.face_count() ? sum / (3.0 * double(mesh.face_count())) : 0.0;
 }
+
+namespace {
 
 // Below this mean distance the neighbours of a vertex lie within a few hundred kilobytes of it
 // (positions, normals, tensors at 24-72 bytes a vertex) and a sort gains nothing: on a 1M-triangle

@@ -9,6 +9,10 @@
 
 namespace md {
 
+// The mean index distance between the ends of a triangle's edges: about 1-300 for a mesh
+// written row by row or sorted, n / 3 for a shuffled one.
+double mean_edge_index_distance(const TriMesh& mesh);
+
 // Renumbers `welded`'s vertices breadth first over its edges, and its triangles by their first
 // vertex, when its own order is far from local (a mean index distance along edges over 4096), and
 // composes its `to_welded`, so that scatter_to_original still maps results to the file's own

@@ -1,0 +1,238 @@
+#include "robustness_cases.h"
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <random>
+#include <set>
+
+#include "io/file_bytes.h"
+#include "io/simple_formats.h"
+#include "mesh/shapes.h"
+
+namespace md::bench {
+
+namespace {
+
+// Vertices on an integer lattice (units of 1/n), each made once: the surfaces below are grids.
+class LatticeMesh {
+ public:
+  explicit LatticeMesh(int n) : n_(n) {}
+
+  uint32_t vertex(const std::array<int, 3>& c) {
+    auto [it, added] = ids_.try_emplace(c, static_cast<uint32_t>(mesh_.positions.size()));
+    if (added) mesh_.positions.emplace_back(double(c[0]) / n_, double(c[1]) / n_, double(c[2]) / n_);
+    return it->second;
+  }
+
+  // The unit square of cell `cell` facing -axis (side 0) or +axis (side 1), as n x n quads of two
+  // triangles each, wound outward.
+  void add_face(const std::array<int, 3>& cell, int axis, int side) {
+    const int u_axis = (axis + 1) % 3, v_axis = (axis + 2) % 3;  // u x v = +axis
+    for (int i = 0; i < n_; ++i) {
+      for (int j = 0; j < n_; ++j) {
+        auto at = [&](int a, int b) {
+          std::array<int, 3> c{};
+          c[axis] = (cell[axis] + side) * n_;
+          c[u_axis] = cell[u_axis] * n_ + a;
+          c[v_axis] = cell[v_axis] * n_ + b;
+          return vertex(c);
+        };
+        const uint32_t p00 = at(i, j), p10 = at(i + 1, j), p11 = at(i + 1, j + 1), p01 = at(i, j + 1);
+        if (side == 1) {
+          mesh_.triangles.push_back({p00, p10, p11});
+          mesh_.triangles.push_back({p00, p11, p01});
+        } else {
+          mesh_.triangles.push_back({p00, p11, p10});
+          mesh_.triangles.push_back({p00, p01, p11});
+        }
+      }
+    }
+  }
+
+  TriMesh take() { return std::move(mesh_); }
+
+ private:
+  int n_;
+  std::map<std::array<int, 3>, uint32_t> ids_;
+  TriMesh mesh_;
+};
+
+// The surface of a union of unit cubes: every cell face that no other cell shares.
+TriMesh voxel_surface(const std::set<std::array<int, 3>>& cells, int n) {
+  LatticeMesh lattice(n);
+  for (const auto& cell : cells) {
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int side = 0; side < 2; ++side) {
+        std::array<int, 3> beside = cell;
+        beside[axis] += side ? 1 : -1;
+        if (!cells.count(beside)) lattice.add_face(cell, axis, side);
+      }
+    }
+  }
+  return lattice.take();
+}
+
+std::optional<TriMesh> read_source(const std::filesystem::path& path) {
+  std::string bytes;
+  if (!read_file_bytes(path.string(), bytes)) return std::nullopt;
+  auto mesh = read_off(bytes);
+  if (!mesh.ok()) return std::nullopt;
+  return std::move(mesh).value();
+}
+
+// The grid cube without its top face (and the vertices only that face used): a boundary loop.
+TriMesh open_box(int n) {
+  const TriMesh cube = shapes::grid_cube(n);
+  TriMesh out;
+  std::vector<uint32_t> index(cube.vertex_count(), UINT32_MAX);
+  for (Triangle t : cube.triangles) {
+    if (cube.positions[t[0]].z() + cube.positions[t[1]].z() + cube.positions[t[2]].z() > 2.999) continue;
+    for (uint32_t& v : t) {
+      if (index[v] == UINT32_MAX) {
+        index[v] = static_cast<uint32_t>(out.positions.size());
+        out.positions.push_back(cube.positions[v]);
+      }
+      v = index[v];
+    }
+    out.triangles.push_back(t);
+  }
+  return out;
+}
+
+}  // namespace
+
+TriMesh bumpy_sphere(int levels, double bump) {
+  TriMesh m = shapes::subdivided_octahedron(levels);
+  for (Vec3& p : m.positions) {
+    const Vec3 u = p.normalized();
+    p = u * (1.0 + bump * std::sin(4 * u.x() + 1) * std::cos(3 * u.y()) * std::sin(5 * u.z() + 0.5));
+  }
+  return m;
+}
+
+TriMesh folded_sheet(int n, double fold_deg) {
+  const double fold = fold_deg * M_PI / 180.0;
+  TriMesh m;
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      const double x = 2.0 * i / n - 1.0, y = 2.0 * j / n - 1.0;
+      m.positions.push_back(x <= 0 ? Vec3(x, y, 0) : Vec3(x * std::cos(fold), y, x * std::sin(fold)));
+    }
+  }
+  auto id = [&](int i, int j) { return static_cast<uint32_t>(i * (n + 1) + j); };
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  return m;
+}
+
+TriMesh capped_cylinder(int around, int rings, double length) {
+  TriMesh m;
+  for (int k = 0; k <= rings; ++k) {
+    for (int j = 0; j < around; ++j) {
+      const double a = 2 * M_PI * j / around;
+      m.positions.emplace_back(std::cos(a), std::sin(a), length * (double(k) / rings - 0.5));
+    }
+  }
+  auto id = [&](int k, int j) { return static_cast<uint32_t>(k * around + (j + around) % around); };
+  const uint32_t bottom = static_cast<uint32_t>(m.positions.size()), top = bottom + 1;
+  m.positions.emplace_back(0, 0, -0.5 * length);
+  m.positions.emplace_back(0, 0, 0.5 * length);
+  for (int j = 0; j < around; ++j) {
+    for (int k = 0; k < rings; ++k) {
+      m.triangles.push_back({id(k, j), id(k, j + 1), id(k + 1, j + 1)});
+      m.triangles.push_back({id(k, j), id(k + 1, j + 1), id(k + 1, j)});
+    }
+    m.triangles.push_back({bottom, id(0, j + 1), id(0, j)});
+    m.triangles.push_back({top, id(rings, j), id(rings, j + 1)});
+  }
+  return m;
+}
+
+TriMesh cut_corner_cube(int n) {
+  TriMesh m = shapes::grid_cube(n);
+  for (Vec3& p : m.positions) {
+    const double over = p.sum() - 2.0;
+    if (over > 0) p -= Vec3::Constant(over / 3.0);  // onto the plane x + y + z = 2
+  }
+  return m;
+}
+
+TriMesh l_block(int n) { return voxel_surface({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, n); }
+
+TriMesh add_isotropic_noise(const TriMesh& mesh, double sigma_rel, uint32_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss(0.0, sigma_rel * mean_edge_length(mesh) / std::sqrt(3.0));
+  TriMesh out = mesh;
+  for (Vec3& p : out.positions) p += Vec3(gauss(rng), gauss(rng), gauss(rng));
+  return out;
+}
+
+std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared_data,
+                                             std::vector<std::string>& skipped) {
+  namespace s = shapes;
+  std::vector<RobustnessCase> cases;
+  uint32_t seed = 7;  // each case its own noise
+  enum class Noise { kRandomDirection, kIsotropic, kAlongNormal, kSpikes };
+  auto add = [&](const char* family, const std::string& mesh, const TriMesh& clean, double level,
+                 Noise kind = Noise::kRandomDirection) {
+    static const char* const names[] = {"Gaussian", "3D Gaussian", "Gaussian along the normal",
+                                        "spikes of 1 edge, fraction"};
+    char noise[64];
+    std::snprintf(noise, sizeof noise, "%s %.1f", names[static_cast<int>(kind)], level);
+    TriMesh noisy = kind == Noise::kIsotropic     ? add_isotropic_noise(clean, level, seed)
+                    : kind == Noise::kAlongNormal ? s::add_normal_noise(clean, level, seed)
+                    : kind == Noise::kSpikes      ? s::add_spikes(clean, level, 1.0, seed)
+                                                  : s::add_noise(clean, level, seed);
+    cases.push_back({family, mesh, noise, clean, std::move(noisy)});
+    ++seed;
+  };
+  const std::optional<TriMesh> bunny = read_source(shared_data / "sources" / "bunny_npm.off");
+  const std::optional<TriMesh> fandisk = read_source(shared_data / "sources" / "fandisk.off");
+  if (!bunny) skipped.push_back("the coarse bunny (../shared/data/sources/bunny_npm.off is absent)");
+  if (!fandisk) skipped.push_back("the FanDisk cases (../shared/data/sources/fandisk.off is absent)");
+
+  const char* organic = "coarse organic";
+  if (bunny)
+    for (double sigma : {0.1, 0.2}) add(organic, "bunny 3,674 triangles", *bunny, sigma);
+  for (double sigma : {0.1, 0.2}) add(organic, "bumpy sphere 512 triangles", bumpy_sphere(3, 0.15), sigma);
+  add(organic, "bumpy sphere 2,048 triangles", bumpy_sphere(4, 0.15), 0.2);
+
+  const char* fold = "open sheet with a fold";
+  add(fold, "sheet folded 60 deg", folded_sheet(24, 60), 0.2);
+  for (double sigma : {0.2, 0.3}) add(fold, "sheet folded 90 deg", folded_sheet(24, 90), sigma);
+
+  const char* isotropic = "isotropic noise, sharp shapes";
+  for (double sigma : {0.2, 0.3}) add(isotropic, "cube 16x16", s::grid_cube(16), sigma, Noise::kIsotropic);
+  add(isotropic, "octahedron", s::subdivided_octahedron(4), 0.3, Noise::kIsotropic);
+  if (fandisk) add(isotropic, "FanDisk", *fandisk, 0.2, Noise::kIsotropic);
+
+  const char* thin = "anisotropic triangles";
+  for (double sigma : {0.1, 0.2}) add(thin, "cylinder, 7.6:1 triangles", capped_cylinder(48, 4, 4.0), sigma);
+  TriMesh box = s::grid_cube(16);  // 4:1 triangles: the box stretched along x
+  for (Vec3& p : box.positions) p[0] *= 4.0;
+  add(thin, "box, 4:1 triangles", box, 0.2);
+
+  const char* corners = "corners";
+  for (double sigma : {0.1, 0.2}) add(corners, "cube, corner cut", cut_corner_cube(16), sigma);
+  for (double sigma : {0.1, 0.2}) add(corners, "L block", l_block(8), sigma);
+  if (fandisk) add(corners, "FanDisk", *fandisk, 0.1);
+
+  const char* other = "other noise and sampling";  // the first round's cases
+  add(other, "cube 16x16", s::grid_cube(16), 0.3, Noise::kAlongNormal);
+  add(other, "torus", s::torus(1.0, 0.4, 64, 32), 0.3, Noise::kAlongNormal);
+  add(other, "cube 16x16", s::grid_cube(16), 0.1, Noise::kSpikes);
+  add(other, "torus", s::torus(1.0, 0.4, 64, 32), 0.1, Noise::kSpikes);
+  TriMesh graded = s::grid_cube(16);  // x -> sign(x) x^2 keeps every face planar, sizes vary 30:1
+  for (Vec3& p : graded.positions) p[0] = std::copysign(p[0] * p[0], p[0]);
+  add(other, "cube, graded sizes", graded, 0.3);
+  add(other, "open box", open_box(16), 0.3);
+  return cases;
+}
+
+}  // namespace md::bench

@@ -1,0 +1,50 @@
+// The cases of bench/robustness: families of meshes and noise where feature-preserving filters
+// fail (quality issue, round 2), each generated here from its own description, plus the bunny
+// and the FanDisk sources of ../shared where they are present.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mesh/tri_mesh.h"
+
+namespace md::bench {
+
+struct RobustnessCase {
+  std::string family;  // what kind of failure the case probes
+  std::string mesh;    // the clean shape
+  std::string noise;   // the noise model and level
+  TriMesh clean, noisy;
+};
+
+// A sphere of 8 * 4^levels triangles, its radius modulated by low-frequency bumps of relative
+// height `bump`: coarse organic detail, most vertices near a dihedral over 30 degrees when coarse.
+TriMesh bumpy_sphere(int levels, double bump);
+
+// The square [-1,1]^2 as an n x n grid (n even), its half x > 0 turned up about the y axis by
+// `fold_deg`: an open sheet with one sharp fold that the boundary crosses at both ends.
+TriMesh folded_sheet(int n, double fold_deg);
+
+// A closed cylinder of radius 1 and length `length`: `around` x `rings` long thin side triangles
+// and fan-triangulated caps (sharp circular rims).
+TriMesh capped_cylinder(int around, int rings, double length);
+
+// The grid cube (n per side) with the corner x + y + z > 2 cut off flat: three corners of
+// non-square angles where the cut meets the cube, beside the cube's own square corners.
+TriMesh cut_corner_cube(int n);
+
+// An L-shaped block of three unit cubes, each face an n x n grid: convex and concave creases and
+// corners (one of them a saddle-like corner inside the L).
+TriMesh l_block(int n);
+
+// Each vertex displaced by a 3D Gaussian (independent per axis) whose root-mean-square length is
+// sigma_rel * mean edge: isotropic noise, its size as the corpus model's, its length not fixed.
+TriMesh add_isotropic_noise(const TriMesh& mesh, double sigma_rel, uint32_t seed);
+
+// Every case; `shared_data` is ../shared/data. Cases whose source is absent are left out, each
+// named in `skipped`.
+std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared_data,
+                                             std::vector<std::string>& skipped);
+
+}  // namespace md::bench
