@@ -284,6 +284,80 @@ std::size_t remove_spikes(TriMesh& mesh, const Adjacency& adj, double noise, int
   return moved_total;
 }
 
+// The removed offsets are averaged over the vertex and its 1-ring this many times (Jacobi), and
+// given back beyond this many deviations of what i.i.d. noise would leave after that averaging.
+constexpr int kResidualPasses = 2;
+constexpr double kResidualSigmas = 2.0;
+
+// One averaging of `values` over each vertex and its 1-ring.
+void ring_average(const Adjacency& adj, const std::vector<double>& values, int threads,
+                  std::vector<double>& out) {
+  out.resize(values.size());
+  parallel_for(values.size(), threads, [&](std::size_t v) {
+    const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
+    double sum = values[v];
+    for (uint32_t s = b; s < e; ++s) sum += values[adj.neighbors[s]];
+    out[v] = sum / static_cast<double>(e - b + 1);
+  });
+}
+
+// Per vertex, the norm of its row of the kResidualPasses-fold ring average: the deviation that
+// averaging leaves of i.i.d. noise of deviation 1, over the mesh's own rings.
+std::vector<double> averaging_gains(const Adjacency& adj, int threads) {
+  std::vector<double> gains(adj.neighbor_offsets.size() - 1);
+  parallel_for(gains.size(), threads, [&](std::size_t v) {
+    thread_local std::vector<std::pair<uint32_t, double>> row, next;
+    row.assign(1, {static_cast<uint32_t>(v), 1.0});
+    for (int pass = 0; pass < kResidualPasses; ++pass) {
+      next.clear();
+      for (const auto& [u, weight] : row) {
+        const uint32_t b = adj.neighbor_offsets[u], e = adj.neighbor_offsets[u + 1];
+        const double share = weight / static_cast<double>(e - b + 1);
+        next.emplace_back(u, share);
+        for (uint32_t s = b; s < e; ++s) next.emplace_back(adj.neighbors[s], share);
+      }
+      std::sort(next.begin(), next.end());  // merge the entries of one vertex, in a fixed order
+      row.clear();
+      for (const auto& [u, weight] : next) {
+        if (!row.empty() && row.back().first == u)
+          row.back().second += weight;
+        else
+          row.emplace_back(u, weight);
+      }
+    }
+    double sum_sq = 0.0;
+    for (const auto& entry : row) sum_sq += entry.second * entry.second;
+    gains[v] = std::sqrt(sum_sq);
+  });
+  return gains;
+}
+
+// Gives back what the filter removed beyond what the noise explains: the removed offsets along
+// the output's normals, averaged (noise averages out, the filter's smooth shrinkage of detail
+// and features does not), soft-thresholded at kResidualSigmas x the deviation averaged noise of
+// the estimated size would keep.
+void restore_structured_residual(const std::vector<Vec3>& from, const Adjacency& adj, double noise,
+                                 int threads, TriMesh& mesh) {
+  FaceGeometry g;
+  compute_face_geometry(mesh, threads, g);
+  std::vector<Vec3> normals;
+  vertex_normals(mesh, adj, g, threads, normals);
+  std::vector<double> removed(mesh.vertex_count()), averaged;
+  parallel_for(removed.size(), threads,
+               [&](std::size_t v) { removed[v] = normals[v].dot(from[v] - mesh.positions[v]); });
+  for (int pass = 0; pass < kResidualPasses; ++pass) {
+    ring_average(adj, removed, threads, averaged);
+    removed.swap(averaged);
+  }
+  const std::vector<double> gains = averaging_gains(adj, threads);
+  parallel_for(removed.size(), threads, [&](std::size_t v) {
+    if (adj.fixed[v]) return;
+    const double threshold = kResidualSigmas * noise * gains[v], x = removed[v];
+    const double back = x > threshold ? x - threshold : (x < -threshold ? x + threshold : 0.0);
+    mesh.positions[v] += back * normals[v];
+  });
+}
+
 }  // namespace
 
 StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOptions& o,
@@ -334,6 +408,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     if (reached || fixed_point) break;
   }
   if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+  if (o.use_residual_restore) restore_structured_residual(start_positions, adj, noise, threads, mesh);
   if (o.use_volume_correction && is_closed(adj)) restore_volume(mesh, adj, input_volume, threads);
   return finish_result(std::move(mesh), std::move(convergence), since(start));
 }

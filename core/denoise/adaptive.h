@@ -6,6 +6,9 @@
 //    that noise) are projected back first, since the bilateral filter would keep them;
 //  - the iterations stop by the discrepancy principle: once the vertices have moved (RMS) by
 //    `discrepancy` x the noise, landing exactly on that amount;
+//  - what the filter removed and the noise cannot explain is given back: the removed offsets
+//    along the normals, averaged over two rings, beyond twice what averaged noise would leave
+//    (the filter's shrinkage of detail and features is smooth, noise is not);
 //  - on a closed mesh the enclosed volume of the input is restored by one common offset along
 //    the vertex normals.
 // The measurements behind each part (bench/quality --ablation) are in README "The adaptive method".
@@ -32,6 +35,7 @@ struct AdaptiveOptions {
   bool use_second_difference_noise =
       true;                           // false: noise from the first difference only (curvature inflates it)
   bool use_spike_removal = true;      // false: no impulse pre-pass
+  bool use_residual_restore = true;   // false: keep all the filter removed
   bool use_volume_correction = true;  // false: no final volume restoration
 };
 

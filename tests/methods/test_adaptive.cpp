@@ -60,6 +60,7 @@ TEST(Adaptive, StopsWhenTheMeshHasMovedByTheDiscrepancyTimesTheNoise) {
   AdaptiveOptions o;
   o.use_volume_correction = false;  // so that the movement is the iterations' own
   o.use_spike_removal = false;
+  o.use_residual_restore = false;
   auto r = denoise_adaptive(noisy, o, {});
   ASSERT_TRUE(r.ok());
   ASSERT_LT(r.value().iterations_run, o.max_outer_iterations);
@@ -108,6 +109,46 @@ TEST(Adaptive, RestoresTheEnclosedVolumeOfAClosedInput) {
   auto uncorrected = denoise_adaptive(noisy, o, {});
   ASSERT_TRUE(uncorrected.ok());
   EXPECT_GT(std::abs(signed_volume(uncorrected.value().mesh) / signed_volume(noisy) - 1.0), 1e-4);
+}
+
+// A coarse sphere (512 triangles) with bumps of 15 % of its radius: most edges bend by over 10
+// degrees, and the filter flattens part of that as if it were noise. The residual pass gives the
+// smooth part of what was removed back: the output lies closer to the clean surface, its dihedral
+// angles closer to the clean ones.
+TEST(Adaptive, ResidualRestoreGivesBackDetailTheFilterFlattened) {
+  TriMesh clean = test::subdivided_octahedron(3);
+  for (Vec3& p : clean.positions) {
+    const Vec3 u = p.normalized();
+    p = u * (1.0 + 0.15 * std::sin(4 * u.x() + 1) * std::cos(3 * u.y()) * std::sin(5 * u.z() + 0.5));
+  }
+  const TriMesh noisy = test::add_noise(clean, 0.1, 37);
+  AdaptiveOptions with, without;
+  without.use_residual_restore = false;
+  auto a = denoise_adaptive(noisy, with, {}), b = denoise_adaptive(noisy, without, {});
+  ASSERT_TRUE(a.ok() && b.ok());
+  const QualityFigures q_with = evaluate_quality(a.value().mesh, clean),
+                       q_without = evaluate_quality(b.value().mesh, clean);
+  std::printf("bumpy sphere: Ev %.3g with the residual pass, %.3g without; Ea %.2f, %.2f deg\n", q_with.ev,
+              q_without.ev, q_with.ea_deg, q_without.ea_deg);
+  EXPECT_LT(q_with.ev, 0.98 * q_without.ev);
+  EXPECT_LT(q_with.ea_deg, q_without.ea_deg);
+  EXPECT_LT(q_with.noncrease_mae_deg + q_with.crease_mae_deg,
+            q_without.noncrease_mae_deg + q_without.crease_mae_deg);
+}
+
+// On a flat-faced cube the filter removes noise only: what it removed averages out, and the
+// residual pass gives back next to nothing.
+TEST(Adaptive, ResidualRestoreGivesNoNoiseBackOnFlatFaces) {
+  const TriMesh clean = test::grid_cube(16);
+  const TriMesh noisy = test::add_noise(clean, 0.2, 38);
+  AdaptiveOptions with, without;
+  without.use_residual_restore = false;
+  auto a = denoise_adaptive(noisy, with, {}), b = denoise_adaptive(noisy, without, {});
+  ASSERT_TRUE(a.ok() && b.ok());
+  const double noise = normal_part_of_noise(clean, 0.2);
+  EXPECT_LT(rms_distance(a.value().mesh, b.value().mesh), 0.05 * noise);
+  EXPECT_LT(evaluate_quality(a.value().mesh, clean).ea_deg,
+            evaluate_quality(b.value().mesh, clean).ea_deg + 0.05);
 }
 
 TEST(Adaptive, LeavesACleanMeshWhereItIs) {

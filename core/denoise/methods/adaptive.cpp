@@ -8,7 +8,7 @@ extern const MethodSpec k_adaptive_method;
 const MethodSpec k_adaptive_method = {
     "adaptive",
     "bilateral normal filtering with every scale measured on the mesh: noise estimate, spike removal, discrepancy "
-    "stop, volume restored",
+    "stop, what the noise cannot explain given back, volume restored",
     false,
     {crease_angle_param("saliency of the output: edges bent more than this are creases"),
      {"iterations", ParamType::kInteger, double(AdaptiveOptions{}.max_outer_iterations), 0, 1000, false,
