@@ -10,6 +10,13 @@
 // to "madvise" (used only for memory that asks for them); glibc asks, for its large allocations,
 // when the tunable glibc.malloc.hugetlb=1 is set.
 //
+// One malloc arena: a thread other than the first (a server's worker) gets an arena of its own,
+// whose large blocks glibc maps fresh for each allocation and unmaps when freed, so every job
+// faulted in its input, mesh and result buffers anew; the first thread's arena keeps freed
+// memory for the next. With glibc.malloc.arena_max=1 a 1M-triangle job spent 0.23-0.25 s
+// outside the method instead of 0.46-0.51 s (bench/end_to_end.sh, alternating runs). The
+// threads that share the arena allocate little in their loops (flat arrays made once).
+//
 // Passive waiting: libgomp's threads spin for about 3 ms (300,000 rounds) at the end of every
 // loop before they sleep. On a machine with other work (a second job, a build), the spinning
 // thread takes the core that the thread it waits for needs: beside one busy process, two
@@ -24,16 +31,18 @@
 
 namespace md {
 
+struct ProcessSetting {
+  const char* name;
+  const char* value;
+  const char* opt_out;  // another variable that, set, leaves this one alone
+};
+inline constexpr ProcessSetting kProcessSettings[] = {
+    {"GLIBC_TUNABLES", "glibc.malloc.hugetlb=1:glibc.malloc.arena_max=1", nullptr},
+    {"OMP_WAIT_POLICY", "passive", "GOMP_SPINCOUNT"}};
+
 inline void reexec_with_process_settings(char** argv) {
-  struct Setting {
-    const char* name;
-    const char* value;
-    const char* opt_out;  // another variable that, set, leaves this one alone
-  };
-  const Setting settings[] = {{"GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", nullptr},
-                              {"OMP_WAIT_POLICY", "passive", "GOMP_SPINCOUNT"}};
   bool changed = false;
-  for (const Setting& s : settings) {
+  for (const ProcessSetting& s : kProcessSettings) {
     if (std::getenv(s.name) != nullptr || (s.opt_out && std::getenv(s.opt_out) != nullptr)) continue;
     changed = ::setenv(s.name, s.value, 1) == 0 || changed;
   }
