@@ -46,6 +46,16 @@ FaceRing build_face_ring(const TriMesh& mesh, const Adjacency& adj) {
     }
     if (pass == 0) ring.faces.resize(ring.offsets[m]);
   }
+  ring.twins.resize(ring.faces.size());
+  for (std::size_t f = 0; f < m; ++f) {
+    for (uint32_t s = ring.offsets[f]; s < ring.offsets[f + 1]; ++s) {
+      const uint32_t h = ring.faces[s];
+      const auto first = ring.faces.begin() + ring.offsets[h],
+                 last = ring.faces.begin() + ring.offsets[h + 1];
+      ring.twins[s] =
+          static_cast<uint32_t>(std::lower_bound(first, last, static_cast<uint32_t>(f)) - ring.faces.begin());
+    }
+  }
   return ring;
 }
 
@@ -69,17 +79,28 @@ double mean_adjacent_centroid_distance(const TriMesh& mesh, const FaceRing& ring
 
 void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const std::vector<Vec3>& guide,
                            double sigma_c, double sigma_s, int threads, const std::vector<Vec3>& in,
-                           std::vector<Vec3>& out) {
+                           std::vector<Vec3>& out, std::vector<double>& pair_weights) {
   const double inv_c = 1.0 / (2.0 * sigma_c * sigma_c), inv_s = 1.0 / (2.0 * sigma_s * sigma_s);
+  // Ws Wr as one exponential of the summed exponents: half the calls (which were 40 % of
+  // adaptive's time), the same weight to a few units in the last place.
+  auto pair_weight = [&](std::size_t f, uint32_t h) {
+    return std::exp(-((g.centroids[f] - g.centroids[h]).squaredNorm() * inv_c +
+                      (guide[f] - guide[h]).squaredNorm() * inv_s));
+  };
+  const bool symmetric = !ring.twins.empty();
+  if (symmetric) {  // each pair once, by its lower face (the differences only change sign)
+    pair_weights.resize(ring.faces.size());
+    parallel_for(in.size(), threads, [&](std::size_t f) {
+      for (uint32_t s = ring.offsets[f]; s < ring.offsets[f + 1]; ++s)
+        if (ring.faces[s] > f) pair_weights[s] = pair_weight(f, ring.faces[s]);
+    });
+  }
   parallel_for(in.size(), threads, [&](std::size_t f) {
     Vec3 sum = g.areas[f] * in[f];  // the face itself: distance 0, normal difference 0
     for (uint32_t s = ring.offsets[f]; s < ring.offsets[f + 1]; ++s) {
       const uint32_t h = ring.faces[s];
-      // Ws Wr as one exponential of the summed exponents: half the calls (which were 40 % of
-      // adaptive's time), the same weight to a few units in the last place.
-      const double w = g.areas[h] * std::exp(-((g.centroids[f] - g.centroids[h]).squaredNorm() * inv_c +
-                                               (guide[f] - guide[h]).squaredNorm() * inv_s));
-      sum += w * in[h];
+      const double e = !symmetric ? pair_weight(f, h) : h > f ? pair_weights[s] : pair_weights[ring.twins[s]];
+      sum += (g.areas[h] * e) * in[h];
     }
     const double len = sum.norm();
     out[f] = len > 0.0 ? Vec3(sum / len) : in[f];

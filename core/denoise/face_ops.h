@@ -18,9 +18,11 @@ struct FaceGeometry {
 };
 void compute_face_geometry(const TriMesh& mesh, int threads, FaceGeometry& out);
 
-// Faces sharing at least one vertex with face f (f itself excluded): ring[offsets[f]..offsets[f+1]).
+// Faces sharing at least one vertex with face f (f itself excluded): ring[offsets[f]..offsets[f+1]),
+// sorted. The relation is symmetric, and `twins[s]` is the slot of f in the ring of faces[s]
+// (build_face_ring fills it; a ring built otherwise leaves it empty).
 struct FaceRing {
-  std::vector<uint32_t> offsets, faces;
+  std::vector<uint32_t> offsets, faces, twins;
 };
 FaceRing build_face_ring(const TriMesh& mesh, const Adjacency& adj);
 
@@ -29,9 +31,11 @@ double mean_adjacent_centroid_distance(const TriMesh& mesh, const FaceRing& ring
 
 // n_f <- normalize(sum_g area_g Ws(|c_f - c_g|) Wr(|guide_f - guide_g|) n_g) over f and its
 // neighbours (Zheng et al. 2011 Eq. 3; with guide = normals it is the plain bilateral filter).
+// Ws Wr is symmetric in f and g: with the ring's twins, each pair's is computed once into
+// `pair_weights` (scratch, one per ring slot) and read from both sides, bit for bit the same.
 void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const std::vector<Vec3>& guide,
                            double sigma_c, double sigma_s, int threads, const std::vector<Vec3>& normals_in,
-                           std::vector<Vec3>& normals_out);
+                           std::vector<Vec3>& normals_out, std::vector<double>& pair_weights);
 
 // What vertex_update_from_normals writes besides the mesh, kept by the caller across passes so
 // that no pass allocates: the face centroids and the next positions.
