@@ -12,6 +12,7 @@
 #include <set>
 
 #include "denoise/adaptive.h"
+#include "denoise/face_ops.h"
 #include "denoise/method_registry.h"
 #include "denoise/methods.h"
 #include "denoise/ntf.h"
@@ -96,6 +97,24 @@ TEST(Methods, BoundaryVerticesStayFixedInEvery) {
       EXPECT_EQ(r.value().mesh.positions[v], open.positions[v]) << m << " vertex " << v;
     }
     EXPECT_GE(fixed, 4);
+  }
+}
+
+// The bilateral pass computes each pair's weight once and reads it from both sides through the
+// twins: every slot's twin names the face back, and the twin of the twin is the slot itself.
+TEST(FaceRing, EachSlotsTwinIsTheSameFacePairSeenFromTheOtherFace) {
+  for (const TriMesh& mesh : {test::subdivided_octahedron(2), test::grid_cube(3)}) {
+    const FaceRing ring = build_face_ring(mesh, build_adjacency(mesh));
+    ASSERT_EQ(ring.twins.size(), ring.faces.size());
+    for (uint32_t f = 0; f + 1 < ring.offsets.size(); ++f) {
+      for (uint32_t s = ring.offsets[f]; s < ring.offsets[f + 1]; ++s) {
+        const uint32_t h = ring.faces[s], twin = ring.twins[s];
+        ASSERT_GE(twin, ring.offsets[h]);
+        ASSERT_LT(twin, ring.offsets[h + 1]);
+        EXPECT_EQ(ring.faces[twin], f);
+        EXPECT_EQ(ring.twins[twin], s);
+      }
+    }
   }
 }
 
