@@ -335,10 +335,9 @@ std::vector<double> averaging_gains(const Adjacency& adj, int threads) {
 // Gives back what the filter removed beyond what the noise explains: the removed offsets along
 // the output's normals, averaged (noise averages out, the filter's smooth shrinkage of detail
 // and features does not), soft-thresholded at kResidualSigmas x the deviation averaged noise of
-// the estimated size would keep.
+// the estimated size would keep. `g` is scratch (the mesh's face geometry is computed into it).
 void restore_structured_residual(const std::vector<Vec3>& from, const Adjacency& adj, double noise,
-                                 int threads, TriMesh& mesh) {
-  FaceGeometry g;
+                                 int threads, FaceGeometry& g, TriMesh& mesh) {
   compute_face_geometry(mesh, threads, g);
   std::vector<Vec3> normals;
   vertex_normals(mesh, adj, g, threads, normals);
@@ -410,7 +409,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     if (reached || fixed_point) break;
   }
   if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
-  if (o.use_residual_restore) restore_structured_residual(start_positions, adj, noise, threads, mesh);
+  if (o.use_residual_restore) restore_structured_residual(start_positions, adj, noise, threads, g, mesh);
   if (o.use_volume_correction && is_closed(adj)) restore_volume(mesh, adj, input_volume, threads);
   return finish_result(std::move(mesh), std::move(convergence), since(start));
 }
