@@ -119,7 +119,7 @@ bool print_summary(const std::vector<std::string>& families, const std::vector<C
     all_met = all_met && ratio <= 1.05 && worse == 0;
     std::printf("| %s | %d |", family.c_str(), cases);
     for (double m : mean) std::printf(" %.2f |", m);
-    std::printf(" %s | %.2f%s | %d of %d%s |\n", methods[first]->name.c_str(), ratio,
+    std::printf(" %s | %.3f%s | %d of %d%s |\n", methods[first]->name.c_str(), ratio,
                 ratio <= 1.05 ? "" : " (**> 1.05**)", worse, cases, worse ? " (**not met**)" : "");
   }
   return all_met;
