@@ -245,7 +245,7 @@ DracoPartAttributes::DracoPartAttributes(const TriMesh& part, const std::vector<
 StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions,
                                               const std::vector<Triangle>& triangles,
                                               const std::vector<DracoInputAttribute>& attributes,
-                                              const WriteOptions& options) {
+                                              const WriteOptions& options, bool decoded_layout) {
   draco::Mesh mesh;
   mesh.set_num_points(static_cast<uint32_t>(positions.size()));
   mesh.SetNumFaces(triangles.size());
@@ -291,6 +291,7 @@ StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions
   if (!status.ok())
     return Status(StatusCode::kInternal, "Draco encoding failed: " + status.error_msg_string());
   out.bytes.assign(buffer.data(), buffer.size());
+  if (!decoded_layout) return out;
 
   // The glTF accessors must describe the decoded data: decode once to learn its count and bounds.
   ReadLimits unlimited;

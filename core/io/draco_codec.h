@@ -40,8 +40,10 @@ struct DracoState : DocumentState {
   }
 };
 
-// Encodes one primitive for KHR_draco_mesh_compression; returns the stream and, per semantic,
-// the Draco attribute unique id; `decoded_points` is the vertex count a decoder will produce.
+// Encodes one primitive for KHR_draco_mesh_compression or a .drc file; returns the stream and,
+// per semantic, the Draco attribute unique id. With `decoded_layout` (glTF, whose accessors must
+// describe the decoded data) it decodes the stream once for `decoded_points`, the vertex count a
+// decoder will produce, and the position bounds; a .drc file needs only the bytes.
 struct DracoEncoded {
   std::string bytes;
   std::vector<std::pair<std::string, int>> attribute_ids;
@@ -56,7 +58,7 @@ struct DracoInputAttribute {
 StatusOr<DracoEncoded> encode_draco_primitive(const std::vector<Vec3>& positions,
                                               const std::vector<Triangle>& triangles,
                                               const std::vector<DracoInputAttribute>& attributes,
-                                              const WriteOptions& options);
+                                              const WriteOptions& options, bool decoded_layout);
 
 // The attributes a Draco-compressed part carries, in the order the encoder takes them:
 // [NORMAL of the new positions], the input's own (but old saliency), _SALIENCY, _FEATURE_CLASS,

@@ -106,7 +106,8 @@ StatusOr<std::string> write_drc(const TriMesh& mesh, const std::vector<RawAttrib
                                 bool write_normals, const PartOutput& output, const WriteOptions& options) {
   const DracoPartAttributes inputs(mesh, attributes, write_normals, output);
   MD_ASSIGN_OR_RETURN(DracoEncoded enc,
-                      encode_draco_primitive(output.positions, mesh.triangles, inputs.list(), options));
+                      encode_draco_primitive(output.positions, mesh.triangles, inputs.list(), options,
+                                             /*decoded_layout=*/false));
   return std::move(enc.bytes);
 }
 

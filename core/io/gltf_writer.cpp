@@ -167,7 +167,8 @@ Status write_draco_part(ModelAppender& out, const tinygltf::Model& source, const
                         tinygltf::Primitive& prim) {
   const DracoPartAttributes inputs(part, ref.attributes, ref.had_normals, output);
   MD_ASSIGN_OR_RETURN(const DracoEncoded enc,
-                      encode_draco_primitive(output.positions, part.triangles, inputs.list(), options));
+                      encode_draco_primitive(output.positions, part.triangles, inputs.list(), options,
+                                             /*decoded_layout=*/true));
 
   const int view = out.add_view(enc.bytes.data(), enc.bytes.size(), 0, 0);
   std::map<std::string, int> attributes;
