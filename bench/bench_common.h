@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -10,6 +11,8 @@
 #include <vector>
 
 #include "denoise/method_registry.h"
+#include "io/file_bytes.h"
+#include "io/simple_formats.h"
 #include "util/parallel.h"
 
 namespace md::bench {
@@ -40,6 +43,15 @@ inline std::optional<std::vector<const MethodSpec*>> parse_methods(const std::st
     methods.push_back(m);
   }
   return methods;
+}
+
+// An OFF file (of ../shared, say), or nothing with the reason in `why`.
+inline std::optional<TriMesh> read_off_file(const std::filesystem::path& path, std::string& why) {
+  std::string bytes;
+  if (!read_file_bytes(path.string(), bytes)) return why = "no readable file " + path.string(), std::nullopt;
+  auto mesh = read_off(bytes);
+  if (!mesh.ok()) return why = path.string() + ": " + mesh.status().message(), std::nullopt;
+  return std::move(mesh).value();
 }
 
 }  // namespace md::bench

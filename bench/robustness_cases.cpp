@@ -7,8 +7,7 @@
 #include <random>
 #include <set>
 
-#include "io/file_bytes.h"
-#include "io/simple_formats.h"
+#include "bench_common.h"
 #include "mesh/shapes.h"
 
 namespace md::bench {
@@ -72,14 +71,6 @@ TriMesh voxel_surface(const std::set<std::array<int, 3>>& cells, int n) {
     }
   }
   return lattice.take();
-}
-
-std::optional<TriMesh> read_source(const std::filesystem::path& path) {
-  std::string bytes;
-  if (!read_file_bytes(path.string(), bytes)) return std::nullopt;
-  auto mesh = read_off(bytes);
-  if (!mesh.ok()) return std::nullopt;
-  return std::move(mesh).value();
 }
 
 // The grid cube without its top face (and the vertices only that face used): a boundary loop.
@@ -192,8 +183,9 @@ std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared
     cases.push_back({family, mesh, noise, clean, std::move(noisy)});
     ++seed;
   };
-  const std::optional<TriMesh> bunny = read_source(shared_data / "sources" / "bunny_npm.off");
-  const std::optional<TriMesh> fandisk = read_source(shared_data / "sources" / "fandisk.off");
+  std::string why;  // the messages below name the file
+  const std::optional<TriMesh> bunny = read_off_file(shared_data / "sources" / "bunny_npm.off", why);
+  const std::optional<TriMesh> fandisk = read_off_file(shared_data / "sources" / "fandisk.off", why);
   if (!bunny) skipped.push_back("the coarse bunny (../shared/data/sources/bunny_npm.off is absent)");
   if (!fandisk) skipped.push_back("the FanDisk cases (../shared/data/sources/fandisk.off is absent)");
 

@@ -23,7 +23,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <map>
 #include <memory>
 #include <optional>
@@ -34,7 +33,6 @@
 
 #include "bench_common.h"
 #include "denoise/methods.h"
-#include "io/simple_formats.h"
 #include "mesh/shapes.h"
 #include "pipeline/spatial_order.h"
 #include "util/process_settings.h"
@@ -74,21 +72,11 @@ std::filesystem::path shared_data() {
   return std::filesystem::path(MESHDENOISE_SOURCE_DIR).parent_path() / "shared" / "data";
 }
 
-// An OFF file of ../shared, or nothing (with the reason in `why`).
-std::optional<md::TriMesh> read_shared_off(const std::filesystem::path& path, std::string& why) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return why = "../shared is absent: no " + path.string(), std::nullopt;
-  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  auto mesh = md::read_off(bytes);
-  if (!mesh.ok()) return why = mesh.status().message(), std::nullopt;
-  return std::move(mesh).value();
-}
-
 // The bunny of ../shared (3,674 triangles) after five rounds of Loop subdivision (3.76M), noisy
 // (sigma 0.2 of the mean edge), in the subdivider's order; `presorted`: renumbered beforehand as
 // the pipeline renumbers a file.
 std::optional<md::TriMesh> subdivided_bunny(bool presorted, std::string& why) {
-  auto bunny = read_shared_off(shared_data() / "sources" / "bunny_npm.off", why);
+  auto bunny = md::bench::read_off_file(shared_data() / "sources" / "bunny_npm.off", why);
   if (!bunny) return std::nullopt;
   md::TriMesh noisy = md::shapes::add_noise(md::shapes::loop_subdivided(*bunny, 5), 0.2, 7);
   if (!presorted) return noisy;
@@ -106,7 +94,7 @@ const md::TriMesh* mesh_of(int kilo_triangles, std::string& why) {
   cache.clear();  // keep one mesh in memory at a time
   std::optional<md::TriMesh> mesh;
   if (kilo_triangles == kFanDisk) {
-    mesh = read_shared_off(shared_data() / "corpus" / "fandisk" / "noisy_gauss_s0.20.off", why);
+    mesh = md::bench::read_off_file(shared_data() / "corpus" / "fandisk" / "noisy_gauss_s0.20.off", why);
   } else if (kilo_triangles == kBunny || kilo_triangles == kBunnyPresorted) {
     mesh = subdivided_bunny(kilo_triangles == kBunnyPresorted, why);
   } else {
