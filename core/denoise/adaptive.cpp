@@ -383,7 +383,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   const std::vector<Vec3> start_positions = mesh.positions;  // the discrepancy is measured from here
   FaceGeometry& g = setup.geometry;
   std::vector<Vec3> normals, next;
-  std::vector<double> pair_weights;
+  BilateralBuffers bilateral;
   VertexUpdateBuffers buffers;
   std::vector<double> convergence;
   const int total = o.max_outer_iterations;
@@ -393,8 +393,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     normals = g.normals;
     next.resize(normals.size());
     for (int p = 0; p < o.normal_passes; ++p) {
-      bilateral_normal_pass(setup.ring, g, normals, setup.unit, o.sigma_s, threads, normals, next,
-                            pair_weights);
+      bilateral_normal_pass(setup.ring, g, normals, setup.unit, o.sigma_s, threads, normals, next, bilateral);
       normals.swap(next);
     }
     const std::vector<Vec3> before = mesh.positions;

@@ -79,7 +79,7 @@ double mean_adjacent_centroid_distance(const TriMesh& mesh, const FaceRing& ring
 
 void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const std::vector<Vec3>& guide,
                            double sigma_c, double sigma_s, int threads, const std::vector<Vec3>& in,
-                           std::vector<Vec3>& out, std::vector<double>& pair_weights) {
+                           std::vector<Vec3>& out, BilateralBuffers& buffers) {
   const double inv_c = 1.0 / (2.0 * sigma_c * sigma_c), inv_s = 1.0 / (2.0 * sigma_s * sigma_s);
   // Ws Wr as one exponential of the summed exponents: half the calls (which were 40 % of
   // adaptive's time), the same weight to a few units in the last place.
@@ -87,21 +87,27 @@ void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const st
     return std::exp(-((g.centroids[f] - g.centroids[h]).squaredNorm() * inv_c +
                       (guide[f] - guide[h]).squaredNorm() * inv_s));
   };
-  const bool symmetric = !ring.twins.empty();
-  if (symmetric) {  // each pair once, by its lower face (the differences only change sign)
-    pair_weights.resize(ring.faces.size());
+  std::vector<Vec3>& area_normals = buffers.area_normals;  // area_g n_g: one gather per neighbour
+  area_normals.resize(in.size());
+  parallel_for(in.size(), threads, [&](std::size_t f) { area_normals[f] = g.areas[f] * in[f]; });
+  std::vector<double>& weights = buffers.pair_weights;
+  weights.resize(ring.faces.size());
+  if (!ring.twins.empty()) {
+    // Each pair once, by its lower face, into its slot in both rings: the only writer of both.
     parallel_for(in.size(), threads, [&](std::size_t f) {
       for (uint32_t s = ring.offsets[f]; s < ring.offsets[f + 1]; ++s)
-        if (ring.faces[s] > f) pair_weights[s] = pair_weight(f, ring.faces[s]);
+        if (ring.faces[s] > f) weights[s] = weights[ring.twins[s]] = pair_weight(f, ring.faces[s]);
+    });
+  } else {
+    parallel_for(in.size(), threads, [&](std::size_t f) {
+      for (uint32_t s = ring.offsets[f]; s < ring.offsets[f + 1]; ++s)
+        weights[s] = pair_weight(f, ring.faces[s]);
     });
   }
   parallel_for(in.size(), threads, [&](std::size_t f) {
-    Vec3 sum = g.areas[f] * in[f];  // the face itself: distance 0, normal difference 0
-    for (uint32_t s = ring.offsets[f]; s < ring.offsets[f + 1]; ++s) {
-      const uint32_t h = ring.faces[s];
-      const double e = !symmetric ? pair_weight(f, h) : h > f ? pair_weights[s] : pair_weights[ring.twins[s]];
-      sum += (g.areas[h] * e) * in[h];
-    }
+    Vec3 sum = area_normals[f];  // the face itself: distance 0, normal difference 0
+    for (uint32_t s = ring.offsets[f]; s < ring.offsets[f + 1]; ++s)
+      sum += weights[s] * area_normals[ring.faces[s]];
     const double len = sum.norm();
     out[f] = len > 0.0 ? Vec3(sum / len) : in[f];
   });
@@ -109,13 +115,17 @@ void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const st
 
 void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& face_normals,
                                 int threads, VertexUpdateBuffers& buffers) {
-  std::vector<Vec3>& centroids = buffers.centroids;
+  std::vector<Vec4>& planes = buffers.planes;
   std::vector<Vec3>& next = buffers.next;
-  centroids.resize(mesh.face_count());
+  planes.resize(mesh.face_count());
   next.resize(mesh.vertex_count());
+  // n_f . (c_f - V_i) = d_f - n_f . V_i with d_f = n_f . c_f: each face's normal and offset side by
+  // side, so that a vertex reads one 32-byte record per face, not a normal and a centroid apart.
   parallel_for(mesh.face_count(), threads, [&](std::size_t f) {
     const Triangle& t = mesh.triangles[f];
-    centroids[f] = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
+    const Vec3& n = face_normals[f];
+    const Vec3 centroid = (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
+    planes[f] = Vec4(n.x(), n.y(), n.z(), n.dot(centroid));
   });
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
     const Vec3& p = mesh.positions[v];
@@ -126,8 +136,9 @@ void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::
     }
     Vec3 delta = Vec3::Zero();
     for (uint32_t s = b; s < e; ++s) {
-      const Vec3& n = face_normals[adj.face_ids[s]];
-      delta += n * n.dot(centroids[adj.face_ids[s]] - p);
+      const Vec4& plane = planes[adj.face_ids[s]];
+      const Vec3 n = plane.head<3>();
+      delta += n * (plane.w() - n.dot(p));
     }
     next[v] = p + delta / static_cast<double>(e - b);
   });

@@ -12,6 +12,8 @@
 
 namespace md {
 
+using Vec4 = Eigen::Vector4d;
+
 struct FaceGeometry {
   std::vector<Vec3> centroids, normals;  // normals unit, 0 for degenerate faces
   std::vector<double> areas;
@@ -29,23 +31,32 @@ FaceRing build_face_ring(const TriMesh& mesh, const Adjacency& adj);
 // Mean distance between centroids of faces that share an edge (the unit of the filters' sigmas).
 double mean_adjacent_centroid_distance(const TriMesh& mesh, const FaceRing& ring, const FaceGeometry& g);
 
+// What bilateral_normal_pass writes besides its output, kept by the caller across passes so that
+// no pass allocates: area_g n_g per face and the weight of each ring slot.
+struct BilateralBuffers {
+  std::vector<Vec3> area_normals;
+  std::vector<double> pair_weights;
+};
+
 // n_f <- normalize(sum_g area_g Ws(|c_f - c_g|) Wr(|guide_f - guide_g|) n_g) over f and its
 // neighbours (Zheng et al. 2011 Eq. 3; with guide = normals it is the plain bilateral filter).
-// Ws Wr is symmetric in f and g: with the ring's twins, each pair's is computed once into
-// `pair_weights` (scratch, one per ring slot) and read from both sides, bit for bit the same.
+// Ws Wr is symmetric in f and g: with the ring's twins, each pair's is computed once and
+// written to both of its slots.
 void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const std::vector<Vec3>& guide,
                            double sigma_c, double sigma_s, int threads, const std::vector<Vec3>& normals_in,
-                           std::vector<Vec3>& normals_out, std::vector<double>& pair_weights);
+                           std::vector<Vec3>& normals_out, BilateralBuffers& buffers);
 
 // What vertex_update_from_normals writes besides the mesh, kept by the caller across passes so
-// that no pass allocates: the face centroids and the next positions.
+// that no pass allocates: each face's plane (unit normal, offset n . centroid) and the next
+// positions.
 struct VertexUpdateBuffers {
-  std::vector<Vec3> centroids, next;
+  std::vector<Vec4> planes;
+  std::vector<Vec3> next;
 };
 
 // One vertex update towards the planes of the filtered normals (Sun et al. 2007):
-// V_i += (1/|F_i|) sum_{f in F_i} n_f (n_f . (c_f - V_i)); fixed vertices do not move. The
-// centroids are computed once per face, not once per corner.
+// V_i += (1/|F_i|) sum_{f in F_i} n_f (n_f . (c_f - V_i)); fixed vertices do not move. Each
+// face's plane is computed once per pass, not once per corner.
 void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& face_normals,
                                 int threads, VertexUpdateBuffers& buffers);
 

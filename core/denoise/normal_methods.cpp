@@ -20,9 +20,9 @@ std::vector<Vec3> bilateral_filter(const FaceRing& ring, const FaceGeometry& g, 
                                    double sigma_s, int passes, int threads, const RunControl& control,
                                    int& step, int total) {
   std::vector<Vec3> normals = g.normals, next(normals.size());
-  std::vector<double> pair_weights;
+  BilateralBuffers bilateral;
   for (int p = 0; p < passes && !control.cancelled(); ++p) {
-    bilateral_normal_pass(ring, g, normals, sigma_c, sigma_s, threads, normals, next, pair_weights);
+    bilateral_normal_pass(ring, g, normals, sigma_c, sigma_s, threads, normals, next, bilateral);
     normals.swap(next);
     control.report("denoise", ++step, total);
   }
@@ -181,14 +181,14 @@ StatusOr<DenoiseResult> denoise_guided_normal(const TriMesh& input, const Guided
   const double unit = setup.unit;
   const FaceRing neighbourhood = radius_neighbourhoods(setup.ring, g, o.radius_multiple * unit);
   std::vector<Vec3> normals = g.normals, guide(normals.size()), next(normals.size());
-  std::vector<double> unused;  // the radius neighbourhoods have no twins: weights computed per side
+  BilateralBuffers bilateral;
   int step = 0;
   const int total = o.normal_iterations + o.vertex_iterations;
   for (int it = 0; it < o.normal_iterations; ++it) {
     if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
     guidance_normals(input, setup.ring, g, normals, control.threads, guide);
     bilateral_normal_pass(neighbourhood, g, guide, o.sigma_c_multiple * unit, o.sigma_s, control.threads,
-                          normals, next, unused);
+                          normals, next, bilateral);
     normals.swap(next);
     control.report("denoise", ++step, total);
   }
