@@ -118,6 +118,54 @@ TEST(FaceRing, EachSlotsTwinIsTheSameFacePairSeenFromTheOtherFace) {
   }
 }
 
+// With the normals held fixed, one vertex update moves each free vertex by the mean over its
+// faces of n_f (n_f . (c_f - V)) (Sun et al. 2007), computed here face by face from the
+// centroids; the pass reads each face's plane (normal, n_f . c_f) instead.
+TEST(VertexUpdate, MovesEachVertexByTheMeanOfItsFacesPlaneOffsets) {
+  const TriMesh before = test::add_noise(test::grid_cube(4), 0.2, 7);
+  const Adjacency adj = build_adjacency(before);
+  FaceGeometry g;
+  compute_face_geometry(before, 1, g);
+  std::vector<Vec3> normals = g.normals;
+  for (std::size_t f = 0; f < normals.size(); ++f)  // fixed, not the faces' own
+    normals[f] = (normals[f] + Vec3(0.1, -0.2, 0.3) * static_cast<double>(f % 3)).normalized();
+  TriMesh after = before;
+  VertexUpdateBuffers buffers;
+  vertex_update_from_normals(after, adj, normals, 2, buffers);
+  for (std::size_t v = 0; v < before.vertex_count(); ++v) {
+    Vec3 delta = Vec3::Zero();
+    const uint32_t b = adj.face_offsets[v], e = adj.face_offsets[v + 1];
+    for (uint32_t s = b; s < e; ++s) {
+      const uint32_t f = adj.face_ids[s];
+      delta += normals[f] * normals[f].dot(g.centroids[f] - before.positions[v]);
+    }
+    const Vec3 expected = before.positions[v] + delta / static_cast<double>(e - b);
+    EXPECT_LT((after.positions[v] - expected).norm(), 1e-14) << v;
+  }
+}
+
+// The weight of a pair of faces is computed once and written to both of its slots; a ring
+// without twins computes it from each side. The two agree bit for bit, for 1 and 2 threads.
+TEST(BilateralPass, EachPairWeightOnceGivesWhatEachSideComputes) {
+  const TriMesh mesh = test::add_noise(test::grid_cube(6), 0.3, 3);
+  const FaceRing ring = build_face_ring(mesh, build_adjacency(mesh));
+  FaceRing one_sided = ring;
+  one_sided.twins.clear();
+  FaceGeometry g;
+  compute_face_geometry(mesh, 1, g);
+  BilateralBuffers buffers;
+  auto filtered = [&](const FaceRing& r, int threads) {
+    std::vector<Vec3> out(g.normals.size());
+    bilateral_normal_pass(r, g, g.normals, 1.0, 0.35, threads, g.normals, out, buffers);
+    return out;
+  };
+  const std::vector<Vec3> once = filtered(ring, 1), each_side = filtered(one_sided, 1),
+                          two_threads = filtered(ring, 2);
+  EXPECT_EQ(once, each_side);
+  EXPECT_EQ(once, two_threads);
+  EXPECT_NE(once, g.normals);  // the pass did filter
+}
+
 TEST(MethodTable, EveryEntryIsComplete) {
   int defaults = 0;
   for (const MethodSpec* m : all_methods()) {
