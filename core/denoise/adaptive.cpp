@@ -382,7 +382,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     compute_face_geometry(mesh, threads, setup.geometry);
   const std::vector<Vec3> start_positions = mesh.positions;  // the discrepancy is measured from here
   FaceGeometry& g = setup.geometry;
-  std::vector<Vec3> normals, next;
+  std::vector<Vec3> normals, next, before;  // kept across rounds: no round allocates
   BilateralBuffers bilateral;
   VertexUpdateBuffers buffers;
   std::vector<double> convergence;
@@ -396,7 +396,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
       bilateral_normal_pass(setup.ring, g, normals, setup.unit, o.sigma_s, threads, normals, next, bilateral);
       normals.swap(next);
     }
-    const std::vector<Vec3> before = mesh.positions;
+    before = mesh.positions;
     for (int p = 0; p < o.vertex_passes; ++p)
       vertex_update_from_normals(mesh, adj, normals, threads, buffers);
     const bool reached =
@@ -407,6 +407,9 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     control.report("denoise", reached || fixed_point ? total : it + 1, total);  // a stop ends the stage
     if (reached || fixed_point) break;
   }
+  std::vector<Vec3>().swap(before);  // the rounds' buffers go before the passes that follow allocate
+  bilateral = {};
+  buffers = {};
   if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
   if (o.use_residual_restore) restore_structured_residual(start_positions, adj, noise, threads, g, mesh);
   if (o.use_volume_correction && is_closed(adj)) restore_volume(mesh, adj, input_volume, threads);
