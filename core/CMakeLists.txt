@@ -11,6 +11,7 @@ add_library(meshdenoise_mesh STATIC
   mesh/adjacency.cpp
   mesh/weld.cpp
   mesh/shapes.cpp
+  util/team_governor.cpp
 )
 target_include_directories(meshdenoise_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshdenoise_mesh PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

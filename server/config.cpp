@@ -67,7 +67,8 @@ std::optional<ServerConfig> parse_config(int argc, char** argv, int& exit_code) 
   opt("--port", c.port, "MESHDENOISE_PORT", "port to bind (0 = any free port)")->check(CLI::Range(0, 65535));
   opt("--workers", c.workers, "MESHDENOISE_WORKERS", "jobs that run at once")->check(CLI::Range(1, 256));
   opt("--threads-per-job", c.threads_per_job, "MESHDENOISE_THREADS_PER_JOB",
-      "core threads per job (0 = all cores; one for a mesh under 50,000 triangles)")
+      "core threads per job (0 = all cores; one for a mesh under 50,000 triangles, and for the "
+      "iterations where one thread is faster beside other work)")
       ->check(CLI::Range(0, 1024));
   opt("--http-threads", c.http_threads, "MESHDENOISE_HTTP_THREADS", "threads serving requests")
       ->check(CLI::Range(8, 1024));

@@ -13,6 +13,7 @@ add_executable(meshdenoise_tests
   test_draco_limits.cpp
   test_render.cpp
   test_spatial_order.cpp
+  test_team_governor.cpp
   ${METHOD_TESTS}
 )
 target_include_directories(meshdenoise_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

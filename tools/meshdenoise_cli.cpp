@@ -141,7 +141,8 @@ int main(int argc, char** argv) {
   app.add_option("--method", args.method, methods_help)->check(CLI::IsMember(names));
   add_param_options(app, args);
   app.add_option("--threads", args.threads,
-                 "worker threads (0 = all cores; one for a mesh under 50,000 triangles)")
+                 "worker threads (0 = all cores; one for a mesh under 50,000 triangles, and for the "
+                 "iterations where one thread is faster beside other work)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   app.add_option("--saliency-csv", args.saliency_csv,

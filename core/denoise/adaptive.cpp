@@ -8,6 +8,7 @@
 
 #include "denoise/face_ops.h"
 #include "util/parallel.h"
+#include "util/team_governor.h"
 
 namespace md {
 
@@ -387,18 +388,20 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   VertexUpdateBuffers buffers;
   std::vector<double> convergence;
   const int total = o.max_outer_iterations;
+  TeamGovernor governor(threads);  // the team of each round (util/team_governor.h)
+  IterationClock round_clock;
   for (int it = 0; it < total; ++it) {
     if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
-    if (it > 0) compute_face_geometry(mesh, threads, g);
+    const int team = governor.team();
+    if (it > 0) compute_face_geometry(mesh, team, g);
     normals = g.normals;
     next.resize(normals.size());
     for (int p = 0; p < o.normal_passes; ++p) {
-      bilateral_normal_pass(setup.ring, g, normals, setup.unit, o.sigma_s, threads, normals, next, bilateral);
+      bilateral_normal_pass(setup.ring, g, normals, setup.unit, o.sigma_s, team, normals, next, bilateral);
       normals.swap(next);
     }
     before = mesh.positions;
-    for (int p = 0; p < o.vertex_passes; ++p)
-      vertex_update_from_normals(mesh, adj, normals, threads, buffers);
+    for (int p = 0; p < o.vertex_passes; ++p) vertex_update_from_normals(mesh, adj, normals, team, buffers);
     const bool reached =
         o.use_discrepancy_stop && rms_movement(start_positions, mesh.positions, adj) >= target;
     if (reached) land_on_target(start_positions, before, target, adj, mesh.positions);
@@ -406,6 +409,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     const bool fixed_point = o.use_discrepancy_stop && convergence.back() < kFixedPoint * noise;
     control.report("denoise", reached || fixed_point ? total : it + 1, total);  // a stop ends the stage
     if (reached || fixed_point) break;
+    round_clock.lap(governor);
   }
   std::vector<Vec3>().swap(before);  // the rounds' buffers go before the passes that follow allocate
   bilateral = {};

@@ -10,6 +10,7 @@
 #include "denoise/tensor_field.h"
 #include "mesh/adjacency.h"
 #include "util/parallel.h"
+#include "util/team_governor.h"
 
 namespace md {
 
@@ -202,29 +203,33 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
   result.convergence.reserve(static_cast<std::size_t>(options.iterations));
   double tensors = 0, edges = 0, smoothing = 0, update = 0;  // seconds per stage, summed over iterations
 
+  TeamGovernor governor(threads);  // the team of each iteration (util/team_governor.h)
+  IterationClock iteration_clock;
   for (int n = 0; n < options.iterations; ++n) {
     if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+    const int team = governor.team();
     auto t0 = Clock::now();
     if constexpr (kOptimised) {
-      compute_tensor_field_for_iterations(mesh, adj, epsilon, threads, ws.field);
+      compute_tensor_field_for_iterations(mesh, adj, epsilon, team, ws.field);
     } else {
-      compute_tensor_field(mesh, adj, epsilon, threads, ws.field);
+      compute_tensor_field(mesh, adj, epsilon, team, ws.field);
     }
     tensors += seconds_since(t0);
     t0 = Clock::now();
-    compute_edge_rho<kOptimised>(mesh, adj, ws.field.vertex_normals, threads, ws.rho);
+    compute_edge_rho<kOptimised>(mesh, adj, ws.field.vertex_normals, team, ws.rho);
     edges += seconds_since(t0);
     t0 = Clock::now();
-    smooth_tensors(mesh, adj, options.tensor_iterations, threads, ws);
+    smooth_tensors(mesh, adj, options.tensor_iterations, team, ws);
     smoothing += seconds_since(t0);
     t0 = Clock::now();
-    compute_displacements(mesh, adj, ws, threads, ws.displacement());
-    const double c_n = apply_displacements(mesh, ws.displacement(), threads);
+    compute_displacements(mesh, adj, ws, team, ws.displacement());
+    const double c_n = apply_displacements(mesh, ws.displacement(), team);
     update += seconds_since(t0);
     result.convergence.push_back(c_n);
     result.iterations_run = n + 1;
     control.report("denoise", n + 1, options.iterations);
     if (stop_distance > 0.0 && c_n < stop_distance) break;
+    iteration_clock.lap(governor);
   }
 
   if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
