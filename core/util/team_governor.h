@@ -4,8 +4,8 @@
 // is back, a time slice later (milliseconds), so beside a busy process two threads can be slower
 // than one (bench/speed --contended, from about 50k to 200k triangles). While it is not preempted
 // (involuntary context switches), every iteration runs on all cores, as before. Once it is, the
-// next iteration runs on one thread, and whichever of the two took less time is kept for
-// kHoldIterations, then measured against the other again. The methods' results do not depend on
+// next iteration runs on one thread, which is kept for kHoldIterations if it was clearly faster
+// (kOneThreadShare), and then all cores are timed again. The methods' results do not depend on
 // the thread count, so the switching changes no output, only the time.
 #pragma once
 
