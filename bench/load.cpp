@@ -235,12 +235,83 @@ std::vector<std::unique_ptr<md::test::ServerProcess>> start_servers(int replicas
   return servers;
 }
 
+// What the run was asked for (the options).
+struct RunShape {
+  int jobs = 200, clients = 16, pollers = 4, followers = 4, workers = 2, replicas = 0;
+};
+
+// The servers' resident memory summed over them: before the load, its peak, and after it.
+struct MemoryKb {
+  long baseline_kb = 0, peak_kb = 0, after_kb = 0;
+};
+
+// The expected result of each input: the core's output for it, read as the server reads it (the
+// same code, one thread per job: the same numbers).
+std::vector<std::vector<md::Vec3>> core_outputs(const std::vector<std::string>& inputs) {
+  std::vector<std::vector<md::Vec3>> expected;
+  for (const std::string& input : inputs) {
+    const md::MeshDocument read = md::read_mesh(input, md::MeshFormat::kGlb).value();
+    md::RunControl one_thread;
+    one_thread.threads = 1;
+    expected.push_back(md::denoise_document(read, md::method_request("ntf").value(), one_thread)
+                           .value()
+                           .outputs[0]
+                           .positions);
+  }
+  return expected;
+}
+
+// Prints the run's figures; true when every check held.
+bool report(const Load& load, const RunShape& shape, double seconds, const MemoryKb& memory,
+            std::size_t server_count) {
+  const int jobs = shape.jobs;
+  int server_errors = 0, backpressure = 0;
+  std::printf(
+      "load: %d jobs from %d clients, %d pollers, %d event-stream followers; %s, %d workers each; %.2f s\n",
+      jobs, shape.clients, shape.pollers, shape.followers,
+      shape.replicas == 0 ? "one server (disk store)"
+                          : (std::to_string(shape.replicas) + " replicas on one PostgreSQL").c_str(),
+      shape.workers, seconds);
+  std::printf("answers:");
+  for (const auto& [status, n] : load.statuses) {
+    std::printf(" %d x %d", n, status);
+    if (status == 503)
+      backpressure += n;
+    else if (status >= 500)
+      server_errors += n;
+  }
+  std::printf("; no answer: %d\n", load.no_answer);
+  std::printf("accepted %zu, succeeded %d, results equal to the core's %d; 503 backpressure answers %d\n",
+              load.accepted.size(), load.succeeded, load.correct, backpressure);
+  std::printf("throughput: %.2f jobs/s; upload to result: p50 %.3f s, p99 %.3f s\n", jobs / seconds,
+              percentile(load.latency_s, 0.50), percentile(load.latency_s, 0.99));
+  // What the service adds to the method (upload, store, queue, read, write, result): compute
+  // noise on a shared machine mostly cancels out of it.
+  std::printf("outside the method: p50 %.3f s, p99 %.3f s\n", percentile(load.outside_core_s, 0.50),
+              percentile(load.outside_core_s, 0.99));
+  std::printf("event streams read to the end: %d (without the terminal event: %d)\n", load.streams_finished,
+              load.streams_without_end);
+  std::printf("status polls: %zu, p50 %.2f ms, p99 %.2f ms, max %.2f ms\n", load.poll_ms.size(),
+              percentile(load.poll_ms, 0.50), percentile(load.poll_ms, 0.99), percentile(load.poll_ms, 1.0));
+  std::printf("server memory (all): baseline %.1f MB, peak %.1f MB, after %.1f MB\n",
+              memory.baseline_kb / 1024.0, memory.peak_kb / 1024.0, memory.after_kb / 1024.0);
+  // Back to baseline: within 16 MB per server (allocator caches, the job records kept in memory).
+  const bool memory_back =
+      memory.after_kb - memory.baseline_kb <= 16 * 1024 * static_cast<long>(server_count);
+  const bool ok = server_errors == 0 && load.no_answer == 0 &&
+                  static_cast<int>(load.accepted.size()) == jobs && load.succeeded == jobs &&
+                  load.correct == jobs && load.streams_without_end == 0 && memory_back;
+  if (!ok) std::printf("FAILED%s\n", memory_back ? "" : ": memory did not come back to the baseline");
+  return ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   md::reexec_with_process_settings(argv);
   CLI::App app{"bounded load test of meshdenoise-server on loopback"};
-  int jobs = 200, clients = 16, pollers = 4, followers = 4, workers = 2, replicas = 0;
+  RunShape shape;
+  auto& [jobs, clients, pollers, followers, workers, replicas] = shape;
   std::string database_url, mesh;
   app.add_option("--jobs", jobs, "jobs")->check(CLI::Range(1, 100000));
   app.add_option("--clients", clients, "concurrent clients, each with one job at a time")
@@ -260,17 +331,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cannot read %s as a mesh\n", mesh.c_str());
     return 1;
   }
-  std::vector<std::vector<md::Vec3>> expected;
-  for (const std::string& input : *inputs) {
-    const md::MeshDocument read =
-        md::read_mesh(input, md::MeshFormat::kGlb).value();  // as the server sees it
-    md::RunControl one_thread;
-    one_thread.threads = 1;
-    expected.push_back(md::denoise_document(read, md::method_request("ntf").value(), one_thread)
-                           .value()
-                           .outputs[0]
-                           .positions);
-  }
+  const std::vector<std::vector<md::Vec3>> expected = core_outputs(*inputs);
   if (replicas > 0 && database_url.empty()) {
     md::test::PostgresServer& postgres = md::test::PostgresServer::shared(/*durable=*/true);
     if (!postgres.running()) {
@@ -314,42 +375,7 @@ int main(int argc, char** argv) {
     peak_kb += rss_kb(server->pid(), "VmHWM:");
   }
 
-  int server_errors = 0, backpressure = 0;
-  std::printf(
-      "load: %d jobs from %d clients, %d pollers, %d event-stream followers; %s, %d workers each; %.2f s\n",
-      jobs, clients, pollers, followers,
-      replicas == 0 ? "one server (disk store)"
-                    : (std::to_string(replicas) + " replicas on one PostgreSQL").c_str(),
-      workers, seconds);
-  std::printf("answers:");
-  for (const auto& [status, n] : load.statuses) {
-    std::printf(" %d x %d", n, status);
-    if (status == 503)
-      backpressure += n;
-    else if (status >= 500)
-      server_errors += n;
-  }
-  std::printf("; no answer: %d\n", load.no_answer);
-  std::printf("accepted %zu, succeeded %d, results equal to the core's %d; 503 backpressure answers %d\n",
-              load.accepted.size(), load.succeeded, load.correct, backpressure);
-  std::printf("throughput: %.2f jobs/s; upload to result: p50 %.3f s, p99 %.3f s\n", jobs / seconds,
-              percentile(load.latency_s, 0.50), percentile(load.latency_s, 0.99));
-  // What the service adds to the method (upload, store, queue, read, write, result): compute
-  // noise on a shared machine mostly cancels out of it.
-  std::printf("outside the method: p50 %.3f s, p99 %.3f s\n", percentile(load.outside_core_s, 0.50),
-              percentile(load.outside_core_s, 0.99));
-  std::printf("event streams read to the end: %d (without the terminal event: %d)\n", load.streams_finished,
-              load.streams_without_end);
-  std::printf("status polls: %zu, p50 %.2f ms, p99 %.2f ms, max %.2f ms\n", load.poll_ms.size(),
-              percentile(load.poll_ms, 0.50), percentile(load.poll_ms, 0.99), percentile(load.poll_ms, 1.0));
-  std::printf("server memory (all): baseline %.1f MB, peak %.1f MB, after %.1f MB\n", baseline_kb / 1024.0,
-              peak_kb / 1024.0, after_kb / 1024.0);
-  // Back to baseline: within 16 MB per server (allocator caches, the job records kept in memory).
-  const bool memory_back = after_kb - baseline_kb <= 16 * 1024 * static_cast<long>(servers.size());
-  const bool ok = server_errors == 0 && load.no_answer == 0 &&
-                  static_cast<int>(load.accepted.size()) == jobs && load.succeeded == jobs &&
-                  load.correct == jobs && load.streams_without_end == 0 && memory_back;
-  if (!ok) std::printf("FAILED%s\n", memory_back ? "" : ": memory did not come back to the baseline");
+  const bool ok = report(load, shape, seconds, {baseline_kb, peak_kb, after_kb}, servers.size());
   for (const auto& server : servers) server->stop();
   std::filesystem::remove_all(data);
   return ok ? 0 : 1;

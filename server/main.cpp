@@ -16,6 +16,67 @@
 #include "table_json.h"
 #include "util/process_settings.h"
 
+namespace {
+
+// Signals go to one thread only (the sigwait of main's signal thread), so no handler runs inside
+// library code; a closed peer's SIGPIPE is an error return instead.
+sigset_t block_stop_signals() {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+  return signals;
+}
+
+mds::RunnerOptions runner_options_for(const mds::ServerConfig& config, const mds::Backend& backend) {
+  mds::RunnerOptions options;
+  options.workers = config.workers;
+  options.threads_per_job = config.threads_per_job;
+  options.limits.limit_vertices(config.max_vertices);
+  options.owner = config.replica_id;
+  options.progress_interval = backend.progress_interval;
+  return options;
+}
+
+// Removes the finished jobs past their retention, on a thread of its own until stop(): a few times
+// per retention period, at most once a minute, at least once a second.
+class Janitor {
+ public:
+  Janitor(mds::JobStore& store, int retention_seconds)
+      : store_(store), period_(std::clamp(retention_seconds / 4, 1, 60)), thread_([this] { run(); }) {}
+  ~Janitor() { stop(); }
+  void stop() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+
+ private:
+  void run() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!wake_.wait_for(lock, period_, [&] { return stopping_; })) {
+      auto removed = store_.expire();
+      if (removed.ok() && removed.value() > 0)
+        mds::log_info("retention: removed " + std::to_string(removed.value()) + " finished jobs");
+    }
+  }
+
+  mds::JobStore& store_;
+  const std::chrono::seconds period_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  std::thread thread_;  // last: starts once the members it reads exist
+};
+
+}  // namespace
+
 int main(int argc, char** argv) {
   md::reexec_with_process_settings(argv);
   int exit_code = 0;
@@ -31,13 +92,7 @@ int main(int argc, char** argv) {
   }
   mds::setup_logging(config->log_json, config->log_level);
 
-  // Signals go to one thread only (sigwait below), so no handler runs inside library code.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGTERM);
-  sigaddset(&signals, SIGINT);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-  signal(SIGPIPE, SIG_IGN);
+  const sigset_t signals = block_stop_signals();
 
   auto backend = mds::open_backend(*config);
   if (!backend.ok()) {
@@ -47,12 +102,7 @@ int main(int argc, char** argv) {
   mds::JobStore& store = *backend.value().store;
   mds::JobEvents& events = *backend.value().events;
   mds::Metrics metrics;
-  mds::RunnerOptions runner_options;
-  runner_options.workers = config->workers;
-  runner_options.threads_per_job = config->threads_per_job;
-  runner_options.limits.limit_vertices(config->max_vertices);
-  runner_options.owner = config->replica_id;
-  runner_options.progress_interval = backend.value().progress_interval;
+  const mds::RunnerOptions runner_options = runner_options_for(*config, backend.value());
   mds::JobRunner runner(runner_options, store, events, metrics);
   runner.start();
 
@@ -69,19 +119,7 @@ int main(int argc, char** argv) {
   std::printf("listening on http://%s:%d\n", config->host.c_str(), http.port());
   std::fflush(stdout);
 
-  std::mutex stop_mutex;
-  std::condition_variable stop_cv;
-  bool stopping = false;
-  // Checks a few times per retention period, at most once a minute, at least once a second.
-  const auto janitor_period = std::chrono::seconds(std::clamp(config->retention_seconds / 4, 1, 60));
-  std::thread janitor([&] {
-    std::unique_lock<std::mutex> lock(stop_mutex);
-    while (!stop_cv.wait_for(lock, janitor_period, [&] { return stopping; })) {
-      auto removed = store.expire();
-      if (removed.ok() && removed.value() > 0)
-        mds::log_info("retention: removed " + std::to_string(removed.value()) + " finished jobs");
-    }
-  });
+  Janitor janitor(store, config->retention_seconds);
   std::thread signal_thread([&] {
     int sig = 0;
     sigwait(&signals, &sig);
@@ -95,12 +133,7 @@ int main(int argc, char** argv) {
     http.stop(deadline);
   });
   http.listen();  // returns after http.stop()
-  {
-    std::lock_guard<std::mutex> lock(stop_mutex);
-    stopping = true;
-  }
-  stop_cv.notify_all();
-  janitor.join();
+  janitor.stop();
   signal_thread.join();
   mds::log_info("stopped");
   return 0;
