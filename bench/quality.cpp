@@ -167,6 +167,7 @@ void add_ablation_variants(std::vector<std::pair<std::string, Variant>>& variant
       {"adaptive -second-difference", &md::AdaptiveOptions::use_second_difference_noise},
       {"adaptive -spikes", &md::AdaptiveOptions::use_spike_removal},
       {"adaptive -residual", &md::AdaptiveOptions::use_residual_restore},
+      {"adaptive -cutoff", &md::AdaptiveOptions::use_range_cutoff},
       {"adaptive -volume", &md::AdaptiveOptions::use_volume_correction}};
   for (const auto& [label, part] : parts) {
     auto without = std::make_shared<md::MethodSpec>(adaptive);

@@ -156,7 +156,7 @@ TEST(BilateralPass, EachPairWeightOnceGivesWhatEachSideComputes) {
   BilateralBuffers buffers;
   auto filtered = [&](const FaceRing& r, int threads) {
     std::vector<Vec3> out(g.normals.size());
-    bilateral_normal_pass(r, g, g.normals, 1.0, 0.35, threads, g.normals, out, buffers);
+    bilateral_normal_pass(r, g, g.normals, {1.0, 0.35}, threads, g.normals, out, buffers);
     return out;
   };
   const std::vector<Vec3> once = filtered(ring, 1), each_side = filtered(one_sided, 1),
@@ -164,6 +164,27 @@ TEST(BilateralPass, EachPairWeightOnceGivesWhatEachSideComputes) {
   EXPECT_EQ(once, each_side);
   EXPECT_EQ(once, two_threads);
   EXPECT_NE(once, g.normals);  // the pass did filter
+}
+
+// A pair whose normals differ by more than the kernel's limit gives nothing: on a clean cube the
+// faces see only their own side, whose normals are theirs, so every normal stays; the Gaussian
+// alone tilts the faces along the edges towards the next side.
+TEST(BilateralPass, APairBeyondTheNormalLimitGivesNothing) {
+  const TriMesh mesh = test::grid_cube(6);
+  const FaceRing ring = build_face_ring(mesh, build_adjacency(mesh));
+  FaceGeometry g;
+  compute_face_geometry(mesh, 1, g);
+  BilateralBuffers buffers;
+  auto largest_tilt = [&](const BilateralKernel& kernel) {
+    std::vector<Vec3> out(g.normals.size());
+    bilateral_normal_pass(ring, g, g.normals, kernel, 1, g.normals, out, buffers);
+    double tilt = 0.0;
+    for (std::size_t f = 0; f < out.size(); ++f) tilt = std::max(tilt, (out[f] - g.normals[f]).norm());
+    return tilt;
+  };
+  const double unit = mean_adjacent_centroid_distance(mesh, ring, g);
+  EXPECT_LT(largest_tilt({unit, 0.35, 1.0}), 1e-12);  // the cube's sides differ by sqrt(2)
+  EXPECT_GT(largest_tilt({unit, 0.35}), 1e-6);
 }
 
 TEST(MethodTable, EveryEntryIsComplete) {

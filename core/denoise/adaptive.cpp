@@ -364,8 +364,9 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
                                          const RunControl& control) {
   MD_RETURN_IF_ERROR(validate_mesh(input));
   if (o.max_outer_iterations < 0 || o.normal_passes < 0 || o.vertex_passes < 0 || !(o.sigma_s > 0) ||
-      !(o.discrepancy > 0))
-    return Unprocessable("adaptive: iterations and passes >= 0, sigma_s and discrepancy > 0");
+      !(o.discrepancy > 0) || !(o.range_cutoff > 0) || !(o.noise_cutoff >= 0))
+    return Unprocessable(
+        "adaptive: iterations and passes >= 0, sigma_s, discrepancy and range_cutoff > 0, noise_cutoff >= 0");
   const auto start = Clock::now();
   const int threads = control.threads;
   FilterSetup setup = prepare_filter(input, threads);
@@ -376,6 +377,9 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
       std::max(noise_from_geometry(input, adj, setup.geometry, o.use_second_difference_noise, threads),
                kNoiseFloor * setup.unit);
   const double target = o.discrepancy * noise;
+  BilateralKernel kernel{setup.unit, o.sigma_s};
+  if (o.use_range_cutoff)
+    kernel.max_normal_distance = std::max(o.range_cutoff * o.sigma_s, o.noise_cutoff * noise / setup.unit);
   const double input_volume = signed_volume(input);
 
   TriMesh mesh = input;
@@ -397,7 +401,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     normals = g.normals;
     next.resize(normals.size());
     for (int p = 0; p < o.normal_passes; ++p) {
-      bilateral_normal_pass(setup.ring, g, normals, setup.unit, o.sigma_s, team, normals, next, bilateral);
+      bilateral_normal_pass(setup.ring, g, normals, kernel, team, normals, next, bilateral);
       normals.swap(next);
     }
     before = mesh.positions;

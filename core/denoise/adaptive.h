@@ -1,6 +1,10 @@
 // The `adaptive` method: bilateral face-normal filtering alternating with vertex updates
 // (Sun et al. 2007), with every scale taken from the mesh itself:
 //  - the spatial sigma is the mean distance between centroids of edge-adjacent faces;
+//  - two faces whose normals differ by more than noise of the estimated size explains (and by
+//    more than 2.5 range sigmas) are on two sides of a feature: they get no weight from each
+//    other, where the Gaussian alone gives 1-2 % per pass across a 60-110 degree crease, which
+//    over the 50-60 rounds of a run rounds it (a 60 degree fold came out at 50);
 //  - the noise along the normal is estimated robustly (estimate_normal_noise);
 //  - impulse spikes (vertices far off the plane their flat surroundings continue, measured in
 //    that noise) are projected back first, since the bilateral filter would keep them;
@@ -31,11 +35,19 @@ struct AdaptiveOptions {
   double sigma_s = 0.35;     // range sigma on |n_f - n_g| (Zheng et al.'s value)
   double discrepancy = 1.3;  // stop at an RMS movement of this x the estimated noise (Morozov's tau > 1:
                              // the movement also holds the filter's own error; swept in README)
+  // Faces whose normals differ by more than the larger of these lie on two sides of a feature and
+  // get no weight from each other: range_cutoff x sigma_s, and noise_cutoff x the estimated noise
+  // over the face spacing, which noise alone rarely exceeds (adjacent faces' normals differ by
+  // about 0.9 x that ratio at the median, 2.9 x at the 90th percentile, on the corpus's flat
+  // shapes at sigma 0.1), so that noise is never taken for a feature.
+  double range_cutoff = 2.5;
+  double noise_cutoff = 3.75;
   bool use_discrepancy_stop = true;  // false: always run max_outer_iterations
   bool use_second_difference_noise =
       true;                           // false: noise from the first difference only (curvature inflates it)
   bool use_spike_removal = true;      // false: no impulse pre-pass
   bool use_residual_restore = true;   // false: keep all the filter removed
+  bool use_range_cutoff = true;       // false: every pair weighted by the Gaussians alone
   bool use_volume_correction = true;  // false: no final volume restoration
 };
 

@@ -78,14 +78,17 @@ double mean_adjacent_centroid_distance(const TriMesh& mesh, const FaceRing& ring
 }
 
 void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const std::vector<Vec3>& guide,
-                           double sigma_c, double sigma_s, int threads, const std::vector<Vec3>& in,
+                           const BilateralKernel& kernel, int threads, const std::vector<Vec3>& in,
                            std::vector<Vec3>& out, BilateralBuffers& buffers) {
-  const double inv_c = 1.0 / (2.0 * sigma_c * sigma_c), inv_s = 1.0 / (2.0 * sigma_s * sigma_s);
+  const double inv_c = 1.0 / (2.0 * kernel.sigma_c * kernel.sigma_c),
+               inv_s = 1.0 / (2.0 * kernel.sigma_s * kernel.sigma_s);
+  const double max_range_sq = kernel.max_normal_distance * kernel.max_normal_distance;  // inf: no cut
   // Ws Wr as one exponential of the summed exponents: half the calls (which were 40 % of
   // adaptive's time), the same weight to a few units in the last place.
   auto pair_weight = [&](std::size_t f, uint32_t h) {
-    return std::exp(-((g.centroids[f] - g.centroids[h]).squaredNorm() * inv_c +
-                      (guide[f] - guide[h]).squaredNorm() * inv_s));
+    const double range_sq = (guide[f] - guide[h]).squaredNorm();
+    if (range_sq > max_range_sq) return 0.0;
+    return std::exp(-((g.centroids[f] - g.centroids[h]).squaredNorm() * inv_c + range_sq * inv_s));
   };
   std::vector<Vec3>& area_normals = buffers.area_normals;  // area_g n_g: one gather per neighbour
   area_normals.resize(in.size());

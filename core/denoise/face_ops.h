@@ -3,6 +3,7 @@
 // from filtered normals of Sun et al. 2007.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "denoise/run_control.h"
@@ -38,12 +39,21 @@ struct BilateralBuffers {
   std::vector<double> pair_weights;
 };
 
+// The bilateral filter's weights: Gaussians of sigma_c on the centroid distance and of sigma_s
+// on the normal (guide) difference, and a normal difference beyond which a pair has no weight
+// at all (none by default: the published filters have none).
+struct BilateralKernel {
+  double sigma_c = 1.0;
+  double sigma_s = 0.35;
+  double max_normal_distance = std::numeric_limits<double>::infinity();
+};
+
 // n_f <- normalize(sum_g area_g Ws(|c_f - c_g|) Wr(|guide_f - guide_g|) n_g) over f and its
 // neighbours (Zheng et al. 2011 Eq. 3; with guide = normals it is the plain bilateral filter).
 // Ws Wr is symmetric in f and g: with the ring's twins, each pair's is computed once and
 // written to both of its slots.
 void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const std::vector<Vec3>& guide,
-                           double sigma_c, double sigma_s, int threads, const std::vector<Vec3>& normals_in,
+                           const BilateralKernel& kernel, int threads, const std::vector<Vec3>& normals_in,
                            std::vector<Vec3>& normals_out, BilateralBuffers& buffers);
 
 // What vertex_update_from_normals writes besides the mesh, kept by the caller across passes so

@@ -22,7 +22,7 @@ std::vector<Vec3> bilateral_filter(const FaceRing& ring, const FaceGeometry& g, 
   std::vector<Vec3> normals = g.normals, next(normals.size());
   BilateralBuffers bilateral;
   for (int p = 0; p < passes && !control.cancelled(); ++p) {
-    bilateral_normal_pass(ring, g, normals, sigma_c, sigma_s, threads, normals, next, bilateral);
+    bilateral_normal_pass(ring, g, normals, {sigma_c, sigma_s}, threads, normals, next, bilateral);
     normals.swap(next);
     control.report("denoise", ++step, total);
   }
@@ -187,7 +187,7 @@ StatusOr<DenoiseResult> denoise_guided_normal(const TriMesh& input, const Guided
   for (int it = 0; it < o.normal_iterations; ++it) {
     if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
     guidance_normals(input, setup.ring, g, normals, control.threads, guide);
-    bilateral_normal_pass(neighbourhood, g, guide, o.sigma_c_multiple * unit, o.sigma_s, control.threads,
+    bilateral_normal_pass(neighbourhood, g, guide, {o.sigma_c_multiple * unit, o.sigma_s}, control.threads,
                           normals, next, bilateral);
     normals.swap(next);
     control.report("denoise", ++step, total);

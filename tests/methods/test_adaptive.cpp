@@ -151,6 +151,42 @@ TEST(Adaptive, ResidualRestoreGivesNoNoiseBackOnFlatFaces) {
             evaluate_quality(b.value().mesh, clean).ea_deg + 0.05);
 }
 
+// The Gaussian range weight alone lets the two sides of a crease mix a little in every pass
+// (0.4 % per pair at the octahedron's 109 degrees), and over a run's rounds that rounds the
+// crease; beyond what the noise explains the faces get no weight from each other.
+TEST(Adaptive, RangeCutoffKeepsCreasesSharpWhereTheGaussianAloneRoundsThem) {
+  const TriMesh clean = test::subdivided_octahedron(4);
+  AdaptiveOptions with, without;
+  without.use_range_cutoff = false;
+  for (const double sigma : {0.1, 0.2}) {
+    const TriMesh noisy = test::add_noise(clean, sigma, 41);
+    auto a = denoise_adaptive(noisy, with, {}), b = denoise_adaptive(noisy, without, {});
+    ASSERT_TRUE(a.ok() && b.ok());
+    const QualityFigures q_with = evaluate_quality(a.value().mesh, clean),
+                         q_without = evaluate_quality(b.value().mesh, clean);
+    std::printf("octahedron at %.1f: crease error %.2f deg with the cutoff, %.2f without; Ea %.2f, %.2f\n",
+                sigma, q_with.crease_mae_deg, q_without.crease_mae_deg, q_with.ea_deg, q_without.ea_deg);
+    EXPECT_LT(q_with.crease_mae_deg, 0.7 * q_without.crease_mae_deg);
+    EXPECT_LT(q_with.ea_deg, q_without.ea_deg);
+  }
+}
+
+// The cutoff follows the noise: at a high noise the normals of faces on one flat side differ by
+// as much as a shallow crease would, and none of that is cut, so the filter smooths it as
+// before.
+TEST(Adaptive, RangeCutoffTakesNoNoiseForAFeature) {
+  const TriMesh clean = test::grid_cube(16);
+  const TriMesh noisy = test::add_noise(clean, 0.5, 42);
+  AdaptiveOptions with, without;
+  without.use_range_cutoff = false;
+  auto a = denoise_adaptive(noisy, with, {}), b = denoise_adaptive(noisy, without, {});
+  ASSERT_TRUE(a.ok() && b.ok());
+  const double ea_with = evaluate_quality(a.value().mesh, clean).ea_deg,
+               ea_without = evaluate_quality(b.value().mesh, clean).ea_deg;
+  std::printf("cube at 0.5: Ea %.2f deg with the cutoff, %.2f without\n", ea_with, ea_without);
+  EXPECT_LT(ea_with, 1.02 * ea_without);
+}
+
 TEST(Adaptive, LeavesACleanMeshWhereItIs) {
   const TriMesh clean = test::grid_cube(12);
   auto r = denoise_adaptive(clean, AdaptiveOptions{}, {});
@@ -165,6 +201,9 @@ TEST(Adaptive, RefusesOptionsOutOfRange) {
   EXPECT_EQ(denoise_adaptive(mesh, o, {}).status().code(), StatusCode::kUnprocessable);
   o = AdaptiveOptions{};
   o.vertex_passes = -1;
+  EXPECT_EQ(denoise_adaptive(mesh, o, {}).status().code(), StatusCode::kUnprocessable);
+  o = AdaptiveOptions{};
+  o.range_cutoff = 0.0;
   EXPECT_EQ(denoise_adaptive(mesh, o, {}).status().code(), StatusCode::kUnprocessable);
 }
 
