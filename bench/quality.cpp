@@ -168,6 +168,7 @@ void add_ablation_variants(std::vector<std::pair<std::string, Variant>>& variant
       {"adaptive -spikes", &md::AdaptiveOptions::use_spike_removal},
       {"adaptive -residual", &md::AdaptiveOptions::use_residual_restore},
       {"adaptive -cutoff", &md::AdaptiveOptions::use_range_cutoff},
+      {"adaptive -boundary", &md::AdaptiveOptions::use_moving_boundary},
       {"adaptive -volume", &md::AdaptiveOptions::use_volume_correction}};
   for (const auto& [label, part] : parts) {
     auto without = std::make_shared<md::MethodSpec>(adaptive);

@@ -103,25 +103,6 @@ TriMesh bumpy_sphere(int levels, double bump) {
   return m;
 }
 
-TriMesh folded_sheet(int n, double fold_deg) {
-  const double fold = fold_deg * M_PI / 180.0;
-  TriMesh m;
-  for (int i = 0; i <= n; ++i) {
-    for (int j = 0; j <= n; ++j) {
-      const double x = 2.0 * i / n - 1.0, y = 2.0 * j / n - 1.0;
-      m.positions.push_back(x <= 0 ? Vec3(x, y, 0) : Vec3(x * std::cos(fold), y, x * std::sin(fold)));
-    }
-  }
-  auto id = [&](int i, int j) { return static_cast<uint32_t>(i * (n + 1) + j); };
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  }
-  return m;
-}
-
 TriMesh capped_cylinder(int around, int rings, double length) {
   TriMesh m;
   for (int k = 0; k <= rings; ++k) {
@@ -196,8 +177,8 @@ std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared
   add(organic, "bumpy sphere 2,048 triangles", bumpy_sphere(4, 0.15), 0.2);
 
   const char* fold = "open sheet with a fold";
-  add(fold, "sheet folded 60 deg", folded_sheet(24, 60), 0.2);
-  for (double sigma : {0.2, 0.3}) add(fold, "sheet folded 90 deg", folded_sheet(24, 90), sigma);
+  add(fold, "sheet folded 60 deg", s::folded_sheet(24, 60), 0.2);
+  for (double sigma : {0.2, 0.3}) add(fold, "sheet folded 90 deg", s::folded_sheet(24, 90), sigma);
 
   const char* isotropic = "isotropic noise, sharp shapes";
   for (double sigma : {0.2, 0.3}) add(isotropic, "cube 16x16", s::grid_cube(16), sigma, Noise::kIsotropic);

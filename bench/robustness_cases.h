@@ -22,10 +22,6 @@ struct RobustnessCase {
 // height `bump`: coarse organic detail, most vertices near a dihedral over 30 degrees when coarse.
 TriMesh bumpy_sphere(int levels, double bump);
 
-// The square [-1,1]^2 as an n x n grid (n even), its half x > 0 turned up about the y axis by
-// `fold_deg`: an open sheet with one sharp fold that the boundary crosses at both ends.
-TriMesh folded_sheet(int n, double fold_deg);
-
 // A closed cylinder of radius 1 and length `length`: `around` x `rings` long thin side triangles
 // and fan-triangulated caps (sharp circular rims).
 TriMesh capped_cylinder(int around, int rings, double length);

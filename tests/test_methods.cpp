@@ -81,11 +81,14 @@ TEST(Methods, CancelProgressAndThreadsAreHonouredByEvery) {
   }
 }
 
-TEST(Methods, BoundaryVerticesStayFixedInEvery) {
+// Boundary vertices stay where they are (ALGORITHM.md section 7, and the published methods), but
+// in adaptive, which moves those on a smooth stretch of the border (its own tests, Adaptive.*Boundary*).
+TEST(Methods, BoundaryVerticesStayFixedInEveryMethodButAdaptive) {
   TriMesh open = test::add_noise(test::subdivided_octahedron(3), 0.1, 23);
   open.triangles.erase(open.triangles.begin(), open.triangles.begin() + 4);  // a hole
   const Adjacency adj = build_adjacency(open);
   for (const MethodSpec* spec : all_methods()) {
+    if (spec->name == "adaptive") continue;
     const MethodRequest o{spec, default_params(*spec)};
     const char* m = spec->name.c_str();
     auto r = denoise(open, o);
@@ -131,7 +134,7 @@ TEST(VertexUpdate, MovesEachVertexByTheMeanOfItsFacesPlaneOffsets) {
     normals[f] = (normals[f] + Vec3(0.1, -0.2, 0.3) * static_cast<double>(f % 3)).normalized();
   TriMesh after = before;
   VertexUpdateBuffers buffers;
-  vertex_update_from_normals(after, adj, normals, 2, buffers);
+  vertex_update_from_normals(after, adj, adj.fixed, normals, 2, buffers);
   for (std::size_t v = 0; v < before.vertex_count(); ++v) {
     Vec3 delta = Vec3::Zero();
     const uint32_t b = adj.face_offsets[v], e = adj.face_offsets[v + 1];

@@ -358,6 +358,39 @@ void restore_structured_residual(const std::vector<Vec3>& from, const Adjacency&
   });
 }
 
+// Per vertex, 1 where it is on a boundary and on no non-manifold edge.
+std::vector<uint8_t> boundary_vertices(const Adjacency& adj) {
+  std::vector<uint8_t> boundary(adj.vertex_count(), 0);
+  for (std::size_t v = 0; v < boundary.size(); ++v) {
+    if (!adj.fixed[v]) continue;
+    const auto first = adj.edge_face_count.begin() + adj.neighbor_offsets[v],
+               last = adj.edge_face_count.begin() + adj.neighbor_offsets[v + 1];
+    boundary[v] = std::all_of(first, last, [](uint32_t faces) { return faces <= 2; });
+  }
+  return boundary;
+}
+
+// The vertices the round's update must not move: non-manifold ones, and boundary ones whose
+// faces meet at a feature (two of their filtered normals further apart than `feature_distance`).
+// Any other boundary vertex goes to the planes of its own faces like an interior one: those lie
+// on its side of the boundary, and the update moves it along their normals, not across the
+// boundary. Where its faces meet at a feature, the planes meet in a line that nothing holds it
+// on (an open box's rim corners drifted 16 % further from the box than any noisy vertex was).
+void hold_vertices(const Adjacency& adj, const std::vector<uint8_t>& boundary,
+                   const std::vector<Vec3>& normals, double feature_distance, int threads,
+                   std::vector<uint8_t>& held) {
+  held.resize(adj.vertex_count());
+  parallel_for(held.size(), threads, [&](std::size_t v) {
+    held[v] = adj.fixed[v];
+    if (!boundary[v]) return;
+    const uint32_t b = adj.face_offsets[v], e = adj.face_offsets[v + 1];
+    for (uint32_t s = b; s < e; ++s)
+      for (uint32_t t = s + 1; t < e; ++t)
+        if ((normals[adj.face_ids[s]] - normals[adj.face_ids[t]]).norm() > feature_distance) return;
+    held[v] = 0;
+  });
+}
+
 }  // namespace
 
 StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOptions& o,
@@ -377,9 +410,12 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
       std::max(noise_from_geometry(input, adj, setup.geometry, o.use_second_difference_noise, threads),
                kNoiseFloor * setup.unit);
   const double target = o.discrepancy * noise;
+  // Normals further apart than this are on two sides of a feature (AdaptiveOptions::range_cutoff).
+  const double feature_distance = std::max(o.range_cutoff * o.sigma_s, o.noise_cutoff * noise / setup.unit);
   BilateralKernel kernel{setup.unit, o.sigma_s};
-  if (o.use_range_cutoff)
-    kernel.max_normal_distance = std::max(o.range_cutoff * o.sigma_s, o.noise_cutoff * noise / setup.unit);
+  if (o.use_range_cutoff) kernel.max_normal_distance = feature_distance;
+  const std::vector<uint8_t> boundary =
+      o.use_moving_boundary ? boundary_vertices(adj) : std::vector<uint8_t>(adj.vertex_count(), 0);
   const double input_volume = signed_volume(input);
 
   TriMesh mesh = input;
@@ -388,6 +424,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   const std::vector<Vec3> start_positions = mesh.positions;  // the discrepancy is measured from here
   FaceGeometry& g = setup.geometry;
   std::vector<Vec3> normals, next, before;  // kept across rounds: no round allocates
+  std::vector<uint8_t> held;
   BilateralBuffers bilateral;
   VertexUpdateBuffers buffers;
   std::vector<double> convergence;
@@ -405,7 +442,9 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
       normals.swap(next);
     }
     before = mesh.positions;
-    for (int p = 0; p < o.vertex_passes; ++p) vertex_update_from_normals(mesh, adj, normals, team, buffers);
+    hold_vertices(adj, boundary, normals, feature_distance, team, held);
+    for (int p = 0; p < o.vertex_passes; ++p)
+      vertex_update_from_normals(mesh, adj, held, normals, team, buffers);
     const bool reached =
         o.use_discrepancy_stop && rms_movement(start_positions, mesh.positions, adj) >= target;
     if (reached) land_on_target(start_positions, before, target, adj, mesh.positions);

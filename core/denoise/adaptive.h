@@ -8,6 +8,10 @@
 //  - the noise along the normal is estimated robustly (estimate_normal_noise);
 //  - impulse spikes (vertices far off the plane their flat surroundings continue, measured in
 //    that noise) are projected back first, since the bilateral filter would keep them;
+//  - boundary vertices move like interior ones, to the planes of their own faces, except where
+//    those faces meet at a feature (nothing would hold the vertex along it); ntf, after
+//    ALGORITHM.md section 7, holds every boundary vertex, which leaves an open scan's border as
+//    noisy as it came;
 //  - the iterations stop by the discrepancy principle: once the vertices have moved (RMS) by
 //    `discrepancy` x the noise, landing exactly on that amount;
 //  - what the filter removed and the noise cannot explain is given back: the removed offsets
@@ -48,6 +52,7 @@ struct AdaptiveOptions {
   bool use_spike_removal = true;      // false: no impulse pre-pass
   bool use_residual_restore = true;   // false: keep all the filter removed
   bool use_range_cutoff = true;       // false: every pair weighted by the Gaussians alone
+  bool use_moving_boundary = true;    // false: every boundary vertex held fixed, as ntf holds it
   bool use_volume_correction = true;  // false: no final volume restoration
 };
 

@@ -116,8 +116,9 @@ void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const st
   });
 }
 
-void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& face_normals,
-                                int threads, VertexUpdateBuffers& buffers) {
+void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::vector<uint8_t>& held,
+                                const std::vector<Vec3>& face_normals, int threads,
+                                VertexUpdateBuffers& buffers) {
   std::vector<Vec4>& planes = buffers.planes;
   std::vector<Vec3>& next = buffers.next;
   planes.resize(mesh.face_count());
@@ -133,7 +134,7 @@ void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::
   parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
     const Vec3& p = mesh.positions[v];
     const uint32_t b = adj.face_offsets[v], e = adj.face_offsets[v + 1];
-    if (adj.fixed[v] || b == e) {
+    if (held[v] || b == e) {
       next[v] = p;
       return;
     }

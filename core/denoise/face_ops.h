@@ -65,10 +65,12 @@ struct VertexUpdateBuffers {
 };
 
 // One vertex update towards the planes of the filtered normals (Sun et al. 2007):
-// V_i += (1/|F_i|) sum_{f in F_i} n_f (n_f . (c_f - V_i)); fixed vertices do not move. Each
-// face's plane is computed once per pass, not once per corner.
-void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& face_normals,
-                                int threads, VertexUpdateBuffers& buffers);
+// V_i += (1/|F_i|) sum_{f in F_i} n_f (n_f . (c_f - V_i)); the vertices `held` (adj.fixed, or a
+// method's own choice) do not move. Each face's plane is computed once per pass, not once per
+// corner.
+void vertex_update_from_normals(TriMesh& mesh, const Adjacency& adj, const std::vector<uint8_t>& held,
+                                const std::vector<Vec3>& face_normals, int threads,
+                                VertexUpdateBuffers& buffers);
 
 // What the normal filters set up once: adjacency, face ring, face geometry of the input, and
 // the mean distance between centroids of edge-adjacent faces (the unit of their sigmas).

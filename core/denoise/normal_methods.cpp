@@ -37,7 +37,7 @@ StatusOr<DenoiseResult> vertex_updates(TriMesh mesh, const Adjacency& adj, const
   for (int it = 0; it < iterations; ++it) {
     if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
     const std::vector<Vec3> before = mesh.positions;
-    vertex_update_from_normals(mesh, adj, normals, control.threads, buffers);
+    vertex_update_from_normals(mesh, adj, adj.fixed, normals, control.threads, buffers);
     convergence.push_back(mean_displacement(before, mesh.positions));
     control.report("denoise", ++step, total);
   }

@@ -148,6 +148,25 @@ TriMesh grid_cube(int n) {
   return m;
 }
 
+TriMesh folded_sheet(int n, double fold_deg) {
+  const double fold = fold_deg * M_PI / 180.0;
+  TriMesh m;
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      const double x = 2.0 * i / n - 1.0, y = 2.0 * j / n - 1.0;
+      m.positions.push_back(x <= 0 ? Vec3(x, y, 0) : Vec3(x * std::cos(fold), y, x * std::sin(fold)));
+    }
+  }
+  auto id = [&](int i, int j) { return static_cast<uint32_t>(i * (n + 1) + j); };
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  return m;
+}
+
 TriMesh torus(double R, double r, int u, int v) {
   TriMesh m;
   for (int i = 0; i < u; ++i) {

@@ -9,6 +9,7 @@
 #include "eval/metrics.h"
 #include "helpers.h"
 #include "mesh/adjacency.h"
+#include "mesh/shapes.h"
 
 namespace md {
 namespace {
@@ -185,6 +186,58 @@ TEST(Adaptive, RangeCutoffTakesNoNoiseForAFeature) {
                ea_without = evaluate_quality(b.value().mesh, clean).ea_deg;
   std::printf("cube at 0.5: Ea %.2f deg with the cutoff, %.2f without\n", ea_with, ea_without);
   EXPECT_LT(ea_with, 1.02 * ea_without);
+}
+
+double rms_boundary_height(const TriMesh& mesh, const Adjacency& adj) {
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    if (!adj.fixed[v]) continue;
+    sum += mesh.positions[v].z() * mesh.positions[v].z();
+    ++count;
+  }
+  return std::sqrt(sum / static_cast<double>(count));
+}
+
+// ntf holds a boundary vertex where the noise left it; adaptive moves it to its faces' planes
+// like any other, so an open scan's border comes out as smooth as its inside.
+TEST(Adaptive, MovesBoundaryVerticesOnASmoothBorderToTheSurface) {
+  const TriMesh clean = shapes::folded_sheet(16, 0);
+  const TriMesh noisy = test::add_noise(clean, 0.2, 43);
+  const Adjacency adj = build_adjacency(noisy);
+  AdaptiveOptions with, without;
+  without.use_moving_boundary = false;
+  auto a = denoise_adaptive(noisy, with, {}), b = denoise_adaptive(noisy, without, {});
+  ASSERT_TRUE(a.ok() && b.ok());
+  const double moved = rms_boundary_height(a.value().mesh, adj),
+               held = rms_boundary_height(b.value().mesh, adj);
+  std::printf(
+      "open sheet: boundary vertices %.4f off the plane (RMS) when they move, %.4f held (input %.4f)\n",
+      moved, held, rms_boundary_height(noisy, adj));
+  EXPECT_LT(moved, 0.5 * held);
+  EXPECT_LT(evaluate_quality(a.value().mesh, clean).ea_deg, evaluate_quality(b.value().mesh, clean).ea_deg);
+}
+
+// Where a boundary vertex's faces meet at a feature (the fold's two ends), their planes meet in a
+// line that nothing would hold it on: it stays where it was.
+TEST(Adaptive, HoldsBoundaryVerticesWhereTheirFacesMeetAtAFeature) {
+  const TriMesh noisy = test::add_noise(shapes::folded_sheet(16, 60), 0.1, 44);
+  auto r = denoise_adaptive(noisy, AdaptiveOptions{}, {});
+  ASSERT_TRUE(r.ok());
+  const Adjacency adj = build_adjacency(noisy);
+  const TriMesh clean = shapes::folded_sheet(16, 60);
+  int fold_ends = 0, moved = 0;
+  for (std::size_t v = 0; v < noisy.vertex_count(); ++v) {
+    if (!adj.fixed[v]) continue;
+    if (clean.positions[v].x() == 0.0) {
+      ++fold_ends;
+      EXPECT_EQ(r.value().mesh.positions[v], noisy.positions[v]) << v;
+    } else {
+      moved += r.value().mesh.positions[v] != noisy.positions[v];
+    }
+  }
+  EXPECT_EQ(fold_ends, 2);
+  EXPECT_GT(moved, 50);
 }
 
 TEST(Adaptive, LeavesACleanMeshWhereItIs) {
