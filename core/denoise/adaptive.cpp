@@ -375,7 +375,8 @@ std::vector<uint8_t> boundary_vertices(const Adjacency& adj) {
 // Any other boundary vertex goes to the planes of its own faces like an interior one: those lie
 // on its side of the boundary, and the update moves it along their normals, not across the
 // boundary. Where its faces meet at a feature, the planes meet in a line that nothing holds it
-// on (an open box's rim corners drifted 16 % further from the box than any noisy vertex was).
+// on (with every boundary vertex moving, the open box's Hd_sym rose from 36.25 to 41.95e-3,
+// above the noisy input's).
 void hold_vertices(const Adjacency& adj, const std::vector<uint8_t>& boundary,
                    const std::vector<Vec3>& normals, double feature_distance, int threads,
                    std::vector<uint8_t>& held) {

@@ -4,7 +4,7 @@
 //  - two faces whose normals differ by more than noise of the estimated size explains (and by
 //    more than 2.5 range sigmas) are on two sides of a feature: they get no weight from each
 //    other, where the Gaussian alone gives 1-2 % per pass across a 60-110 degree crease, which
-//    over the 50-60 rounds of a run rounds it (a 60 degree fold came out at 50);
+//    over the 50-60 rounds of a run rounds it (a 60 degree fold came out at about 50);
 //  - the noise along the normal is estimated robustly (estimate_normal_noise);
 //  - impulse spikes (vertices far off the plane their flat surroundings continue, measured in
 //    that noise) are projected back first, since the bilateral filter would keep them;

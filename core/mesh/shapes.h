@@ -27,6 +27,7 @@ TriMesh grid_cube(int n);
 // The square [-1,1]^2 as an n x n grid (n even), its half x > 0 turned up about the y axis by
 // `fold_deg`: an open sheet with one sharp fold that the boundary crosses at both ends.
 TriMesh folded_sheet(int n, double fold_deg);
+
 // Torus with major radius R, minor radius r, `u` x `v` vertices.
 TriMesh torus(double R, double r, int u, int v);
 
