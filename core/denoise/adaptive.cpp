@@ -416,7 +416,9 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   BilateralKernel kernel{setup.unit, o.sigma_s};
   if (o.use_range_cutoff) kernel.max_normal_distance = feature_distance;
   const std::vector<uint8_t> boundary =
-      o.use_moving_boundary ? boundary_vertices(adj) : std::vector<uint8_t>(adj.vertex_count(), 0);
+      o.use_moving_boundary ? boundary_vertices(adj) : std::vector<uint8_t>();
+  // A closed mesh (the usual case) has none: its update holds adj.fixed, with no pass per round.
+  const bool moving_boundary = std::find(boundary.begin(), boundary.end(), 1) != boundary.end();
   const double input_volume = signed_volume(input);
 
   TriMesh mesh = input;
@@ -443,9 +445,9 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
       normals.swap(next);
     }
     before = mesh.positions;
-    hold_vertices(adj, boundary, normals, feature_distance, team, held);
+    if (moving_boundary) hold_vertices(adj, boundary, normals, feature_distance, team, held);
     for (int p = 0; p < o.vertex_passes; ++p)
-      vertex_update_from_normals(mesh, adj, held, normals, team, buffers);
+      vertex_update_from_normals(mesh, adj, moving_boundary ? held : adj.fixed, normals, team, buffers);
     const bool reached =
         o.use_discrepancy_stop && rms_movement(start_positions, mesh.positions, adj) >= target;
     if (reached) land_on_target(start_positions, before, target, adj, mesh.positions);
