@@ -169,6 +169,7 @@ void add_ablation_variants(std::vector<std::pair<std::string, Variant>>& variant
       {"adaptive -residual", &md::AdaptiveOptions::use_residual_restore},
       {"adaptive -cutoff", &md::AdaptiveOptions::use_range_cutoff},
       {"adaptive -boundary", &md::AdaptiveOptions::use_moving_boundary},
+      {"adaptive -unfold", &md::AdaptiveOptions::use_fold_repair},
       {"adaptive -volume", &md::AdaptiveOptions::use_volume_correction}};
   for (const auto& [label, part] : parts) {
     auto without = std::make_shared<md::MethodSpec>(adaptive);

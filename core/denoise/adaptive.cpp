@@ -392,6 +392,68 @@ void hold_vertices(const Adjacency& adj, const std::vector<uint8_t>& boundary,
   });
 }
 
+// A fold: a face whose normal has turned by more than 90 degrees from the area-weighted sum of
+// the normals of its ring (the faces sharing a vertex with it), where that ring agrees on a side
+// (the sum at least kRingAgreement x the ring's area). No surface feature looks like that: a face
+// on a crease or at a corner has neighbours on its own side, and where a sharp blade's two sides
+// cancel in a small ring (at its end on a border) the ring does not agree. Noise of about half the
+// edge length on a coarse curved mesh makes folds, by pushing a vertex past its neighbours along
+// the surface; neither the filter (the range weight keeps the folded normal) nor the vertex update
+// (which moves vertices along the normals only) undoes them.
+constexpr double kRingAgreement = 0.5;
+constexpr int kUnfoldPasses = 10;  // the passes stop once no face is folded: 2-3 do it on the corpus
+
+// Marks the folded faces of the mesh whose geometry `g` holds; returns their number.
+std::size_t mark_folded_faces(const FaceRing& ring, const FaceGeometry& g, int threads,
+                              std::vector<uint8_t>& folded) {
+  folded.resize(g.normals.size());
+  parallel_for(folded.size(), threads, [&](std::size_t f) {
+    Vec3 around = Vec3::Zero();
+    double area = 0.0;
+    for (uint32_t s = ring.offsets[f]; s < ring.offsets[f + 1]; ++s) {
+      around += g.areas[ring.faces[s]] * g.normals[ring.faces[s]];
+      area += g.areas[ring.faces[s]];
+    }
+    folded[f] = g.normals[f].dot(around) < 0.0 && around.norm() > kRingAgreement * area;
+  });
+  return static_cast<std::size_t>(std::count(folded.begin(), folded.end(), uint8_t{1}));
+}
+
+// Moves each free vertex of a folded face to the centroid of its 1-ring, within its tangent
+// plane (the area-weighted normal of its unfolded faces), in Jacobi passes until no face is
+// folded. The move is along the surface: the folded faces' normals come right while the
+// distance to the surface stays as it was.
+void unfold_faces(const Adjacency& adj, const FaceRing& ring, int threads, FaceGeometry& g, TriMesh& mesh) {
+  std::vector<uint8_t> folded;
+  std::vector<Vec3> next;
+  for (int pass = 0; pass < kUnfoldPasses; ++pass) {
+    compute_face_geometry(mesh, threads, g);
+    if (mark_folded_faces(ring, g, threads, folded) == 0) return;
+    next = mesh.positions;
+    parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
+      if (adj.fixed[v]) return;
+      bool on_fold = false;
+      Vec3 normal = Vec3::Zero();
+      for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s) {
+        const uint32_t f = adj.face_ids[s];
+        if (folded[f])
+          on_fold = true;
+        else
+          normal += g.areas[f] * g.normals[f];
+      }
+      const double length = normal.norm();
+      if (!on_fold || !(length > 0.0)) return;
+      normal /= length;
+      const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
+      Vec3 centroid = Vec3::Zero();
+      for (uint32_t s = b; s < e; ++s) centroid += mesh.positions[adj.neighbors[s]];
+      const Vec3 to_centroid = centroid / static_cast<double>(e - b) - mesh.positions[v];
+      next[v] = mesh.positions[v] + to_centroid - normal.dot(to_centroid) * normal;
+    });
+    mesh.positions.swap(next);
+  }
+}
+
 }  // namespace
 
 StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOptions& o,
@@ -461,6 +523,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   bilateral = {};
   buffers = {};
   if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+  if (o.use_fold_repair) unfold_faces(adj, setup.ring, threads, g, mesh);
   if (o.use_residual_restore) restore_structured_residual(start_positions, adj, noise, threads, g, mesh);
   if (o.use_volume_correction && is_closed(adj)) restore_volume(mesh, adj, input_volume, threads);
   return finish_result(std::move(mesh), std::move(convergence), since(start));

@@ -14,6 +14,10 @@
 //    noisy as it came;
 //  - the iterations stop by the discrepancy principle: once the vertices have moved (RMS) by
 //    `discrepancy` x the noise, landing exactly on that amount;
+//  - faces that the noise folded over (a normal turned by more than 90 degrees from the side
+//    its neighbours agree on) are unfolded by moving their vertices along the surface, which
+//    neither the filter nor the update does: at noise of half the edge length, 4-6 % of the
+//    corpus torus's and bunny's faces came out folded without it;
 //  - what the filter removed and the noise cannot explain is given back: the removed offsets
 //    along the normals, averaged over two rings, beyond twice what averaged noise would leave
 //    (the filter's shrinkage of detail and features is smooth, noise is not);
@@ -53,6 +57,7 @@ struct AdaptiveOptions {
   bool use_residual_restore = true;   // false: keep all the filter removed
   bool use_range_cutoff = true;       // false: every pair weighted by the Gaussians alone
   bool use_moving_boundary = true;    // false: every boundary vertex held fixed, as ntf holds it
+  bool use_fold_repair = true;        // false: folded faces stay folded
   bool use_volume_correction = true;  // false: no final volume restoration
 };
 

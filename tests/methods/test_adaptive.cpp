@@ -62,6 +62,7 @@ TEST(Adaptive, StopsWhenTheMeshHasMovedByTheDiscrepancyTimesTheNoise) {
   o.use_volume_correction = false;  // so that the movement is the iterations' own
   o.use_spike_removal = false;
   o.use_residual_restore = false;
+  o.use_fold_repair = false;
   auto r = denoise_adaptive(noisy, o, {});
   ASSERT_TRUE(r.ok());
   ASSERT_LT(r.value().iterations_run, o.max_outer_iterations);
@@ -238,6 +239,90 @@ TEST(Adaptive, HoldsBoundaryVerticesWhereTheirFacesMeetAtAFeature) {
   }
   EXPECT_EQ(fold_ends, 2);
   EXPECT_GT(moved, 50);
+}
+
+// Faces whose normal the noise turned past 90 degrees from every neighbour's side are folded
+// over along the surface; the filter keeps their normals and the update moves vertices only
+// along the normals, so without the unfold pass they stay folded.
+TEST(Adaptive, UnfoldsAVertexPushedAlongAFlatSheetPastItsNeighbour) {
+  const TriMesh clean = shapes::folded_sheet(8, 0);  // 9 x 9 vertices, spacing 0.25, in z = 0
+  TriMesh pushed = clean;
+  std::size_t centre = 0;
+  for (std::size_t v = 0; v < clean.vertex_count(); ++v)
+    if (clean.positions[v].norm() < clean.positions[centre].norm()) centre = v;
+  pushed.positions[centre].x() += 1.5 * 0.25;
+  ASSERT_GT(evaluate_quality(pushed, clean).flipped_faces, 0u);
+  AdaptiveOptions with, without;
+  without.use_fold_repair = false;
+  auto a = denoise_adaptive(pushed, with, {}), b = denoise_adaptive(pushed, without, {});
+  ASSERT_TRUE(a.ok() && b.ok());
+  const QualityFigures unfolded = evaluate_quality(a.value().mesh, clean);
+  std::printf("pushed vertex: %zu faces folded without the pass, %zu with; it ends %.3f from its place\n",
+              evaluate_quality(b.value().mesh, clean).flipped_faces, unfolded.flipped_faces,
+              (a.value().mesh.positions[centre] - clean.positions[centre]).norm());
+  EXPECT_GT(evaluate_quality(b.value().mesh, clean).flipped_faces, 0u);
+  EXPECT_EQ(unfolded.flipped_faces, 0u);
+  EXPECT_LT((a.value().mesh.positions[centre] - clean.positions[centre]).norm(), 0.5 * 0.25);
+  for (const Vec3& p : a.value().mesh.positions) EXPECT_EQ(p.z(), 0.0);  // along the surface only
+}
+
+TEST(Adaptive, UnfoldsWhatHeavyNoiseFoldsOnACoarseCurvedMeshWithoutMovingItOffTheSurface) {
+  const TriMesh clean = test::torus(1.0, 0.4, 24, 12);
+  const TriMesh noisy = shapes::add_normal_noise(clean, 0.5, 45);
+  AdaptiveOptions with, without;
+  without.use_fold_repair = false;
+  auto a = denoise_adaptive(noisy, with, {}), b = denoise_adaptive(noisy, without, {});
+  ASSERT_TRUE(a.ok() && b.ok());
+  const QualityFigures unfolded = evaluate_quality(a.value().mesh, clean),
+                       folded = evaluate_quality(b.value().mesh, clean);
+  std::printf("coarse torus at 0.5: folded faces %zu -> %zu, Ea %.2f -> %.2f, Ev %.3f -> %.3f (1e-3)\n",
+              folded.flipped_faces, unfolded.flipped_faces, folded.ea_deg, unfolded.ea_deg, 1e3 * folded.ev,
+              1e3 * unfolded.ev);
+  EXPECT_GT(folded.flipped_faces, 10u);
+  EXPECT_LT(unfolded.flipped_faces, folded.flipped_faces / 4);
+  EXPECT_LT(unfolded.ea_deg, folded.ea_deg);
+  EXPECT_LT(unfolded.ev, 1.02 * folded.ev);
+}
+
+// A face on a crease or at a corner has neighbours on its own side: even a 30 degree blade and an
+// octahedron's apexes are left as the method leaves them without the pass.
+// The torus's surface at p: distance to the tube's core circle minus the tube radius.
+double torus_distance(const Vec3& p, double major, double minor) {
+  return std::abs(std::hypot(std::hypot(p.x(), p.y()) - major, p.z()) - minor);
+}
+
+// The move is within the tangent plane: on a coarse curved mesh the 1-ring's centroid lies well
+// inside the surface (here 0.08, a third of an edge), the vertex does not follow it there.
+TEST(Adaptive, UnfoldsAlongTheSurfaceOfACoarseCurvedMesh) {
+  const TriMesh clean = test::torus(1.0, 0.4, 24, 12);
+  TriMesh pushed = clean;
+  std::size_t outer = 0;  // a vertex on the outer equator
+  for (std::size_t v = 0; v < clean.vertex_count(); ++v)
+    if (clean.positions[v].x() > clean.positions[outer].x()) outer = v;
+  pushed.positions[outer].y() += 1.5 * (2.0 * M_PI * 1.4 / 24.0);
+  ASSERT_GT(evaluate_quality(pushed, clean).flipped_faces, 0u);
+  auto r = denoise_adaptive(pushed, AdaptiveOptions{}, {});
+  ASSERT_TRUE(r.ok());
+  std::printf("pushed on the torus: %zu faces folded after, %.4f off the surface (pushed: %.4f)\n",
+              evaluate_quality(r.value().mesh, clean).flipped_faces,
+              torus_distance(r.value().mesh.positions[outer], 1.0, 0.4),
+              torus_distance(pushed.positions[outer], 1.0, 0.4));
+  EXPECT_EQ(evaluate_quality(r.value().mesh, clean).flipped_faces, 0u);
+  EXPECT_LT(torus_distance(r.value().mesh.positions[outer], 1.0, 0.4),
+            0.2 * torus_distance(pushed.positions[outer], 1.0, 0.4));
+}
+
+TEST(Adaptive, TakesNoFeatureForAFold) {
+  const TriMesh meshes[] = {shapes::folded_sheet(16, 150), test::subdivided_octahedron(3),
+                            test::grid_cube(8)};
+  for (const TriMesh& mesh : meshes) {
+    const TriMesh noisy = test::add_noise(mesh, 0.1, 46);
+    AdaptiveOptions without;
+    without.use_fold_repair = false;
+    auto a = denoise_adaptive(noisy, AdaptiveOptions{}, {}), b = denoise_adaptive(noisy, without, {});
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_EQ(a.value().mesh.positions, b.value().mesh.positions);
+  }
 }
 
 TEST(Adaptive, LeavesACleanMeshWhereItIs) {
