@@ -419,9 +419,41 @@ std::size_t mark_folded_faces(const FaceRing& ring, const FaceGeometry& g, int t
   return static_cast<std::size_t>(std::count(folded.begin(), folded.end(), uint8_t{1}));
 }
 
-// Moves each free vertex of a folded face to the centroid of its 1-ring, within its tangent
-// plane (the area-weighted normal of its unfolded faces), in Jacobi passes until no face is
-// folded. The move is along the surface: the folded faces' normals come right while the
+// The unfolding move of a vertex of a folded face: towards the centroid of its 1-ring, along
+// the directions that none of its unfolded faces' planes holds. Those are the directions that
+// carry less than kHeldShare of the tensor sum_f n_f n_f^T / count over those faces: the tangent
+// plane on a smooth surface, the crease line on a crease, none at a corner, so that the move
+// never cuts into a feature. It counts faces rather than area, since a fold squeezes faces to
+// slivers (by area, an edge vertex of the corpus cube at sigma 0.2 was pulled 0.05 off its
+// crease); the folded faces themselves are left out, their planes being the noise's.
+constexpr double kHeldShare = 0.2;
+
+Vec3 unfolding_move(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g,
+                    const std::vector<uint8_t>& folded, std::size_t v) {
+  Eigen::Matrix3d tensor = Eigen::Matrix3d::Zero();
+  int unfolded = 0;
+  for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s) {
+    const uint32_t f = adj.face_ids[s];
+    if (folded[f]) continue;
+    tensor.noalias() += g.normals[f] * g.normals[f].transpose();
+    ++unfolded;
+  }
+  if (unfolded == 0) return Vec3::Zero();
+  const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
+  Vec3 centroid = Vec3::Zero();
+  for (uint32_t s = b; s < e; ++s) centroid += mesh.positions[adj.neighbors[s]];
+  Vec3 move = centroid / static_cast<double>(e - b) - mesh.positions[v];
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+  solver.computeDirect(tensor / static_cast<double>(unfolded));
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 direction = solver.eigenvectors().col(k);
+    if (solver.eigenvalues()(k) > kHeldShare) move -= direction.dot(move) * direction;
+  }
+  return move;
+}
+
+// Moves each free vertex of a folded face by its unfolding move, in Jacobi passes until no face
+// is folded. The move is along the surface: the folded faces' normals come right while the
 // distance to the surface stays as it was.
 void unfold_faces(const Adjacency& adj, const FaceRing& ring, int threads, FaceGeometry& g, TriMesh& mesh) {
   std::vector<uint8_t> folded;
@@ -431,24 +463,10 @@ void unfold_faces(const Adjacency& adj, const FaceRing& ring, int threads, FaceG
     if (mark_folded_faces(ring, g, threads, folded) == 0) return;
     next = mesh.positions;
     parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
-      if (adj.fixed[v]) return;
-      bool on_fold = false;
-      Vec3 normal = Vec3::Zero();
-      for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s) {
-        const uint32_t f = adj.face_ids[s];
-        if (folded[f])
-          on_fold = true;
-        else
-          normal += g.areas[f] * g.normals[f];
-      }
-      const double length = normal.norm();
-      if (!on_fold || !(length > 0.0)) return;
-      normal /= length;
-      const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
-      Vec3 centroid = Vec3::Zero();
-      for (uint32_t s = b; s < e; ++s) centroid += mesh.positions[adj.neighbors[s]];
-      const Vec3 to_centroid = centroid / static_cast<double>(e - b) - mesh.positions[v];
-      next[v] = mesh.positions[v] + to_centroid - normal.dot(to_centroid) * normal;
+      const auto first = adj.face_ids.begin() + adj.face_offsets[v],
+                 last = adj.face_ids.begin() + adj.face_offsets[v + 1];
+      if (!adj.fixed[v] && std::any_of(first, last, [&](uint32_t f) { return folded[f] != 0; }))
+        next[v] = mesh.positions[v] + unfolding_move(mesh, adj, g, folded, v);
     });
     mesh.positions.swap(next);
   }

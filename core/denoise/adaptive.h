@@ -15,9 +15,10 @@
 //  - the iterations stop by the discrepancy principle: once the vertices have moved (RMS) by
 //    `discrepancy` x the noise, landing exactly on that amount;
 //  - faces that the noise folded over (a normal turned by more than 90 degrees from the side
-//    its neighbours agree on) are unfolded by moving their vertices along the surface, which
-//    neither the filter nor the update does: at noise of half the edge length, 4-6 % of the
-//    corpus torus's and bunny's faces came out folded without it;
+//    its neighbours agree on) are unfolded after the rounds by moving their vertices along the
+//    surface (within the tangent plane, along a crease, not at a corner), which neither the
+//    filter nor the update does: at noise of half the edge length, 4-6 % of the corpus torus's
+//    and bunny's faces came out folded without it;
 //  - what the filter removed and the noise cannot explain is given back: the removed offsets
 //    along the normals, averaged over two rings, beyond twice what averaged noise would leave
 //    (the filter's shrinkage of detail and features is smooth, noise is not);

@@ -284,6 +284,32 @@ TEST(Adaptive, UnfoldsWhatHeavyNoiseFoldsOnACoarseCurvedMeshWithoutMovingItOffTh
   EXPECT_LT(unfolded.ev, 1.02 * folded.ev);
 }
 
+// Where a folded face touches a crease, the crease's vertices move only along it: a vertex of a
+// cube's side pushed past the top edge folds faces on both sides of that edge.
+TEST(Adaptive, UnfoldsNextToACreaseWithoutCuttingIntoIt) {
+  const TriMesh clean = test::grid_cube(8);  // spacing 0.25
+  TriMesh pushed = clean;
+  std::size_t below_edge = 0;
+  for (std::size_t v = 0; v < clean.vertex_count(); ++v)
+    if ((clean.positions[v] - Vec3(-1.0, 0.25, 0.75)).norm() < 1e-9) below_edge = v;
+  ASSERT_EQ(clean.positions[below_edge], Vec3(-1.0, 0.25, 0.75));
+  pushed.positions[below_edge].z() += 1.5 * 0.25;
+  ASSERT_GT(evaluate_quality(pushed, clean).flipped_faces, 0u);
+  auto r = denoise_adaptive(pushed, AdaptiveOptions{}, {});
+  ASSERT_TRUE(r.ok());
+  const TriMesh& out = r.value().mesh;
+  double off_crease = 0.0;
+  for (std::size_t v = 0; v < clean.vertex_count(); ++v) {
+    const Vec3& p = clean.positions[v];
+    if (p.x() == -1.0 && p.z() == 1.0)
+      off_crease = std::max(off_crease, std::hypot(out.positions[v].x() + 1.0, out.positions[v].z() - 1.0));
+  }
+  std::printf("pushed past an edge: %zu faces folded after; the edge's vertices %.2e off it\n",
+              evaluate_quality(out, clean).flipped_faces, off_crease);
+  EXPECT_EQ(evaluate_quality(out, clean).flipped_faces, 0u);
+  EXPECT_LT(off_crease, 1e-3);
+}
+
 // A face on a crease or at a corner has neighbours on its own side: even a 30 degree blade and an
 // octahedron's apexes are left as the method leaves them without the pass.
 // The torus's surface at p: distance to the tube's core circle minus the tube radius.
