@@ -310,8 +310,6 @@ TEST(Adaptive, UnfoldsNextToACreaseWithoutCuttingIntoIt) {
   EXPECT_LT(off_crease, 1e-3);
 }
 
-// A face on a crease or at a corner has neighbours on its own side: even a 30 degree blade and an
-// octahedron's apexes are left as the method leaves them without the pass.
 // The torus's surface at p: distance to the tube's core circle minus the tube radius.
 double torus_distance(const Vec3& p, double major, double minor) {
   return std::abs(std::hypot(std::hypot(p.x(), p.y()) - major, p.z()) - minor);
@@ -338,6 +336,8 @@ TEST(Adaptive, UnfoldsAlongTheSurfaceOfACoarseCurvedMesh) {
             0.2 * torus_distance(pushed.positions[outer], 1.0, 0.4));
 }
 
+// A face on a crease or at a corner has neighbours on its own side: a 30 degree blade, an
+// octahedron's apexes and a cube's corners, under noise, come out as without the pass.
 TEST(Adaptive, TakesNoFeatureForAFold) {
   const TriMesh meshes[] = {shapes::folded_sheet(16, 150), test::subdivided_octahedron(3),
                             test::grid_cube(8)};
