@@ -26,6 +26,20 @@ double rms_distance(const TriMesh& a, const TriMesh& b) {
   return std::sqrt(sum / static_cast<double>(a.vertex_count()));
 }
 
+// The method's output on `input` with its defaults, and with one of its parts switched off.
+struct WithAndWithout {
+  TriMesh with, without;
+};
+WithAndWithout run_with_and_without(const TriMesh& input, bool AdaptiveOptions::*part) {
+  AdaptiveOptions without;
+  without.*part = false;
+  auto a = denoise_adaptive(input, AdaptiveOptions{}, {}), b = denoise_adaptive(input, without, {});
+  EXPECT_TRUE(a.ok()) << a.status().message();
+  EXPECT_TRUE(b.ok()) << b.status().message();
+  if (!a.ok() || !b.ok()) return {};
+  return {std::move(a).value().mesh, std::move(b).value().mesh};
+}
+
 // The estimate reads low by 5-20 %: the noisy normals lean with the noise and absorb part of
 // it (more at higher noise). The discrepancy factor is chosen on top of that (README).
 TEST(Adaptive, NoiseEstimateFindsTheNormalPartOfKnownNoiseOnFlatAndCurvedShapes) {
@@ -77,12 +91,10 @@ TEST(Adaptive, SpikePassRemovesImpulseNoiseThatTheFilterAloneKeeps) {
   const TriMesh clean = test::grid_cube(16);
   const TriMesh spiky = shapes::add_spikes(clean, 0.1, 1.0, 33);
   const double noisy_ea = evaluate_quality(spiky, clean).ea_deg;
-  AdaptiveOptions with, without;
-  without.use_spike_removal = false;
-  auto a = denoise_adaptive(spiky, with, {}), b = denoise_adaptive(spiky, without, {});
-  ASSERT_TRUE(a.ok() && b.ok());
-  const double ea_with = evaluate_quality(a.value().mesh, clean).ea_deg;
-  const double ea_without = evaluate_quality(b.value().mesh, clean).ea_deg;
+  const WithAndWithout runs = run_with_and_without(spiky, &AdaptiveOptions::use_spike_removal);
+  ASSERT_FALSE(HasFailure());
+  const double ea_with = evaluate_quality(runs.with, clean).ea_deg;
+  const double ea_without = evaluate_quality(runs.without, clean).ea_deg;
   std::printf("impulse noise: Ea %.2f, adaptive %.2f, without the spike pass %.2f\n", noisy_ea, ea_with,
               ea_without);
   EXPECT_LT(ea_with, 0.15 * noisy_ea);
@@ -93,12 +105,9 @@ TEST(Adaptive, SpikePassLeavesCornersAndCreasesOfGaussianNoisyShapes) {
   // The octahedron's apexes have flat 1-rings: the 2-ring test must keep them.
   const TriMesh clean = test::subdivided_octahedron(4);
   const TriMesh noisy = test::add_noise(clean, 0.1, 34);
-  AdaptiveOptions with, without;
-  without.use_spike_removal = false;
-  auto a = denoise_adaptive(noisy, with, {}), b = denoise_adaptive(noisy, without, {});
-  ASSERT_TRUE(a.ok() && b.ok());
-  EXPECT_LT(evaluate_quality(a.value().mesh, clean).ea_deg,
-            evaluate_quality(b.value().mesh, clean).ea_deg + 0.1);
+  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_spike_removal);
+  ASSERT_FALSE(HasFailure());
+  EXPECT_LT(evaluate_quality(runs.with, clean).ea_deg, evaluate_quality(runs.without, clean).ea_deg + 0.1);
 }
 
 TEST(Adaptive, RestoresTheEnclosedVolumeOfAClosedInput) {
@@ -124,12 +133,10 @@ TEST(Adaptive, ResidualRestoreGivesBackDetailTheFilterFlattened) {
     p = u * (1.0 + 0.15 * std::sin(4 * u.x() + 1) * std::cos(3 * u.y()) * std::sin(5 * u.z() + 0.5));
   }
   const TriMesh noisy = test::add_noise(clean, 0.1, 37);
-  AdaptiveOptions with, without;
-  without.use_residual_restore = false;
-  auto a = denoise_adaptive(noisy, with, {}), b = denoise_adaptive(noisy, without, {});
-  ASSERT_TRUE(a.ok() && b.ok());
-  const QualityFigures q_with = evaluate_quality(a.value().mesh, clean),
-                       q_without = evaluate_quality(b.value().mesh, clean);
+  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_residual_restore);
+  ASSERT_FALSE(HasFailure());
+  const QualityFigures q_with = evaluate_quality(runs.with, clean),
+                       q_without = evaluate_quality(runs.without, clean);
   std::printf("bumpy sphere: Ev %.3g with the residual pass, %.3g without; Ea %.2f, %.2f deg\n", q_with.ev,
               q_without.ev, q_with.ea_deg, q_without.ea_deg);
   EXPECT_LT(q_with.ev, 0.98 * q_without.ev);
@@ -143,14 +150,11 @@ TEST(Adaptive, ResidualRestoreGivesBackDetailTheFilterFlattened) {
 TEST(Adaptive, ResidualRestoreGivesNoNoiseBackOnFlatFaces) {
   const TriMesh clean = test::grid_cube(16);
   const TriMesh noisy = test::add_noise(clean, 0.2, 38);
-  AdaptiveOptions with, without;
-  without.use_residual_restore = false;
-  auto a = denoise_adaptive(noisy, with, {}), b = denoise_adaptive(noisy, without, {});
-  ASSERT_TRUE(a.ok() && b.ok());
+  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_residual_restore);
+  ASSERT_FALSE(HasFailure());
   const double noise = normal_part_of_noise(clean, 0.2);
-  EXPECT_LT(rms_distance(a.value().mesh, b.value().mesh), 0.05 * noise);
-  EXPECT_LT(evaluate_quality(a.value().mesh, clean).ea_deg,
-            evaluate_quality(b.value().mesh, clean).ea_deg + 0.05);
+  EXPECT_LT(rms_distance(runs.with, runs.without), 0.05 * noise);
+  EXPECT_LT(evaluate_quality(runs.with, clean).ea_deg, evaluate_quality(runs.without, clean).ea_deg + 0.05);
 }
 
 // The Gaussian range weight alone lets the two sides of a crease mix a little in every pass
@@ -158,14 +162,12 @@ TEST(Adaptive, ResidualRestoreGivesNoNoiseBackOnFlatFaces) {
 // crease; beyond what the noise explains the faces get no weight from each other.
 TEST(Adaptive, RangeCutoffKeepsCreasesSharpWhereTheGaussianAloneRoundsThem) {
   const TriMesh clean = test::subdivided_octahedron(4);
-  AdaptiveOptions with, without;
-  without.use_range_cutoff = false;
   for (const double sigma : {0.1, 0.2}) {
     const TriMesh noisy = test::add_noise(clean, sigma, 41);
-    auto a = denoise_adaptive(noisy, with, {}), b = denoise_adaptive(noisy, without, {});
-    ASSERT_TRUE(a.ok() && b.ok());
-    const QualityFigures q_with = evaluate_quality(a.value().mesh, clean),
-                         q_without = evaluate_quality(b.value().mesh, clean);
+    const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_range_cutoff);
+    ASSERT_FALSE(HasFailure());
+    const QualityFigures q_with = evaluate_quality(runs.with, clean),
+                         q_without = evaluate_quality(runs.without, clean);
     std::printf("octahedron at %.1f: crease error %.2f deg with the cutoff, %.2f without; Ea %.2f, %.2f\n",
                 sigma, q_with.crease_mae_deg, q_without.crease_mae_deg, q_with.ea_deg, q_without.ea_deg);
     EXPECT_LT(q_with.crease_mae_deg, 0.7 * q_without.crease_mae_deg);
@@ -179,12 +181,10 @@ TEST(Adaptive, RangeCutoffKeepsCreasesSharpWhereTheGaussianAloneRoundsThem) {
 TEST(Adaptive, RangeCutoffTakesNoNoiseForAFeature) {
   const TriMesh clean = test::grid_cube(16);
   const TriMesh noisy = test::add_noise(clean, 0.5, 42);
-  AdaptiveOptions with, without;
-  without.use_range_cutoff = false;
-  auto a = denoise_adaptive(noisy, with, {}), b = denoise_adaptive(noisy, without, {});
-  ASSERT_TRUE(a.ok() && b.ok());
-  const double ea_with = evaluate_quality(a.value().mesh, clean).ea_deg,
-               ea_without = evaluate_quality(b.value().mesh, clean).ea_deg;
+  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_range_cutoff);
+  ASSERT_FALSE(HasFailure());
+  const double ea_with = evaluate_quality(runs.with, clean).ea_deg,
+               ea_without = evaluate_quality(runs.without, clean).ea_deg;
   std::printf("cube at 0.5: Ea %.2f deg with the cutoff, %.2f without\n", ea_with, ea_without);
   EXPECT_LT(ea_with, 1.02 * ea_without);
 }
@@ -206,17 +206,14 @@ TEST(Adaptive, MovesBoundaryVerticesOnASmoothBorderToTheSurface) {
   const TriMesh clean = shapes::folded_sheet(16, 0);
   const TriMesh noisy = test::add_noise(clean, 0.2, 43);
   const Adjacency adj = build_adjacency(noisy);
-  AdaptiveOptions with, without;
-  without.use_moving_boundary = false;
-  auto a = denoise_adaptive(noisy, with, {}), b = denoise_adaptive(noisy, without, {});
-  ASSERT_TRUE(a.ok() && b.ok());
-  const double moved = rms_boundary_height(a.value().mesh, adj),
-               held = rms_boundary_height(b.value().mesh, adj);
+  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_moving_boundary);
+  ASSERT_FALSE(HasFailure());
+  const double moved = rms_boundary_height(runs.with, adj), held = rms_boundary_height(runs.without, adj);
   std::printf(
       "open sheet: boundary vertices %.4f off the plane (RMS) when they move, %.4f held (input %.4f)\n",
       moved, held, rms_boundary_height(noisy, adj));
   EXPECT_LT(moved, 0.5 * held);
-  EXPECT_LT(evaluate_quality(a.value().mesh, clean).ea_deg, evaluate_quality(b.value().mesh, clean).ea_deg);
+  EXPECT_LT(evaluate_quality(runs.with, clean).ea_deg, evaluate_quality(runs.without, clean).ea_deg);
 }
 
 // Where a boundary vertex's faces meet at a feature (the fold's two ends), their planes meet in a
@@ -252,29 +249,25 @@ TEST(Adaptive, UnfoldsAVertexPushedAlongAFlatSheetPastItsNeighbour) {
     if (clean.positions[v].norm() < clean.positions[centre].norm()) centre = v;
   pushed.positions[centre].x() += 1.5 * 0.25;
   ASSERT_GT(evaluate_quality(pushed, clean).flipped_faces, 0u);
-  AdaptiveOptions with, without;
-  without.use_fold_repair = false;
-  auto a = denoise_adaptive(pushed, with, {}), b = denoise_adaptive(pushed, without, {});
-  ASSERT_TRUE(a.ok() && b.ok());
-  const QualityFigures unfolded = evaluate_quality(a.value().mesh, clean);
+  const WithAndWithout runs = run_with_and_without(pushed, &AdaptiveOptions::use_fold_repair);
+  ASSERT_FALSE(HasFailure());
+  const QualityFigures unfolded = evaluate_quality(runs.with, clean);
   std::printf("pushed vertex: %zu faces folded without the pass, %zu with; it ends %.3f from its place\n",
-              evaluate_quality(b.value().mesh, clean).flipped_faces, unfolded.flipped_faces,
-              (a.value().mesh.positions[centre] - clean.positions[centre]).norm());
-  EXPECT_GT(evaluate_quality(b.value().mesh, clean).flipped_faces, 0u);
+              evaluate_quality(runs.without, clean).flipped_faces, unfolded.flipped_faces,
+              (runs.with.positions[centre] - clean.positions[centre]).norm());
+  EXPECT_GT(evaluate_quality(runs.without, clean).flipped_faces, 0u);
   EXPECT_EQ(unfolded.flipped_faces, 0u);
-  EXPECT_LT((a.value().mesh.positions[centre] - clean.positions[centre]).norm(), 0.5 * 0.25);
-  for (const Vec3& p : a.value().mesh.positions) EXPECT_EQ(p.z(), 0.0);  // along the surface only
+  EXPECT_LT((runs.with.positions[centre] - clean.positions[centre]).norm(), 0.5 * 0.25);
+  for (const Vec3& p : runs.with.positions) EXPECT_EQ(p.z(), 0.0);  // along the surface only
 }
 
 TEST(Adaptive, UnfoldsWhatHeavyNoiseFoldsOnACoarseCurvedMeshWithoutMovingItOffTheSurface) {
   const TriMesh clean = test::torus(1.0, 0.4, 24, 12);
   const TriMesh noisy = shapes::add_normal_noise(clean, 0.5, 45);
-  AdaptiveOptions with, without;
-  without.use_fold_repair = false;
-  auto a = denoise_adaptive(noisy, with, {}), b = denoise_adaptive(noisy, without, {});
-  ASSERT_TRUE(a.ok() && b.ok());
-  const QualityFigures unfolded = evaluate_quality(a.value().mesh, clean),
-                       folded = evaluate_quality(b.value().mesh, clean);
+  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_fold_repair);
+  ASSERT_FALSE(HasFailure());
+  const QualityFigures unfolded = evaluate_quality(runs.with, clean),
+                       folded = evaluate_quality(runs.without, clean);
   std::printf("coarse torus at 0.5: folded faces %zu -> %zu, Ea %.2f -> %.2f, Ev %.3f -> %.3f (1e-3)\n",
               folded.flipped_faces, unfolded.flipped_faces, folded.ea_deg, unfolded.ea_deg, 1e3 * folded.ev,
               1e3 * unfolded.ev);
@@ -342,12 +335,10 @@ TEST(Adaptive, TakesNoFeatureForAFold) {
   const TriMesh meshes[] = {shapes::folded_sheet(16, 150), test::subdivided_octahedron(3),
                             test::grid_cube(8)};
   for (const TriMesh& mesh : meshes) {
-    const TriMesh noisy = test::add_noise(mesh, 0.1, 46);
-    AdaptiveOptions without;
-    without.use_fold_repair = false;
-    auto a = denoise_adaptive(noisy, AdaptiveOptions{}, {}), b = denoise_adaptive(noisy, without, {});
-    ASSERT_TRUE(a.ok() && b.ok());
-    EXPECT_EQ(a.value().mesh.positions, b.value().mesh.positions);
+    const WithAndWithout runs =
+        run_with_and_without(test::add_noise(mesh, 0.1, 46), &AdaptiveOptions::use_fold_repair);
+    ASSERT_FALSE(HasFailure());
+    EXPECT_EQ(runs.with.positions, runs.without.positions);
   }
 }
 
