@@ -159,8 +159,12 @@ std::vector<double> second_differences(const Adjacency& adj, const std::vector<d
 
 // The two noise estimates of estimate_normal_noise: from r = L x along the normal (inflated by
 // curvature) and from L r (inflated near creases).
-std::pair<double, double> first_and_second_difference_noise(const TriMesh& mesh, const Adjacency& adj,
-                                                            const FaceGeometry& g, int threads) {
+struct NoiseEstimates {
+  double first = 0, second = 0;  // in length units
+  std::size_t samples = 0;       // vertices with a usable ring
+};
+NoiseEstimates first_and_second_difference_noise(const TriMesh& mesh, const Adjacency& adj,
+                                                 const FaceGeometry& g, int threads) {
   std::vector<Vec3> normals;
   vertex_normals(mesh, adj, g, threads, normals);
   const std::size_t n = mesh.vertex_count();
@@ -178,15 +182,33 @@ std::pair<double, double> first_and_second_difference_noise(const TriMesh& mesh,
                     std::sqrt(1.0 + 1.0 / static_cast<double>(e - b)));  // divided by the row norm of L
   }
   std::vector<double> second = second_differences(adj, r, usable);
-  return {robust_sigma(first), robust_sigma(second)};
+  const std::size_t samples = first.size();
+  return {robust_sigma(first), robust_sigma(second), samples};
 }
 
-// estimate_normal_noise with the mesh's face geometry already at hand.
-double noise_from_geometry(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g,
-                           bool use_second_difference, int threads) {
-  const auto [first, second] = first_and_second_difference_noise(mesh, adj, g, threads);
-  if (!use_second_difference) return first;
-  return std::min(first, second);  // each errs only upwards (curvature, creases): take the lower
+// The noise estimate of estimate_normal_noise from its two parts.
+double noise_of(const NoiseEstimates& e, bool use_second_difference) {
+  if (!use_second_difference) return e.first;
+  return std::min(e.first, e.second);  // each errs only upwards (curvature, creases): take the lower
+}
+
+// The share of the discrepancy target that the stop keeps on a mesh whose roughness at the
+// ring's scale is partly its shape. On a coarse curved mesh (a few thousand triangles over an
+// organic shape) the first difference sees the bends between faces as well as the noise, the
+// second difference far less: there the filter's movement also takes shape away, and the
+// target made for noise alone flattens real detail (the corpus bunny at sigma 0.1: crease error
+// 8.9 deg in, 17.2 out). The ratio second / first is taken as shape only below 1 - one
+// deviation of the difference of two MAD estimates from n samples (sqrt(2) x 1.16 / sqrt(n):
+// 0.95 at the corpus's 1,026-vertex octahedron, whose 0.96 at sigma 0.5 is noise); below that
+// the target shrinks by (ratio / that)^kShapeExponent, which takes the bunny's 0.72 and 0.86 at
+// sigma 0.1 and 0.2 to 0.10 and 0.43 (exponent swept in README).
+constexpr double kMadSpread = 1.64;
+constexpr double kShapeExponent = 8.0;
+double shape_share_of_target(const NoiseEstimates& e) {
+  if (!(e.first > 0) || e.samples == 0) return 1.0;
+  const double spread = 1.0 - kMadSpread / std::sqrt(static_cast<double>(e.samples));
+  if (!(spread > 0)) return 1.0;
+  return std::pow(std::min(1.0, e.second / e.first / spread), kShapeExponent);
 }
 
 }  // namespace
@@ -194,7 +216,7 @@ double noise_from_geometry(const TriMesh& mesh, const Adjacency& adj, const Face
 double estimate_normal_noise(const TriMesh& mesh, const Adjacency& adj, bool use_second_difference) {
   FaceGeometry g;
   compute_face_geometry(mesh, 1, g);
-  return noise_from_geometry(mesh, adj, g, use_second_difference, 1);
+  return noise_of(first_and_second_difference_noise(mesh, adj, g, 1), use_second_difference);
 }
 
 namespace {
@@ -487,10 +509,9 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   const Adjacency& adj = setup.adj;
   // The floor (a millionth of the face spacing) keeps the rules below defined on a noise-free
   // mesh, whose estimate can be exactly 0; it moves nothing visible.
-  const double noise =
-      std::max(noise_from_geometry(input, adj, setup.geometry, o.use_second_difference_noise, threads),
-               kNoiseFloor * setup.unit);
-  const double target = o.discrepancy * noise;
+  const NoiseEstimates estimates = first_and_second_difference_noise(input, adj, setup.geometry, threads);
+  const double noise = std::max(noise_of(estimates, o.use_second_difference_noise), kNoiseFloor * setup.unit);
+  const double target = o.discrepancy * noise * (o.use_shape_share ? shape_share_of_target(estimates) : 1.0);
   // Normals further apart than this are on two sides of a feature (AdaptiveOptions::range_cutoff).
   const double feature_distance = std::max(o.range_cutoff * o.sigma_s, o.noise_cutoff * noise / setup.unit);
   BilateralKernel kernel{setup.unit, o.sigma_s};

@@ -13,7 +13,9 @@
 //    ALGORITHM.md section 7, holds every boundary vertex, which leaves an open scan's border as
 //    noisy as it came;
 //  - the iterations stop by the discrepancy principle: once the vertices have moved (RMS) by
-//    `discrepancy` x the noise, landing exactly on that amount;
+//    `discrepancy` x the noise, landing exactly on that amount; less on a coarse curved mesh,
+//    where the first-difference estimate exceeds the second by more than their spread (the
+//    difference is shape, which the movement would also take away);
 //  - faces that the noise folded over (a normal turned by more than 90 degrees from the side
 //    its neighbours agree on) are unfolded after the rounds by moving their vertices along the
 //    surface (within the tangent plane, along a crease, not at a corner), which neither the
@@ -52,6 +54,7 @@ struct AdaptiveOptions {
   double range_cutoff = 2.5;
   double noise_cutoff = 3.75;
   bool use_discrepancy_stop = true;  // false: always run max_outer_iterations
+  bool use_shape_share = true;       // false: the same discrepancy target on coarse curved meshes
   bool use_second_difference_noise =
       true;                           // false: noise from the first difference only (curvature inflates it)
   bool use_spike_removal = true;      // false: no impulse pre-pass

@@ -26,14 +26,16 @@ double rms_distance(const TriMesh& a, const TriMesh& b) {
   return std::sqrt(sum / static_cast<double>(a.vertex_count()));
 }
 
-// The method's output on `input` with its defaults, and with one of its parts switched off.
+// The method's output on `input` with `options` (its defaults unless given), and with one of its
+// parts switched off as well.
 struct WithAndWithout {
   TriMesh with, without;
 };
-WithAndWithout run_with_and_without(const TriMesh& input, bool AdaptiveOptions::*part) {
-  AdaptiveOptions without;
+WithAndWithout run_with_and_without(const TriMesh& input, bool AdaptiveOptions::*part,
+                                    const AdaptiveOptions& options = {}) {
+  AdaptiveOptions without = options;
   without.*part = false;
-  auto a = denoise_adaptive(input, AdaptiveOptions{}, {}), b = denoise_adaptive(input, without, {});
+  auto a = denoise_adaptive(input, options, {}), b = denoise_adaptive(input, without, {});
   EXPECT_TRUE(a.ok()) << a.status().message();
   EXPECT_TRUE(b.ok()) << b.status().message();
   if (!a.ok() || !b.ok()) return {};
@@ -87,6 +89,48 @@ TEST(Adaptive, StopsWhenTheMeshHasMovedByTheDiscrepancyTimesTheNoise) {
   EXPECT_LT(after.ea_deg, 0.25 * before.ea_deg);
 }
 
+// A 24 x 12 torus (15 and 30 degrees between rings) at noise 0.15: the two noise estimates differ
+// by a fifth there, and the stop made for noise alone leaves Ev and the crease error above the
+// input's; the shorter stop leaves every figure below it.
+TEST(Adaptive, StopsSoonerOnACoarseCurvedMeshWhoseRoughnessIsPartlyShape) {
+  const TriMesh clean = test::torus(1.0, 0.4, 24, 12);
+  const TriMesh noisy = test::add_noise(clean, 0.15, 52);
+  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_shape_share);
+  const QualityFigures input = evaluate_quality(noisy, clean), with = evaluate_quality(runs.with, clean),
+                       without = evaluate_quality(runs.without, clean);
+  std::printf("Ev 1e-3 / crease deg: input %.3f / %.2f, with %.3f / %.2f, without %.3f / %.2f\n",
+              input.ev * 1e3, input.crease_mae_deg, with.ev * 1e3, with.crease_mae_deg, without.ev * 1e3,
+              without.crease_mae_deg);
+  EXPECT_GT(without.ev, input.ev);
+  EXPECT_GT(without.crease_mae_deg, input.crease_mae_deg);
+  EXPECT_LT(with.ea_deg, 0.9 * input.ea_deg);
+  EXPECT_LT(with.ev, 0.9 * input.ev);
+  EXPECT_LT(with.crease_mae_deg, input.crease_mae_deg);
+  EXPECT_LT(with.hd_sym, input.hd_sym);
+}
+
+// Where the two estimates agree to within their spread (CAD shapes, a finely tessellated torus),
+// the stop is the plain one: the output is bit for bit the same with and without the share. On a
+// small mesh that spread is wide: the two differ by 12 % on a 258-vertex octahedron at noise 0.15
+// by chance; a first version, which took every ratio below 0.95 for shape, stopped it at Ea 1.13
+// deg instead of 0.44.
+TEST(Adaptive, KeepsTheWholeDiscrepancyTargetWhereTheRoughnessIsNoise) {
+  const TriMesh shapes[] = {test::grid_cube(20), test::subdivided_octahedron(5),
+                            test::torus(1.0, 0.4, 96, 48)};
+  for (const TriMesh& clean : shapes) {
+    for (double sigma : {0.1, 0.3}) {
+      const WithAndWithout runs =
+          run_with_and_without(test::add_noise(clean, sigma, 53), &AdaptiveOptions::use_shape_share);
+      EXPECT_EQ(runs.with.positions, runs.without.positions) << "sigma " << sigma;
+    }
+  }
+  const TriMesh small = test::add_noise(test::subdivided_octahedron(3), 0.15, 51);
+  const Adjacency adj = build_adjacency(small);
+  EXPECT_LT(estimate_normal_noise(small, adj), 0.9 * estimate_normal_noise(small, adj, false));
+  const WithAndWithout runs = run_with_and_without(small, &AdaptiveOptions::use_shape_share);
+  EXPECT_EQ(runs.with.positions, runs.without.positions) << "258-vertex octahedron";
+}
+
 TEST(Adaptive, SpikePassRemovesImpulseNoiseThatTheFilterAloneKeeps) {
   const TriMesh clean = test::grid_cube(16);
   const TriMesh spiky = shapes::add_spikes(clean, 0.1, 1.0, 33);
@@ -125,7 +169,8 @@ TEST(Adaptive, RestoresTheEnclosedVolumeOfAClosedInput) {
 // A coarse sphere (512 triangles) with bumps of 15 % of its radius: most edges bend by over 10
 // degrees, and the filter flattens part of that as if it were noise. The residual pass gives the
 // smooth part of what was removed back: the output lies closer to the clean surface, its dihedral
-// angles closer to the clean ones.
+// angles closer to the clean ones. (With the shape share the stop comes so early on this mesh
+// that the filter flattens next to nothing: it is off here, so that there is something to give.)
 TEST(Adaptive, ResidualRestoreGivesBackDetailTheFilterFlattened) {
   TriMesh clean = test::subdivided_octahedron(3);
   for (Vec3& p : clean.positions) {
@@ -133,7 +178,9 @@ TEST(Adaptive, ResidualRestoreGivesBackDetailTheFilterFlattened) {
     p = u * (1.0 + 0.15 * std::sin(4 * u.x() + 1) * std::cos(3 * u.y()) * std::sin(5 * u.z() + 0.5));
   }
   const TriMesh noisy = test::add_noise(clean, 0.1, 37);
-  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_residual_restore);
+  AdaptiveOptions plain_stop;
+  plain_stop.use_shape_share = false;
+  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_residual_restore, plain_stop);
   ASSERT_FALSE(HasFailure());
   const QualityFigures q_with = evaluate_quality(runs.with, clean),
                        q_without = evaluate_quality(runs.without, clean);
