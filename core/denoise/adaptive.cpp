@@ -201,7 +201,7 @@ double noise_of(const NoiseEstimates& e, bool use_second_difference) {
 // deviation of the difference of two MAD estimates from n samples (sqrt(2) x 1.16 / sqrt(n):
 // 0.95 at the corpus's 1,026-vertex octahedron, whose 0.96 at sigma 0.5 is noise); below that
 // the target shrinks by (ratio / that)^kShapeExponent, which takes the bunny's 0.72 and 0.86 at
-// sigma 0.1 and 0.2 to 0.10 and 0.43 (exponent swept in README).
+// sigma 0.1 and 0.2 to 0.09 and 0.39 (exponent swept in README).
 constexpr double kMadSpread = 1.64;
 constexpr double kShapeExponent = 8.0;
 double shape_share_of_target(const NoiseEstimates& e) {

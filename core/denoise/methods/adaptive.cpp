@@ -8,8 +8,8 @@ extern const MethodSpec k_adaptive_method;
 const MethodSpec k_adaptive_method = {
     "adaptive",
     "bilateral normal filtering with every scale measured on the mesh: noise estimate, spike removal, no mixing "
-    "across a bend the noise cannot explain, open borders smoothed, discrepancy stop, folded faces unfolded, "
-    "what the noise cannot explain given back, volume restored",
+    "across a bend the noise cannot explain, open borders smoothed, discrepancy stop (sooner where the roughness "
+    "is partly shape), folded faces unfolded, what the noise cannot explain given back, volume restored",
     false,
     {crease_angle_param("saliency of the output: edges bent more than this are creases"),
      {"iterations", ParamType::kInteger, double(AdaptiveOptions{}.max_outer_iterations), 0, 1000, false,
