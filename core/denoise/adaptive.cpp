@@ -192,23 +192,33 @@ double noise_of(const NoiseEstimates& e, bool use_second_difference) {
   return std::min(e.first, e.second);  // each errs only upwards (curvature, creases): take the lower
 }
 
-// The share of the discrepancy target that the stop keeps on a mesh whose roughness at the
-// ring's scale is partly its shape. On a coarse curved mesh (a few thousand triangles over an
-// organic shape) the first difference sees the bends between faces as well as the noise, the
-// second difference far less: there the filter's movement also takes shape away, and the
-// target made for noise alone flattens real detail (the corpus bunny at sigma 0.1: crease error
-// 8.9 deg in, 17.2 out). The ratio second / first is taken as shape only below 1 - one
-// deviation of the difference of two MAD estimates from n samples (sqrt(2) x 1.16 / sqrt(n):
-// 0.95 at the corpus's 1,026-vertex octahedron, whose 0.96 at sigma 0.5 is noise); below that
-// the target shrinks by (ratio / that)^kShapeExponent, which takes the bunny's 0.72 and 0.86 at
-// sigma 0.1 and 0.2 to 0.09 and 0.39 (exponent swept in README).
+// The share of the discrepancy target that the stop keeps on a coarse curved mesh, the coarse
+// organic family of bench/robustness: a few thousand triangles over a curved shape, bent by tens of
+// degrees between faces. There the filter's movement also takes shape away, and the target made
+// for noise alone flattens real detail (the corpus bunny at sigma 0.1: crease error 8.9 deg in,
+// 17.2 out). Two measurements say a mesh is one:
+//  - its roughness at the ring's scale is partly shape: the second-difference estimate (which
+//    cancels smooth bends) is below the first by more than their sampling spread, one deviation
+//    of the difference of two MAD estimates from n samples, sqrt(2) x 1.16 / sqrt(n) (0.95 at
+//    the corpus's 1,026-vertex octahedron, whose 0.96 at sigma 0.5 is that spread);
+//  - that shape bends a lot between faces: sqrt(first^2 - second^2), the shape's part of the
+//    first difference, is a large share of the face spacing. A finely tessellated smooth shape
+//    at low noise has the first without the second (its ratio can be 0.58), and there the whole
+//    target is right: the filter removes noise, not shape (a 48 x 24 torus at noise 0.05: Ea
+//    0.71 deg with it, 3.38 with the shorter stop).
+// The target shrinks by (ratio / spread)^(kShapeExponent x g), g rising from 0 to 1 as the bend
+// goes from kFineBend to kCoarseBend: the corpus bunny's 0.72 and 0.86 at sigma 0.1 and 0.2 take
+// it to 0.09 and 0.39 (swept in README).
 constexpr double kMadSpread = 1.64;
 constexpr double kShapeExponent = 8.0;
-double shape_share_of_target(const NoiseEstimates& e) {
-  if (!(e.first > 0) || e.samples == 0) return 1.0;
+constexpr double kFineBend = 0.07, kCoarseBend = 0.10;  // x the face spacing
+double shape_share_of_target(const NoiseEstimates& e, double unit) {
+  if (!(e.first > e.second) || e.samples == 0 || !(unit > 0)) return 1.0;
   const double spread = 1.0 - kMadSpread / std::sqrt(static_cast<double>(e.samples));
   if (!(spread > 0)) return 1.0;
-  return std::pow(std::min(1.0, e.second / e.first / spread), kShapeExponent);
+  const double bend = std::sqrt(e.first * e.first - e.second * e.second) / unit;
+  const double coarse = std::clamp((bend - kFineBend) / (kCoarseBend - kFineBend), 0.0, 1.0);
+  return std::pow(std::min(1.0, e.second / e.first / spread), kShapeExponent * coarse);
 }
 
 }  // namespace
@@ -511,7 +521,8 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   // mesh, whose estimate can be exactly 0; it moves nothing visible.
   const NoiseEstimates estimates = first_and_second_difference_noise(input, adj, setup.geometry, threads);
   const double noise = std::max(noise_of(estimates, o.use_second_difference_noise), kNoiseFloor * setup.unit);
-  const double target = o.discrepancy * noise * (o.use_shape_share ? shape_share_of_target(estimates) : 1.0);
+  const double target =
+      o.discrepancy * noise * (o.use_shape_share ? shape_share_of_target(estimates, setup.unit) : 1.0);
   // Normals further apart than this are on two sides of a feature (AdaptiveOptions::range_cutoff).
   const double feature_distance = std::max(o.range_cutoff * o.sigma_s, o.noise_cutoff * noise / setup.unit);
   BilateralKernel kernel{setup.unit, o.sigma_s};

@@ -113,10 +113,12 @@ TEST(Adaptive, StopsSoonerOnACoarseCurvedMeshWhoseRoughnessIsPartlyShape) {
 // the stop is the plain one: the output is bit for bit the same with and without the share. On a
 // small mesh that spread is wide: the two differ by 12 % on a 258-vertex octahedron at noise 0.15
 // by chance; a first version, which took every ratio below 0.95 for shape, stopped it at Ea 1.13
-// deg instead of 0.44.
+// deg instead of 0.44. And where the estimates differ because a finely tessellated shape bends
+// smoothly (a 48 x 24 torus at noise 0.05: the second is 0.58 of the first), the filter removes
+// noise, not shape: without the bend's measure the shorter stop left it at Ea 3.38 deg, not 0.71.
 TEST(Adaptive, KeepsTheWholeDiscrepancyTargetWhereTheRoughnessIsNoise) {
-  const TriMesh shapes[] = {test::grid_cube(20), test::subdivided_octahedron(5),
-                            test::torus(1.0, 0.4, 96, 48)};
+  const TriMesh shapes[] = {test::grid_cube(12), test::subdivided_octahedron(4),
+                            test::torus(1.0, 0.4, 64, 32)};
   for (const TriMesh& clean : shapes) {
     for (double sigma : {0.1, 0.3}) {
       const WithAndWithout runs =
@@ -129,6 +131,12 @@ TEST(Adaptive, KeepsTheWholeDiscrepancyTargetWhereTheRoughnessIsNoise) {
   EXPECT_LT(estimate_normal_noise(small, adj), 0.9 * estimate_normal_noise(small, adj, false));
   const WithAndWithout runs = run_with_and_without(small, &AdaptiveOptions::use_shape_share);
   EXPECT_EQ(runs.with.positions, runs.without.positions) << "258-vertex octahedron";
+  const TriMesh smooth = test::add_noise(test::torus(1.0, 0.4, 48, 24), 0.05, 52);
+  const Adjacency smooth_adj = build_adjacency(smooth);
+  EXPECT_LT(estimate_normal_noise(smooth, smooth_adj),
+            0.7 * estimate_normal_noise(smooth, smooth_adj, false));
+  const WithAndWithout smooth_runs = run_with_and_without(smooth, &AdaptiveOptions::use_shape_share);
+  EXPECT_EQ(smooth_runs.with.positions, smooth_runs.without.positions) << "48 x 24 torus at noise 0.05";
 }
 
 TEST(Adaptive, SpikePassRemovesImpulseNoiseThatTheFilterAloneKeeps) {
