@@ -156,7 +156,7 @@ std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared
     static const char* const names[] = {"Gaussian", "3D Gaussian", "Gaussian along the normal",
                                         "spikes of 1 edge, fraction"};
     char noise[64];
-    std::snprintf(noise, sizeof noise, "%s %.1f", names[static_cast<int>(kind)], level);
+    std::snprintf(noise, sizeof noise, "%s %g", names[static_cast<int>(kind)], level);
     TriMesh noisy = kind == Noise::kIsotropic     ? add_isotropic_noise(clean, level, seed)
                     : kind == Noise::kAlongNormal ? s::add_normal_noise(clean, level, seed)
                     : kind == Noise::kSpikes      ? s::add_spikes(clean, level, 1.0, seed)
@@ -205,6 +205,16 @@ std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared
   for (Vec3& p : graded.positions) p[0] = std::copysign(p[0] * p[0], p[0]);
   add(other, "cube, graded sizes", graded, 0.3);
   add(other, "open box", open_box(16), 0.3);
+
+  // Finely tessellated smooth shapes at low noise, as scanners deliver them: the first-difference
+  // noise estimate exceeds the second there too (the surface bends between faces), though what
+  // bends is smooth, not detail; the shorter stop of the coarse organic family must not take
+  // them for it.
+  const char* fine = "fine smooth shapes, low noise";
+  if (bunny)
+    for (double sigma : {0.05, 0.1})
+      add(fine, "bunny subdivided, 14,696 triangles", s::loop_subdivided(*bunny, 1), sigma);
+  add(fine, "torus 48x24", s::torus(1.0, 0.4, 48, 24), 0.05);
   return cases;
 }
 
