@@ -14,8 +14,10 @@
 //    noisy as it came;
 //  - the iterations stop by the discrepancy principle: once the vertices have moved (RMS) by
 //    `discrepancy` x the noise, landing exactly on that amount; less on a coarse curved mesh,
-//    where the first-difference estimate exceeds the second by more than their spread (the
-//    difference is shape, which the movement would also take away);
+//    where the first-difference estimate exceeds the second by more than their spread and that
+//    excess, the shape's part, bends the surface a lot between faces (the movement would take
+//    that shape away; on a fine smooth mesh the same excess is a smooth bend and the whole
+//    target stays);
 //  - faces that the noise folded over (a normal turned by more than 90 degrees from the side
 //    its neighbours agree on) are unfolded after the rounds by moving their vertices along the
 //    surface (within the tangent plane, along a crease, not at a corner), which neither the
