@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "denoise/adaptive_regime.h"
 #include "denoise/face_ops.h"
 #include "util/parallel.h"
 #include "util/team_governor.h"
@@ -14,6 +15,14 @@ namespace md {
 
 namespace {
 
+using adaptive::area_normal_sums;
+using adaptive::curved_share;
+using adaptive::first_and_second_difference_noise;
+using adaptive::median_of;
+using adaptive::noise_of;
+using adaptive::NoiseEstimates;
+using adaptive::shape_share_of_target;
+using adaptive::vertex_normals;
 using Clock = std::chrono::steady_clock;
 // An outer iteration that moves the vertices by less than this x the noise on average has
 // reached the filter's fixed point: more would change nothing visible.
@@ -21,37 +30,6 @@ constexpr double kFixedPoint = 1e-3;
 constexpr double kNoiseFloor = 1e-6;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// Median of `values` (reordered).
-double median_of(std::vector<double>& values) {
-  if (values.empty()) return 0.0;
-  auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
-}
-
-// Per vertex, the sum of area x unit normal over its faces: three times the gradient of the
-// enclosed volume at the vertex (restore_volume), and, normalised, its area-weighted normal.
-void area_normal_sums(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g, int threads,
-                      std::vector<Vec3>& out) {
-  out.resize(mesh.vertex_count());
-  parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
-    Vec3 sum = Vec3::Zero();
-    for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s)
-      sum += g.areas[adj.face_ids[s]] * g.normals[adj.face_ids[s]];
-    out[v] = sum;
-  });
-}
-
-// Area-weighted unit vertex normals (0 where the faces cancel or are degenerate).
-void vertex_normals(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g, int threads,
-                    std::vector<Vec3>& out) {
-  area_normal_sums(mesh, adj, g, threads, out);
-  for (Vec3& n : out) {
-    const double len = n.norm();
-    n = len > 0.0 ? Vec3(n / len) : Vec3::Zero();
-  }
-}
 
 // Moves the free vertices of a closed mesh by one common distance t along their normals so that
 // the enclosed volume returns to `target`: two Newton steps with dV/dt = sum_i |grad_i V|,
@@ -105,120 +83,6 @@ void land_on_target(const std::vector<Vec3>& input, const std::vector<Vec3>& bef
   const double t = std::clamp((-b + std::sqrt(std::max(b * b - 4.0 * a * c, 0.0))) / (2.0 * a), 0.0, 1.0);
   for (std::size_t v = 0; v < positions.size(); ++v)
     positions[v] = before[v] + t * (positions[v] - before[v]);
-}
-
-// MAD of values about their median, scaled to a Gaussian's sigma.
-double robust_sigma(std::vector<double>& values) {
-  if (values.empty()) return 0.0;
-  const double centre = median_of(values);
-  for (double& x : values) x = std::abs(x - centre);
-  return 1.4826 * median_of(values);
-}
-
-// z_v = r_v - mean_j r_j over the 1-ring of v, divided by the norm of row v of L L (L x =
-// x_v - mean_j x_j), so that i.i.d. noise of deviation s gives every z deviation s. The row is
-// accumulated exactly over the mesh's own rings. Vertices with an unusable ring are skipped.
-std::vector<double> second_differences(const Adjacency& adj, const std::vector<double>& r,
-                                       const std::vector<uint8_t>& usable) {
-  const std::size_t n = r.size();
-  std::vector<double> z, row;  // row: coefficients of L L at the current vertex, by `slot`
-  std::vector<uint32_t> touched, slot(n, UINT32_MAX);
-  auto add = [&](uint32_t u, double c) {
-    if (slot[u] == UINT32_MAX) {
-      slot[u] = static_cast<uint32_t>(row.size());
-      row.push_back(0.0);
-      touched.push_back(u);
-    }
-    row[slot[u]] += c;
-  };
-  auto add_laplacian_row = [&](uint32_t u, double scale) {  // scale x row u of L
-    const uint32_t ub = adj.neighbor_offsets[u], ue = adj.neighbor_offsets[u + 1];
-    add(u, scale);
-    for (uint32_t s = ub; s < ue; ++s) add(adj.neighbors[s], -scale / static_cast<double>(ue - ub));
-  };
-  for (std::size_t v = 0; v < n; ++v) {
-    const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
-    if (!usable[v] || !std::all_of(adj.neighbors.begin() + b, adj.neighbors.begin() + e,
-                                   [&](uint32_t j) { return usable[j] != 0; }))
-      continue;
-    touched.clear();
-    row.clear();
-    double value = r[v];
-    add_laplacian_row(static_cast<uint32_t>(v), 1.0);
-    for (uint32_t s = b; s < e; ++s) {
-      value -= r[adj.neighbors[s]] / static_cast<double>(e - b);
-      add_laplacian_row(adj.neighbors[s], -1.0 / static_cast<double>(e - b));
-    }
-    double gain2 = 0.0;
-    for (double c : row) gain2 += c * c;
-    for (uint32_t u : touched) slot[u] = UINT32_MAX;
-    if (gain2 > 0.0) z.push_back(value / std::sqrt(gain2));
-  }
-  return z;
-}
-
-// The two noise estimates of estimate_normal_noise: from r = L x along the normal (inflated by
-// curvature) and from L r (inflated near creases).
-struct NoiseEstimates {
-  double first = 0, second = 0;  // in length units
-  std::size_t samples = 0;       // vertices with a usable ring
-};
-NoiseEstimates first_and_second_difference_noise(const TriMesh& mesh, const Adjacency& adj,
-                                                 const FaceGeometry& g, int threads) {
-  std::vector<Vec3> normals;
-  vertex_normals(mesh, adj, g, threads, normals);
-  const std::size_t n = mesh.vertex_count();
-  std::vector<double> r(n, 0.0), first;
-  std::vector<uint8_t> usable(n, 0);
-  for (std::size_t v = 0; v < n; ++v) {
-    const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
-    if (adj.fixed[v] || e - b < 3 || normals[v].isZero(0.0)) continue;
-    Vec3 mean = Vec3::Zero();
-    for (uint32_t s = b; s < e; ++s) mean += mesh.positions[adj.neighbors[s]];
-    mean /= static_cast<double>(e - b);
-    r[v] = normals[v].dot(mesh.positions[v] - mean);
-    usable[v] = 1;
-    first.push_back(r[v] /
-                    std::sqrt(1.0 + 1.0 / static_cast<double>(e - b)));  // divided by the row norm of L
-  }
-  std::vector<double> second = second_differences(adj, r, usable);
-  const std::size_t samples = first.size();
-  return {robust_sigma(first), robust_sigma(second), samples};
-}
-
-// The noise estimate of estimate_normal_noise from its two parts.
-double noise_of(const NoiseEstimates& e, bool use_second_difference) {
-  if (!use_second_difference) return e.first;
-  return std::min(e.first, e.second);  // each errs only upwards (curvature, creases): take the lower
-}
-
-// The share of the discrepancy target that the stop keeps on a coarse curved mesh, the coarse
-// organic family of bench/robustness: a few thousand triangles over a curved shape, bent by tens of
-// degrees between faces. There the filter's movement also takes shape away, and the target made
-// for noise alone flattens real detail (the corpus bunny at sigma 0.1: crease error 8.9 deg in,
-// 17.2 out). Two measurements say a mesh is one:
-//  - its roughness at the ring's scale is partly shape: the second-difference estimate (which
-//    cancels smooth bends) is below the first by more than their sampling spread, one deviation
-//    of the difference of two MAD estimates from n samples, sqrt(2) x 1.16 / sqrt(n) (0.95 at
-//    the corpus's 1,026-vertex octahedron, whose 0.96 at sigma 0.5 is that spread);
-//  - that shape bends a lot between faces: sqrt(first^2 - second^2), the shape's part of the
-//    first difference, is a large share of the face spacing. A finely tessellated smooth shape
-//    at low noise has the first without the second (its ratio can be 0.58), and there the whole
-//    target is right: the filter removes noise, not shape (a 48 x 24 torus at noise 0.05: Ea
-//    0.71 deg with it, 3.38 with the shorter stop).
-// The target shrinks by (ratio / spread)^(kShapeExponent x g), g rising from 0 to 1 as the bend
-// goes from kFineBend to kCoarseBend: the corpus bunny's 0.72 and 0.86 at sigma 0.1 and 0.2 take
-// it to 0.09 and 0.39 (swept in README).
-constexpr double kMadSpread = 1.64;
-constexpr double kShapeExponent = 8.0;
-constexpr double kFineBend = 0.07, kCoarseBend = 0.10;  // x the face spacing
-double shape_share_of_target(const NoiseEstimates& e, double unit) {
-  if (!(e.first > e.second) || e.samples == 0 || !(unit > 0)) return 1.0;
-  const double spread = 1.0 - kMadSpread / std::sqrt(static_cast<double>(e.samples));
-  if (!(spread > 0)) return 1.0;
-  const double bend = std::sqrt(e.first * e.first - e.second * e.second) / unit;
-  const double coarse = std::clamp((bend - kFineBend) / (kCoarseBend - kFineBend), 0.0, 1.0);
-  return std::pow(std::min(1.0, e.second / e.first / spread), kShapeExponent * coarse);
 }
 
 }  // namespace
@@ -523,9 +387,11 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   const double noise = std::max(noise_of(estimates, o.use_second_difference_noise), kNoiseFloor * setup.unit);
   const double target =
       o.discrepancy * noise * (o.use_shape_share ? shape_share_of_target(estimates, setup.unit) : 1.0);
+  const double curved = o.use_curved_range ? curved_share(input, adj, control) : 0.0;
+  const double sigma_s = o.sigma_s + curved * std::max(0.0, o.curved_sigma_s - o.sigma_s);
   // Normals further apart than this are on two sides of a feature (AdaptiveOptions::range_cutoff).
   const double feature_distance = std::max(o.range_cutoff * o.sigma_s, o.noise_cutoff * noise / setup.unit);
-  BilateralKernel kernel{setup.unit, o.sigma_s};
+  BilateralKernel kernel{setup.unit, sigma_s};
   if (o.use_range_cutoff) kernel.max_normal_distance = feature_distance;
   const std::vector<uint8_t> boundary =
       o.use_moving_boundary ? boundary_vertices(adj) : std::vector<uint8_t>();

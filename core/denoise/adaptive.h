@@ -42,12 +42,13 @@ namespace md {
 // units. The use_* switches exist for the ablation (bench/quality --ablation); all on is the method.
 struct AdaptiveOptions {
   int max_outer_iterations =
-      60;                    // upper bound on filter+update rounds; the stopping rule ends most runs earlier
-  int normal_passes = 2;     // bilateral face-normal passes per round
-  int vertex_passes = 8;     // vertex updates per round, towards the filtered normals
-  double sigma_s = 0.35;     // range sigma on |n_f - n_g| (Zheng et al.'s value)
-  double discrepancy = 1.3;  // stop at an RMS movement of this x the estimated noise (Morozov's tau > 1:
-                             // the movement also holds the filter's own error; swept in README)
+      60;                 // upper bound on filter+update rounds; the stopping rule ends most runs earlier
+  int normal_passes = 2;  // bilateral face-normal passes per round
+  int vertex_passes = 8;  // vertex updates per round, towards the filtered normals
+  double sigma_s = 0.35;  // range sigma on |n_f - n_g| (Zheng et al.'s value)
+  double curved_sigma_s = 1.0;  // the range sigma on a coarse curved mesh without creases (swept in README)
+  double discrepancy = 1.3;     // stop at an RMS movement of this x the estimated noise (Morozov's tau > 1:
+                                // the movement also holds the filter's own error; swept in README)
   // Faces whose normals differ by more than the larger of these lie on two sides of a feature and
   // get no weight from each other: range_cutoff x sigma_s, and noise_cutoff x the estimated noise
   // over the face spacing, which noise alone rarely exceeds (adjacent faces' normals differ by
@@ -57,6 +58,7 @@ struct AdaptiveOptions {
   double noise_cutoff = 3.75;
   bool use_discrepancy_stop = true;  // false: always run max_outer_iterations
   bool use_shape_share = true;       // false: the same discrepancy target on coarse curved meshes
+  bool use_curved_range = true;      // false: sigma_s on every mesh
   bool use_second_difference_noise =
       true;                           // false: noise from the first difference only (curvature inflates it)
   bool use_spike_removal = true;      // false: no impulse pre-pass

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "denoise/run_control.h"
+#include "mesh/adjacency.h"
 #include "mesh/tri_mesh.h"
 
 namespace md {
@@ -63,6 +64,10 @@ struct GuidedNormalOptions {
 StatusOr<DenoiseResult> denoise_laplacian(const TriMesh& mesh, const LaplacianOptions& o,
                                           const RunControl& c);
 StatusOr<DenoiseResult> denoise_taubin(const TriMesh& mesh, const TaubinOptions& o, const RunControl& c);
+// Taubin's smoothing of a mesh's `positions` in place, over its adjacency: for a method that
+// measures a smoothed copy of its input. kCancelled when `c` asks.
+Status taubin_smooth(std::vector<Vec3>& positions, const Adjacency& adj, const TaubinOptions& o,
+                     const RunControl& c);
 StatusOr<DenoiseResult> denoise_amcf(const TriMesh& mesh, const AmcfOptions& o, const RunControl& c);
 StatusOr<DenoiseResult> denoise_fnf(const TriMesh& mesh, const FnfOptions& o, const RunControl& c);
 StatusOr<DenoiseResult> denoise_bilateral_normal(const TriMesh& mesh, const BilateralNormalOptions& o,

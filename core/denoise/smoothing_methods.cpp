@@ -13,16 +13,18 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // V_i += step (mean of neighbours - V_i), uniform weights (Eq. 2); fixed vertices stay.
-void umbrella_step(TriMesh& mesh, const Adjacency& adj, double step, int threads, std::vector<Vec3>& next) {
-  parallel_for(mesh.vertex_count(), threads, [&](std::size_t i) {
+void umbrella_step(std::vector<Vec3>& positions, const Adjacency& adj, double step, int threads,
+                   std::vector<Vec3>& next) {
+  next.resize(positions.size());
+  parallel_for(positions.size(), threads, [&](std::size_t i) {
     const uint32_t b = adj.neighbor_offsets[i], e = adj.neighbor_offsets[i + 1];
-    next[i] = mesh.positions[i];
+    next[i] = positions[i];
     if (adj.fixed[i] || b == e) return;
     Vec3 mean = Vec3::Zero();
-    for (uint32_t s = b; s < e; ++s) mean += mesh.positions[adj.neighbors[s]];
-    next[i] += step * (mean / static_cast<double>(e - b) - mesh.positions[i]);
+    for (uint32_t s = b; s < e; ++s) mean += positions[adj.neighbors[s]];
+    next[i] += step * (mean / static_cast<double>(e - b) - positions[i]);
   });
-  mesh.positions.swap(next);
+  positions.swap(next);
 }
 
 StatusOr<DenoiseResult> umbrella_method(const TriMesh& input, const std::vector<double>& steps,
@@ -36,7 +38,7 @@ StatusOr<DenoiseResult> umbrella_method(const TriMesh& input, const std::vector<
   for (int it = 0; it < iterations; ++it) {
     if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
     before = mesh.positions;
-    for (double step : steps) umbrella_step(mesh, adj, step, control.threads, next);
+    for (double step : steps) umbrella_step(mesh.positions, adj, step, control.threads, next);
     convergence.push_back(mean_displacement(before, mesh.positions));
     control.report("denoise", it + 1, iterations);
   }
@@ -57,6 +59,17 @@ StatusOr<DenoiseResult> denoise_taubin(const TriMesh& mesh, const TaubinOptions&
   if (!(o.lambda > 0 && o.mu < -o.lambda) || o.iterations < 0)
     return Unprocessable("taubin: lambda > 0, mu < -lambda, iterations >= 0");
   return umbrella_method(mesh, {o.lambda, o.mu}, o.iterations, c);
+}
+
+Status taubin_smooth(std::vector<Vec3>& positions, const Adjacency& adj, const TaubinOptions& o,
+                     const RunControl& c) {
+  std::vector<Vec3> next;
+  for (int it = 0; it < o.iterations; ++it) {
+    if (c.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+    umbrella_step(positions, adj, o.lambda, c.threads, next);
+    umbrella_step(positions, adj, o.mu, c.threads, next);
+  }
+  return Status::Ok();
 }
 
 namespace {

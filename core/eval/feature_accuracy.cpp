@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "eval/interior_edges.h"
+#include "mesh/interior_edges.h"
 
 namespace md {
 

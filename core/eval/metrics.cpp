@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "eval/interior_edges.h"
 #include "eval/surface_distance.h"
 #include "mesh/adjacency.h"
+#include "mesh/interior_edges.h"
 
 namespace md {
 

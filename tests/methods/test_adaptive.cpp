@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "denoise/adaptive.h"
 #include "eval/metrics.h"
@@ -91,11 +92,15 @@ TEST(Adaptive, StopsWhenTheMeshHasMovedByTheDiscrepancyTimesTheNoise) {
 
 // A 24 x 12 torus (15 and 30 degrees between rings) at noise 0.15: the two noise estimates differ
 // by a fifth there, and the stop made for noise alone leaves Ev and the crease error above the
-// input's; the shorter stop leaves every figure below it.
+// input's; the shorter stop leaves every figure below it. (With the wider range sigma of coarse
+// curved meshes, which this torus also gets, both runs end below the input: the stop is
+// measured here on its own.)
 TEST(Adaptive, StopsSoonerOnACoarseCurvedMeshWhoseRoughnessIsPartlyShape) {
   const TriMesh clean = test::torus(1.0, 0.4, 24, 12);
   const TriMesh noisy = test::add_noise(clean, 0.15, 52);
-  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_shape_share);
+  AdaptiveOptions narrow_range;
+  narrow_range.use_curved_range = false;
+  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_shape_share, narrow_range);
   const QualityFigures input = evaluate_quality(noisy, clean), with = evaluate_quality(runs.with, clean),
                        without = evaluate_quality(runs.without, clean);
   std::printf("Ev 1e-3 / crease deg: input %.3f / %.2f, with %.3f / %.2f, without %.3f / %.2f\n",
@@ -137,6 +142,77 @@ TEST(Adaptive, KeepsTheWholeDiscrepancyTargetWhereTheRoughnessIsNoise) {
             0.7 * estimate_normal_noise(smooth, smooth_adj, false));
   const WithAndWithout smooth_runs = run_with_and_without(smooth, &AdaptiveOptions::use_shape_share);
   EXPECT_EQ(smooth_runs.with.positions, smooth_runs.without.positions) << "48 x 24 torus at noise 0.05";
+}
+
+// A coarse torus (a 36 x 18 grid: 10 and 20 degrees between rings, like the corpus torus) at
+// high noise: with the range sigma of flat parts the filter takes the shape's bends for
+// features and sharpens them into facets; with the wider sigma it averages them, and every
+// figure ends below the input's.
+TEST(Adaptive, WidensTheRangeOnACoarseCurvedShapeWithoutCreases) {
+  const TriMesh clean = test::torus(1.0, 0.4, 36, 18);
+  for (double sigma : {0.3, 0.5}) {
+    const TriMesh noisy = test::add_noise(clean, sigma, 54);
+    const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_curved_range);
+    const QualityFigures input = evaluate_quality(noisy, clean), with = evaluate_quality(runs.with, clean),
+                         without = evaluate_quality(runs.without, clean);
+    std::printf(
+        "sigma %.1f, Ea deg / Ev 1e-3 / Hd 1e-3: input %.2f / %.3f / %.2f, with %.2f / %.3f / %.2f, "
+        "without %.2f / %.3f / %.2f\n",
+        sigma, input.ea_deg, input.ev * 1e3, input.hd_sym * 1e3, with.ea_deg, with.ev * 1e3,
+        with.hd_sym * 1e3, without.ea_deg, without.ev * 1e3, without.hd_sym * 1e3);
+    EXPECT_LT(with.ea_deg, 0.8 * without.ea_deg) << "sigma " << sigma;
+    EXPECT_LT(with.ev, 0.9 * without.ev) << "sigma " << sigma;
+    EXPECT_LT(with.ea_deg, 0.5 * input.ea_deg) << "sigma " << sigma;
+    EXPECT_LT(with.ev, input.ev) << "sigma " << sigma;
+    EXPECT_LT(with.hd_sym, input.hd_sym) << "sigma " << sigma;
+  }
+}
+
+// grid_cube(n) with each of its six sides on vertices of its own: open along the twelve edges.
+TriMesh cube_of_unwelded_sides(int n) {
+  const TriMesh cube = test::grid_cube(n);
+  TriMesh split;
+  std::map<std::pair<int, uint32_t>, uint32_t> index;  // (side, cube vertex) -> vertex
+  for (const Triangle& t : cube.triangles) {
+    const Vec3 normal =
+        (cube.positions[t[1]] - cube.positions[t[0]]).cross(cube.positions[t[2]] - cube.positions[t[0]]);
+    int axis = 0;
+    normal.cwiseAbs().maxCoeff(&axis);
+    const int side = 2 * axis + (normal[axis] > 0 ? 1 : 0);
+    Triangle out;
+    for (int k = 0; k < 3; ++k) {
+      auto [it, added] =
+          index.emplace(std::make_pair(side, t[k]), static_cast<uint32_t>(split.positions.size()));
+      if (added) split.positions.push_back(cube.positions[t[k]]);
+      out[k] = it->second;
+    }
+    split.triangles.push_back(out);
+  }
+  return split;
+}
+
+// The wider sigma is for shapes bent everywhere without creases. It stays off (the output bit
+// for bit that of sigma_s) on CAD shapes, whose smoothed faces bend little between creases; on
+// coarse ones (a cube of 8 x 8 per side, a 258-vertex octahedron), where the smoothing rounds
+// creases into bends of 15-30 degrees but a lightly smoothed copy still shows them (with the
+// wider sigma that octahedron at noise 0.15 ended at Ea 5.3 deg instead of 0.44, with Ev and
+// the crease error above its input's); on a polyhedral torus (12 x 6: 30 and 60 degrees between
+// rings), a third of whose edges are creases; and on open meshes, whose borders Taubin's
+// smoothing holds still (an open sheet folded by 90 degrees; the cube's sides unwelded, as in
+// the corpus's cube_split).
+TEST(Adaptive, KeepsTheRangeOfFlatPartsOnCreasedAndOpenShapes) {
+  const TriMesh shapes[] = {test::grid_cube(12),          test::subdivided_octahedron(4),
+                            test::grid_cube(8),           test::subdivided_octahedron(3),
+                            test::torus(1.0, 0.4, 12, 6), shapes::folded_sheet(24, 90),
+                            cube_of_unwelded_sides(8)};
+  for (const TriMesh& clean : shapes) {
+    for (double sigma : {0.1, 0.2, 0.5}) {
+      const WithAndWithout runs =
+          run_with_and_without(test::add_noise(clean, sigma, 55), &AdaptiveOptions::use_curved_range);
+      EXPECT_EQ(runs.with.positions, runs.without.positions)
+          << clean.vertex_count() << " vertices, sigma " << sigma;
+    }
+  }
 }
 
 TEST(Adaptive, SpikePassRemovesImpulseNoiseThatTheFilterAloneKeeps) {

@@ -8,8 +8,9 @@ extern const MethodSpec k_adaptive_method;
 const MethodSpec k_adaptive_method = {
     "adaptive",
     "bilateral normal filtering with every scale measured on the mesh: noise estimate, spike removal, no mixing "
-    "across a bend the noise cannot explain, open borders smoothed, discrepancy stop (sooner where the roughness "
-    "is partly shape), folded faces unfolded, what the noise cannot explain given back, volume restored",
+    "across a bend the noise cannot explain, a wider range on coarse curved shapes without creases, open borders "
+    "smoothed, discrepancy stop (sooner where the roughness is partly shape), folded faces unfolded, what the "
+    "noise cannot explain given back, volume restored",
     false,
     {crease_angle_param("saliency of the output: edges bent more than this are creases"),
      {"iterations", ParamType::kInteger, double(AdaptiveOptions{}.max_outer_iterations), 0, 1000, false,
@@ -20,7 +21,7 @@ const MethodSpec k_adaptive_method = {
      {"vertex_passes", ParamType::kInteger, double(AdaptiveOptions{}.vertex_passes), 0, 100, false, false,
       "steps", "vertex updates per round"},
      {"sigma_s", ParamType::kNumber, AdaptiveOptions{}.sigma_s, 0, 2, true, false, "",
-      "range sigma on |n_f - n_g|"},
+      "range sigma on |n_f - n_g| (widened towards 1 on coarse curved shapes without creases)"},
      {"discrepancy", ParamType::kNumber, AdaptiveOptions{}.discrepancy, 0, 10, true, false,
       "x estimated noise", "stop once the vertices have moved (RMS) this much"}},
     {},

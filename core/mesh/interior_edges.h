@@ -1,4 +1,4 @@
-// Internal to eval: every interior edge (two faces) of a mesh once, with its two faces.
+// Every interior edge (two faces) of a mesh once, with its two faces.
 #pragma once
 
 #include <cstdint>

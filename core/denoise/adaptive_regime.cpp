@@ -1,0 +1,217 @@
+// The measurements `adaptive` takes of its input before it filters (adaptive_regime.h).
+#include "denoise/adaptive_regime.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "denoise/methods.h"
+#include "mesh/interior_edges.h"
+#include "util/parallel.h"
+
+namespace md {
+namespace adaptive {
+
+double median_of(std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+void area_normal_sums(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g, int threads,
+                      std::vector<Vec3>& out) {
+  out.resize(mesh.vertex_count());
+  parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
+    Vec3 sum = Vec3::Zero();
+    for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s)
+      sum += g.areas[adj.face_ids[s]] * g.normals[adj.face_ids[s]];
+    out[v] = sum;
+  });
+}
+
+void vertex_normals(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g, int threads,
+                    std::vector<Vec3>& out) {
+  area_normal_sums(mesh, adj, g, threads, out);
+  for (Vec3& n : out) {
+    const double len = n.norm();
+    n = len > 0.0 ? Vec3(n / len) : Vec3::Zero();
+  }
+}
+
+namespace {
+
+// MAD of values about their median, scaled to a Gaussian's sigma.
+double robust_sigma(std::vector<double>& values) {
+  if (values.empty()) return 0.0;
+  const double centre = median_of(values);
+  for (double& x : values) x = std::abs(x - centre);
+  return 1.4826 * median_of(values);
+}
+
+// z_v = r_v - mean_j r_j over the 1-ring of v, divided by the norm of row v of L L (L x =
+// x_v - mean_j x_j), so that i.i.d. noise of deviation s gives every z deviation s. The row is
+// accumulated exactly over the mesh's own rings. Vertices with an unusable ring are skipped.
+std::vector<double> second_differences(const Adjacency& adj, const std::vector<double>& r,
+                                       const std::vector<uint8_t>& usable) {
+  const std::size_t n = r.size();
+  std::vector<double> z, row;  // row: coefficients of L L at the current vertex, by `slot`
+  std::vector<uint32_t> touched, slot(n, UINT32_MAX);
+  auto add = [&](uint32_t u, double c) {
+    if (slot[u] == UINT32_MAX) {
+      slot[u] = static_cast<uint32_t>(row.size());
+      row.push_back(0.0);
+      touched.push_back(u);
+    }
+    row[slot[u]] += c;
+  };
+  auto add_laplacian_row = [&](uint32_t u, double scale) {  // scale x row u of L
+    const uint32_t ub = adj.neighbor_offsets[u], ue = adj.neighbor_offsets[u + 1];
+    add(u, scale);
+    for (uint32_t s = ub; s < ue; ++s) add(adj.neighbors[s], -scale / static_cast<double>(ue - ub));
+  };
+  for (std::size_t v = 0; v < n; ++v) {
+    const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
+    if (!usable[v] || !std::all_of(adj.neighbors.begin() + b, adj.neighbors.begin() + e,
+                                   [&](uint32_t j) { return usable[j] != 0; }))
+      continue;
+    touched.clear();
+    row.clear();
+    double value = r[v];
+    add_laplacian_row(static_cast<uint32_t>(v), 1.0);
+    for (uint32_t s = b; s < e; ++s) {
+      value -= r[adj.neighbors[s]] / static_cast<double>(e - b);
+      add_laplacian_row(adj.neighbors[s], -1.0 / static_cast<double>(e - b));
+    }
+    double gain2 = 0.0;
+    for (double c : row) gain2 += c * c;
+    for (uint32_t u : touched) slot[u] = UINT32_MAX;
+    if (gain2 > 0.0) z.push_back(value / std::sqrt(gain2));
+  }
+  return z;
+}
+
+}  // namespace
+
+NoiseEstimates first_and_second_difference_noise(const TriMesh& mesh, const Adjacency& adj,
+                                                 const FaceGeometry& g, int threads) {
+  std::vector<Vec3> normals;
+  vertex_normals(mesh, adj, g, threads, normals);
+  const std::size_t n = mesh.vertex_count();
+  std::vector<double> r(n, 0.0), first;
+  std::vector<uint8_t> usable(n, 0);
+  for (std::size_t v = 0; v < n; ++v) {
+    const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
+    if (adj.fixed[v] || e - b < 3 || normals[v].isZero(0.0)) continue;
+    Vec3 mean = Vec3::Zero();
+    for (uint32_t s = b; s < e; ++s) mean += mesh.positions[adj.neighbors[s]];
+    mean /= static_cast<double>(e - b);
+    r[v] = normals[v].dot(mesh.positions[v] - mean);
+    usable[v] = 1;
+    first.push_back(r[v] /
+                    std::sqrt(1.0 + 1.0 / static_cast<double>(e - b)));  // divided by the row norm of L
+  }
+  std::vector<double> second = second_differences(adj, r, usable);
+  const std::size_t samples = first.size();
+  return {robust_sigma(first), robust_sigma(second), samples};
+}
+
+double noise_of(const NoiseEstimates& e, bool use_second_difference) {
+  if (!use_second_difference) return e.first;
+  return std::min(e.first, e.second);  // each errs only upwards (curvature, creases): take the lower
+}
+
+// The share of the discrepancy target that the stop keeps on a coarse curved mesh, the coarse
+// organic family of bench/robustness: a few thousand triangles over a curved shape, bent by tens of
+// degrees between faces. There the filter's movement also takes shape away, and the target made
+// for noise alone flattens real detail (the corpus bunny at sigma 0.1: crease error 8.9 deg in,
+// 17.2 out). Two measurements say a mesh is one:
+//  - its roughness at the ring's scale is partly shape: the second-difference estimate (which
+//    cancels smooth bends) is below the first by more than their sampling spread, one deviation
+//    of the difference of two MAD estimates from n samples, sqrt(2) x 1.16 / sqrt(n) (0.95 at
+//    the corpus's 1,026-vertex octahedron, whose 0.96 at sigma 0.5 is that spread);
+//  - that shape bends a lot between faces: sqrt(first^2 - second^2), the shape's part of the
+//    first difference, is a large share of the face spacing. A finely tessellated smooth shape
+//    at low noise has the first without the second (its ratio can be 0.58), and there the whole
+//    target is right: the filter removes noise, not shape (a 48 x 24 torus at noise 0.05: Ea
+//    0.71 deg with it, 3.38 with the shorter stop).
+// The target shrinks by (ratio / spread)^(kShapeExponent x g), g rising from 0 to 1 as the bend
+// goes from kFineBend to kCoarseBend: the corpus bunny's 0.72 and 0.86 at sigma 0.1 and 0.2 take
+// it to 0.09 and 0.39 (swept in README).
+namespace {
+constexpr double kMadSpread = 1.64;
+constexpr double kShapeExponent = 8.0;
+constexpr double kFineBend = 0.07, kCoarseBend = 0.10;  // x the face spacing
+}  // namespace
+
+double shape_share_of_target(const NoiseEstimates& e, double unit) {
+  if (!(e.first > e.second) || e.samples == 0 || !(unit > 0)) return 1.0;
+  const double spread = 1.0 - kMadSpread / std::sqrt(static_cast<double>(e.samples));
+  if (!(spread > 0)) return 1.0;
+  const double bend = std::sqrt(e.first * e.first - e.second * e.second) / unit;
+  const double coarse = std::clamp((bend - kFineBend) / (kCoarseBend - kFineBend), 0.0, 1.0);
+  return std::pow(std::min(1.0, e.second / e.first / spread), kShapeExponent * coarse);
+}
+
+namespace {
+
+// The range sigma on a coarse curved mesh, the torus and bunny of the corpus: a shape bent by
+// ten to twenty degrees between most neighbouring faces, without creases. There a range sigma
+// made for noise on flat parts (0.35, a 20 degree difference) takes the shape's own bends for
+// features; the filter sharpens them into facets, the more the higher the noise (the corpus
+// torus at sigma 0.5: Ea 14.3 deg, against 7.0 with the wider sigma; taubin 4.4). Two
+// measurements on Taubin-smoothed copies of the input say a mesh is one:
+//  - after 20 iterations (noise gone, smooth bends kept), the 75th percentile of the dihedral
+//    angles: 20-21 deg on the torus, 12-13 on the bunny at every noise level, at most 7.1 on
+//    the CAD shapes of the corpus and the bench (their creases are few edges);
+//  - after 2 iterations (creases not yet rounded off), the share of edges bent by over 40
+//    degrees, creases, which a wide sigma would blur where they are many: on a coarse CAD mesh
+//    the first reads high from creases rounded by the smoothing (a 258-vertex octahedron: 17
+//    deg), and this one reads 10-13 % (a cube of 8 x 8 per side 8 %; a 48-sided cylinder of
+//    7.6:1 triangles 13-18 %); the bunny 3-5 %, the corpus torus at most 3 %.
+// The wider sigma acts inside the range cutoff of sigma_s: faces across a crease still get no
+// weight from each other.
+constexpr double kCurvedBendFrom = 8.0, kCurvedBendTo = 12.0;     // degrees, 75th percentile
+constexpr double kCreaseAngle = 40.0;                             // degrees
+constexpr double kCreaseShareFrom = 0.05, kCreaseShareTo = 0.08;  // of the edges
+constexpr int kCreaseIterations = 2, kBendIterations = 20;        // Taubin's lambda|mu pairs
+
+// The angles (degrees) between the two faces of each interior edge, at `positions`.
+std::vector<double> dihedral_angles(const TriMesh& mesh, const Adjacency& adj,
+                                    const std::vector<Vec3>& positions) {
+  const auto normal = [&](uint32_t f) {
+    const Triangle& t = mesh.triangles[f];
+    return (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]).normalized();
+  };
+  std::vector<double> angles;
+  for_each_interior_edge(mesh, adj, [&](uint32_t, uint32_t, uint32_t f0, uint32_t f1) {
+    angles.push_back(std::acos(std::clamp(normal(f0).dot(normal(f1)), -1.0, 1.0)) * 180.0 / M_PI);
+  });
+  return angles;
+}
+
+}  // namespace
+
+double curved_share(const TriMesh& input, const Adjacency& adj, const RunControl& control) {
+  RunControl quiet;  // no progress of its own: the smoothing is part of the setup
+  quiet.threads = control.threads;
+  quiet.cancel = control.cancel;
+  std::vector<Vec3> smoothed = input.positions;
+  TaubinOptions taubin;
+  taubin.iterations = kCreaseIterations;
+  if (!taubin_smooth(smoothed, adj, taubin, quiet).ok()) return 0.0;
+  const std::vector<double> lightly = dihedral_angles(input, adj, smoothed);
+  if (lightly.empty()) return 0.0;
+  const double creases = static_cast<double>(
+      std::count_if(lightly.begin(), lightly.end(), [](double a) { return a > kCreaseAngle; }));
+  taubin.iterations = kBendIterations - kCreaseIterations;
+  if (!taubin_smooth(smoothed, adj, taubin, quiet).ok()) return 0.0;
+  std::vector<double> angles = dihedral_angles(input, adj, smoothed);
+  const auto p75 = angles.begin() + static_cast<std::ptrdiff_t>(angles.size() * 3 / 4);
+  std::nth_element(angles.begin(), p75, angles.end());
+  const double bent = std::clamp((*p75 - kCurvedBendFrom) / (kCurvedBendTo - kCurvedBendFrom), 0.0, 1.0);
+  const double crease_share = creases / static_cast<double>(lightly.size());
+  return bent * std::clamp((kCreaseShareTo - crease_share) / (kCreaseShareTo - kCreaseShareFrom), 0.0, 1.0);
+}
+
+}  // namespace adaptive
+}  // namespace md
