@@ -5,6 +5,9 @@
 //    more than 2.5 range sigmas) are on two sides of a feature: they get no weight from each
 //    other, where the Gaussian alone gives 1-2 % per pass across a 60-110 degree crease, which
 //    over the 50-60 rounds of a run rounds it (a 60 degree fold came out at about 50);
+//  - on a coarse curved mesh without creases (bent by 10-20 degrees between most faces, as
+//    two Taubin-smoothed copies of the input show) the range sigma widens, inside that cutoff:
+//    the narrow one would take the shape's own bends for features and sharpen them into facets;
 //  - the noise along the normal is estimated robustly (estimate_normal_noise);
 //  - impulse spikes (vertices far off the plane their flat surroundings continue, measured in
 //    that noise) are projected back first, since the bilateral filter would keep them;

@@ -158,7 +158,7 @@ namespace {
 // ten to twenty degrees between most neighbouring faces, without creases. There a range sigma
 // made for noise on flat parts (0.35, a 20 degree difference) takes the shape's own bends for
 // features; the filter sharpens them into facets, the more the higher the noise (the corpus
-// torus at sigma 0.5: Ea 14.3 deg, against 7.0 with the wider sigma; taubin 4.4). Two
+// torus at sigma 0.5: Ea 14.3 deg, against 7.4 with the wider sigma; taubin 4.4). Two
 // measurements on Taubin-smoothed copies of the input say a mesh is one:
 //  - after 20 iterations (noise gone, smooth bends kept), the 75th percentile of the dihedral
 //    angles: 20-21 deg on the torus, 12-13 on the bunny at every noise level, at most 7.1 on
