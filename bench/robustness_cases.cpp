@@ -103,29 +103,6 @@ TriMesh bumpy_sphere(int levels, double bump) {
   return m;
 }
 
-TriMesh capped_cylinder(int around, int rings, double length) {
-  TriMesh m;
-  for (int k = 0; k <= rings; ++k) {
-    for (int j = 0; j < around; ++j) {
-      const double a = 2 * M_PI * j / around;
-      m.positions.emplace_back(std::cos(a), std::sin(a), length * (double(k) / rings - 0.5));
-    }
-  }
-  auto id = [&](int k, int j) { return static_cast<uint32_t>(k * around + (j + around) % around); };
-  const uint32_t bottom = static_cast<uint32_t>(m.positions.size()), top = bottom + 1;
-  m.positions.emplace_back(0, 0, -0.5 * length);
-  m.positions.emplace_back(0, 0, 0.5 * length);
-  for (int j = 0; j < around; ++j) {
-    for (int k = 0; k < rings; ++k) {
-      m.triangles.push_back({id(k, j), id(k, j + 1), id(k + 1, j + 1)});
-      m.triangles.push_back({id(k, j), id(k + 1, j + 1), id(k + 1, j)});
-    }
-    m.triangles.push_back({bottom, id(0, j + 1), id(0, j)});
-    m.triangles.push_back({top, id(rings, j), id(rings, j + 1)});
-  }
-  return m;
-}
-
 TriMesh cut_corner_cube(int n) {
   TriMesh m = shapes::grid_cube(n);
   for (Vec3& p : m.positions) {
@@ -186,7 +163,8 @@ std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared
   if (fandisk) add(isotropic, "FanDisk", *fandisk, 0.2, Noise::kIsotropic);
 
   const char* thin = "anisotropic triangles";
-  for (double sigma : {0.1, 0.2}) add(thin, "cylinder, 7.6:1 triangles", capped_cylinder(48, 4, 4.0), sigma);
+  for (double sigma : {0.1, 0.2})
+    add(thin, "cylinder, 7.6:1 triangles", s::capped_cylinder(48, 4, 4.0), sigma);
   TriMesh box = s::grid_cube(16);  // 4:1 triangles: the box stretched along x
   for (Vec3& p : box.positions) p[0] *= 4.0;
   add(thin, "box, 4:1 triangles", box, 0.2);

@@ -22,10 +22,6 @@ struct RobustnessCase {
 // height `bump`: coarse organic detail, most vertices near a dihedral over 30 degrees when coarse.
 TriMesh bumpy_sphere(int levels, double bump);
 
-// A closed cylinder of radius 1 and length `length`: `around` x `rings` long thin side triangles
-// and fan-triangulated caps (sharp circular rims).
-TriMesh capped_cylinder(int around, int rings, double length);
-
 // The grid cube (n per side) with the corner x + y + z > 2 cut off flat: three corners of
 // non-square angles where the cut meets the cube, beside the cube's own square corners.
 TriMesh cut_corner_cube(int n);

@@ -60,9 +60,15 @@ if(TARGET meshdenoise-server)
   add_test(NAME page COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/browser/page_test.mjs ${CMAKE_BINARY_DIR}/bin
     ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test-output)
   set_tests_properties(server server_postgres cluster server_curl page PROPERTIES TIMEOUT 600)
+  # scripts/test.sh runs the suite two at a time: the longest start first (seconds in the
+  # sanitizer pass), so that the short ones fill the other slot beside them.
+  set_tests_properties(cluster PROPERTIES COST 200)
+  set_tests_properties(server PROPERTIES COST 80)
+  set_tests_properties(server_postgres PROPERTIES COST 50)
+  set_tests_properties(page PROPERTIES COST 40)
 endif()
 if(TARGET meshdenoise-server AND NOT MESHDENOISE_SANITIZE)  # sanitizer runtimes are not image packages
   add_test(NAME docker_image COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_test.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR})
   # Builds the image for real (about 6 minutes on a fresh machine, less with the engine's cache).
-  set_tests_properties(docker_image PROPERTIES TIMEOUT 1500 SKIP_RETURN_CODE 77)
+  set_tests_properties(docker_image PROPERTIES TIMEOUT 1500 SKIP_RETURN_CODE 77 COST 600)
 endif()

@@ -31,6 +31,44 @@ constexpr double kNoiseFloor = 1e-6;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// The rounds of a filter that converges take shorter and shorter steps. On triangles much
+// thinner than the noise is high (the bench's cylinder of 7.6:1 triangles at sigma 0.2) the
+// vertex update drifts instead: after some twenty rounds the step grows round after round, and
+// each such round adds error (its Ea 9.8 deg after 20 rounds, 15.6 after the 49 the discrepancy
+// stop ran; Hd_sym 32.6 and 92.1e-3, the noisy input's 67.5). A step above kDivergenceRise x the
+// smallest so far for kDivergenceRounds rounds in a row is taken for that drift, and the positions
+// after the smallest step are given back. Elsewhere a rise lasts at most 4 rounds (the bench's
+// graded cube: 1.31, 1.18, 1.30, 1.11 x), most a single round (1.2-1.6 x, on CAD shapes at
+// sigma 0.5); rises of 1.1-1.3 x over 4-8 rounds change the same case and no other (README).
+constexpr double kDivergenceRise = 1.2;
+constexpr int kDivergenceRounds = 5;
+
+class DivergenceWatch {
+ public:
+  // After a round that took `step` from `before` to `positions`: true when the rounds diverge,
+  // with `positions` set back to those after the smallest step.
+  bool diverged(double step, const std::vector<Vec3>& before, std::vector<Vec3>& positions) {
+    if (rounds_++ == 0 || step < smallest_) {
+      smallest_ = step;
+      rising_ = 0;
+      saved_ = false;  // the smallest step's positions are `positions`, saved at the next round
+      return false;
+    }
+    if (!saved_) best_ = before;  // the round before this one took the smallest step
+    saved_ = true;
+    rising_ = step > kDivergenceRise * smallest_ ? rising_ + 1 : 0;
+    if (rising_ < kDivergenceRounds) return false;
+    positions = best_;
+    return true;
+  }
+
+ private:
+  double smallest_ = 0;
+  int rounds_ = 0, rising_ = 0;
+  bool saved_ = false;
+  std::vector<Vec3> best_;
+};
+
 // Moves the free vertices of a closed mesh by one common distance t along their normals so that
 // the enclosed volume returns to `target`: two Newton steps with dV/dt = sum_i |grad_i V|,
 // |grad_i V| = |sum_f A_f n_f| / 3.
@@ -410,6 +448,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   VertexUpdateBuffers buffers;
   std::vector<double> convergence;
   const int total = o.max_outer_iterations;
+  DivergenceWatch divergence;
   TeamGovernor governor(threads);  // the team of each round (util/team_governor.h)
   IterationClock round_clock;
   for (int it = 0; it < total; ++it) {
@@ -430,14 +469,18 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
         o.use_discrepancy_stop && rms_movement(start_positions, mesh.positions, adj) >= target;
     if (reached) land_on_target(start_positions, before, target, adj, mesh.positions);
     convergence.push_back(mean_displacement(before, mesh.positions));
-    const bool fixed_point = o.use_discrepancy_stop && convergence.back() < kFixedPoint * noise;
-    control.report("denoise", reached || fixed_point ? total : it + 1, total);  // a stop ends the stage
-    if (reached || fixed_point) break;
+    const double step = convergence.back();
+    const bool stop = reached || (o.use_discrepancy_stop && step < kFixedPoint * noise) ||
+                      (o.use_discrepancy_stop && o.use_divergence_stop &&
+                       divergence.diverged(step, before, mesh.positions));
+    control.report("denoise", stop ? total : it + 1, total);  // a stop ends the stage
+    if (stop) break;
     round_clock.lap(governor);
   }
   std::vector<Vec3>().swap(before);  // the rounds' buffers go before the passes that follow allocate
   bilateral = {};
   buffers = {};
+  divergence = {};
   if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
   if (o.use_fold_repair) unfold_faces(adj, setup.ring, threads, g, mesh);
   if (o.use_residual_restore) restore_structured_residual(start_positions, adj, noise, threads, g, mesh);

@@ -167,6 +167,29 @@ TriMesh folded_sheet(int n, double fold_deg) {
   return m;
 }
 
+TriMesh capped_cylinder(int around, int rings, double length) {
+  TriMesh m;
+  for (int k = 0; k <= rings; ++k) {
+    for (int j = 0; j < around; ++j) {
+      const double a = 2 * M_PI * j / around;
+      m.positions.emplace_back(std::cos(a), std::sin(a), length * (double(k) / rings - 0.5));
+    }
+  }
+  auto id = [&](int k, int j) { return static_cast<uint32_t>(k * around + (j + around) % around); };
+  const uint32_t bottom = static_cast<uint32_t>(m.positions.size()), top = bottom + 1;
+  m.positions.emplace_back(0, 0, -0.5 * length);
+  m.positions.emplace_back(0, 0, 0.5 * length);
+  for (int j = 0; j < around; ++j) {
+    for (int k = 0; k < rings; ++k) {
+      m.triangles.push_back({id(k, j), id(k, j + 1), id(k + 1, j + 1)});
+      m.triangles.push_back({id(k, j), id(k + 1, j + 1), id(k + 1, j)});
+    }
+    m.triangles.push_back({bottom, id(0, j + 1), id(0, j)});
+    m.triangles.push_back({top, id(rings, j), id(rings, j + 1)});
+  }
+  return m;
+}
+
 TriMesh torus(double R, double r, int u, int v) {
   TriMesh m;
   for (int i = 0; i < u; ++i) {

@@ -28,6 +28,10 @@ TriMesh grid_cube(int n);
 // `fold_deg`: an open sheet with one sharp fold that the boundary crosses at both ends.
 TriMesh folded_sheet(int n, double fold_deg);
 
+// A closed cylinder of radius 1 and length `length`: `around` x `rings` long thin side triangles
+// and fan-triangulated caps (sharp circular rims).
+TriMesh capped_cylinder(int around, int rings, double length);
+
 // Torus with major radius R, minor radius r, `u` x `v` vertices.
 TriMesh torus(double R, double r, int u, int v);
 

@@ -144,6 +144,57 @@ TEST(Adaptive, KeepsTheWholeDiscrepancyTargetWhereTheRoughnessIsNoise) {
   EXPECT_EQ(smooth_runs.with.positions, smooth_runs.without.positions) << "48 x 24 torus at noise 0.05";
 }
 
+// The longest run of rounds whose step is over 1.2 x the smallest step before it.
+int longest_rise(const std::vector<double>& steps) {
+  int longest = 0, run = 0;
+  double smallest = steps.empty() ? 0.0 : steps.front();
+  for (double step : steps) {
+    run = step > 1.2 * smallest ? run + 1 : 0;
+    longest = std::max(longest, run);
+    smallest = std::min(smallest, step);
+  }
+  return longest;
+}
+
+// Long thin triangles under noise about as large as their short sides: the rounds drift instead
+// of converging, their steps growing from some round on, and each such round adds error. The
+// method gives back the positions after the smallest step. The bench's 7.6:1 cylinder, with
+// seeds of its own (the bench's is 20): without the watch, Ea 9.71 / 9.77 / 15.57 / 8.50 deg
+// and Hd_sym 73.1 / 54.7 / 92.1 / 55.9e-3 (the first and third above the noisy input's).
+TEST(Adaptive, GivesBackThePositionsOfTheSmallestStepWhenTheRoundsDiverge) {
+  const TriMesh clean = shapes::capped_cylinder(48, 4, 4.0);
+  for (uint32_t seed : {11u, 19u, 20u, 24u}) {
+    const TriMesh noisy = test::add_noise(clean, 0.2, seed);
+    AdaptiveOptions running_on;
+    running_on.use_divergence_stop = false;
+    auto with = denoise_adaptive(noisy, {}, {}), without = denoise_adaptive(noisy, running_on, {});
+    ASSERT_TRUE(with.ok() && without.ok());
+    EXPECT_GE(longest_rise(without.value().convergence), 5) << "seed " << seed << ": the rounds converge";
+    EXPECT_LT(with.value().iterations_run, without.value().iterations_run) << "seed " << seed;
+    const QualityFigures input = evaluate_quality(noisy, clean),
+                         kept = evaluate_quality(with.value().mesh, clean),
+                         drifted = evaluate_quality(without.value().mesh, clean);
+    EXPECT_LT(kept.ea_deg, 0.8 * drifted.ea_deg) << "seed " << seed;
+    EXPECT_LT(kept.hd_sym, 0.8 * drifted.hd_sym) << "seed " << seed;
+    EXPECT_LT(kept.hd_sym, 0.7 * input.hd_sym) << "seed " << seed;
+  }
+}
+
+// A step may rise for a round or two where rounds converge (a fold pushed out, a face turning
+// over a crease); the watch leaves such runs as they are.
+TEST(Adaptive, LeavesRunsWhoseStepsShrinkAsTheyAre) {
+  const TriMesh shapes[] = {test::grid_cube(12), test::subdivided_octahedron(4), shapes::folded_sheet(24, 90),
+                            shapes::capped_cylinder(48, 4, 4.0)};
+  for (const TriMesh& clean : shapes) {
+    for (double sigma : {0.1, 0.3, 0.5}) {
+      const TriMesh noisy = test::add_noise(clean, sigma, 56);
+      const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_divergence_stop);
+      EXPECT_EQ(runs.with.positions, runs.without.positions)
+          << clean.vertex_count() << " vertices, sigma " << sigma;
+    }
+  }
+}
+
 // A coarse torus (a 36 x 18 grid: 10 and 20 degrees between rings, like the corpus torus) at
 // high noise: with the range sigma of flat parts the filter takes the shape's bends for
 // features and sharpens them into facets; with the wider sigma it averages them, and every
