@@ -192,19 +192,16 @@ std::vector<double> dihedral_angles(const TriMesh& mesh, const Adjacency& adj,
 }  // namespace
 
 double curved_share(const TriMesh& input, const Adjacency& adj, const RunControl& control) {
-  RunControl quiet;  // no progress of its own: the smoothing is part of the setup
-  quiet.threads = control.threads;
-  quiet.cancel = control.cancel;
   std::vector<Vec3> smoothed = input.positions;
   TaubinOptions taubin;
   taubin.iterations = kCreaseIterations;
-  if (!taubin_smooth(smoothed, adj, taubin, quiet).ok()) return 0.0;
+  if (!taubin_smooth(smoothed, adj, taubin, control).ok()) return 0.0;
   const std::vector<double> lightly = dihedral_angles(input, adj, smoothed);
   if (lightly.empty()) return 0.0;
   const double creases = static_cast<double>(
       std::count_if(lightly.begin(), lightly.end(), [](double a) { return a > kCreaseAngle; }));
   taubin.iterations = kBendIterations - kCreaseIterations;
-  if (!taubin_smooth(smoothed, adj, taubin, quiet).ok()) return 0.0;
+  if (!taubin_smooth(smoothed, adj, taubin, control).ok()) return 0.0;
   std::vector<double> angles = dihedral_angles(input, adj, smoothed);
   const auto p75 = angles.begin() + static_cast<std::ptrdiff_t>(angles.size() * 3 / 4);
   std::nth_element(angles.begin(), p75, angles.end());

@@ -65,7 +65,8 @@ StatusOr<DenoiseResult> denoise_laplacian(const TriMesh& mesh, const LaplacianOp
                                           const RunControl& c);
 StatusOr<DenoiseResult> denoise_taubin(const TriMesh& mesh, const TaubinOptions& o, const RunControl& c);
 // Taubin's smoothing of a mesh's `positions` in place, over its adjacency: for a method that
-// measures a smoothed copy of its input. kCancelled when `c` asks.
+// measures a smoothed copy of its input. kCancelled when `c` asks; it reports no progress (a part
+// of the caller's stage).
 Status taubin_smooth(std::vector<Vec3>& positions, const Adjacency& adj, const TaubinOptions& o,
                      const RunControl& c);
 StatusOr<DenoiseResult> denoise_amcf(const TriMesh& mesh, const AmcfOptions& o, const RunControl& c);
