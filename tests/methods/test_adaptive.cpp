@@ -180,8 +180,9 @@ TEST(Adaptive, GivesBackThePositionsOfTheSmallestStepWhenTheRoundsDiverge) {
   }
 }
 
-// A step may rise for a round or two where rounds converge (a fold pushed out, a face turning
-// over a crease); the watch leaves such runs as they are.
+// Where the rounds converge a step may still rise for a round or two (with this seed, the cube at
+// 0.3 and 0.5 by 1.38 and 1.28 x, the octahedron at 0.5 by 1.83 x, each for one round): the
+// watch leaves such runs as they are.
 TEST(Adaptive, LeavesRunsWhoseStepsShrinkAsTheyAre) {
   const TriMesh shapes[] = {test::grid_cube(12), test::subdivided_octahedron(4), shapes::folded_sheet(24, 90),
                             shapes::capped_cylinder(48, 4, 4.0)};
