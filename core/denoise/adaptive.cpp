@@ -221,8 +221,14 @@ std::size_t remove_spikes(TriMesh& mesh, const Adjacency& adj, double noise, int
 
 // The removed offsets are averaged over the vertex and its 1-ring this many times (Jacobi), and
 // given back beyond this many deviations of what i.i.d. noise would leave after that averaging.
-constexpr int kResidualPasses = 2;
-constexpr double kResidualSigmas = 2.0;
+// Once, not twice: a second averaging spreads a one-vertex feature, a corner the rounds rounded,
+// over two rings, where it no longer stands out of the noise (the corpus chamfer block at 0.1:
+// a corner 0.0267 inside the output, Hd_sym 8.89e-3 above its input's 8.66, with two passes at
+// 2 deviations; 7.96 with one at 2.25). One pass at 2.0 / 2.25 / 2.5 deviations: dev means Ea
+// 2.78 / 2.73 / 2.70 deg, Ev 0.972 / 0.976 / 0.981e-3, and no case of the corpus or the quality
+// issue's families worse than its input; two passes at 1.25-1.75 leave the chamfer at 8.49-8.76.
+constexpr int kResidualPasses = 1;
+constexpr double kResidualSigmas = 2.25;
 
 // One averaging of `values` over each vertex and its 1-ring.
 void ring_average(const Adjacency& adj, const std::vector<double>& values, int threads,

@@ -28,7 +28,7 @@
 //    filter nor the update does: at noise of half the edge length, 4-6 % of the corpus torus's
 //    and bunny's faces came out folded without it;
 //  - what the filter removed and the noise cannot explain is given back: the removed offsets
-//    along the normals, averaged over two rings, beyond twice what averaged noise would leave
+//    along the normals, averaged over the 1-ring, beyond 2.25 x what averaged noise would leave
 //    (the filter's shrinkage of detail and features is smooth, noise is not);
 //  - on a closed mesh the enclosed volume of the input is restored by one common offset along
 //    the vertex normals.
