@@ -328,6 +328,27 @@ TEST(Adaptive, ResidualRestoreGivesBackDetailTheFilterFlattened) {
             q_without.noncrease_mae_deg + q_without.crease_mae_deg);
 }
 
+// A cube of 12 x 12 per side with the corner x + y + z > 2.4 cut off: the cut's three corners,
+// where it meets two faces of the cube (bends of 55, 55 and 90 degrees), are rounded by the rounds,
+// a one-vertex feature. The residual pass gives it back when it averages the removed offsets once:
+// averaged twice (beyond 2 deviations, as it was), the corner stays inside, and Hd_sym ends above
+// the noisy input's for each of these seeds (19.30 / 20.04 / 14.04e-3 against 14.94 / 19.82 /
+// 13.14); once, beyond 2.25, 14.22 / 14.17 / 12.11.
+TEST(Adaptive, ResidualRestoreGivesBackACornerTheRoundsRounded) {
+  TriMesh clean = test::grid_cube(12);
+  for (Vec3& p : clean.positions) {
+    const double over = p.sum() - 2.4;
+    if (over > 0) p -= Vec3::Constant(over / 3.0);  // onto the plane x + y + z = 2.4
+  }
+  for (uint32_t seed : {60u, 61u, 62u}) {
+    const TriMesh noisy = test::add_noise(clean, 0.1, seed);
+    auto out = denoise_adaptive(noisy, {}, {});
+    ASSERT_TRUE(out.ok()) << out.status().message();
+    EXPECT_LT(evaluate_quality(out.value().mesh, clean).hd_sym, evaluate_quality(noisy, clean).hd_sym)
+        << "seed " << seed;
+  }
+}
+
 // On a flat-faced cube the filter removes noise only: what it removed averages out, and the
 // residual pass gives back next to nothing.
 TEST(Adaptive, ResidualRestoreGivesNoNoiseBackOnFlatFaces) {
