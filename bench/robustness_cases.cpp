@@ -103,15 +103,6 @@ TriMesh bumpy_sphere(int levels, double bump) {
   return m;
 }
 
-TriMesh cut_corner_cube(int n) {
-  TriMesh m = shapes::grid_cube(n);
-  for (Vec3& p : m.positions) {
-    const double over = p.sum() - 2.0;
-    if (over > 0) p -= Vec3::Constant(over / 3.0);  // onto the plane x + y + z = 2
-  }
-  return m;
-}
-
 TriMesh l_block(int n) { return voxel_surface({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, n); }
 
 TriMesh add_isotropic_noise(const TriMesh& mesh, double sigma_rel, uint32_t seed) {
@@ -170,7 +161,7 @@ std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared
   add(thin, "box, 4:1 triangles", box, 0.2);
 
   const char* corners = "corners";
-  for (double sigma : {0.1, 0.2}) add(corners, "cube, corner cut", cut_corner_cube(16), sigma);
+  for (double sigma : {0.1, 0.2}) add(corners, "cube, corner cut", s::cut_corner_cube(16, 2.0), sigma);
   for (double sigma : {0.1, 0.2}) add(corners, "L block", l_block(8), sigma);
   if (fandisk) add(corners, "FanDisk", *fandisk, 0.1);
 

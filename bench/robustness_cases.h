@@ -22,10 +22,6 @@ struct RobustnessCase {
 // height `bump`: coarse organic detail, most vertices near a dihedral over 30 degrees when coarse.
 TriMesh bumpy_sphere(int levels, double bump);
 
-// The grid cube (n per side) with the corner x + y + z > 2 cut off flat: three corners of
-// non-square angles where the cut meets the cube, beside the cube's own square corners.
-TriMesh cut_corner_cube(int n);
-
 // An L-shaped block of three unit cubes, each face an n x n grid: convex and concave creases and
 // corners (one of them a saddle-like corner inside the L).
 TriMesh l_block(int n);

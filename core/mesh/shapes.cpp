@@ -190,6 +190,15 @@ TriMesh capped_cylinder(int around, int rings, double length) {
   return m;
 }
 
+TriMesh cut_corner_cube(int n, double plane) {
+  TriMesh m = grid_cube(n);
+  for (Vec3& p : m.positions) {
+    const double over = p.sum() - plane;
+    if (over > 0) p -= Vec3::Constant(over / 3.0);  // onto the plane x + y + z = plane
+  }
+  return m;
+}
+
 TriMesh torus(double R, double r, int u, int v) {
   TriMesh m;
   for (int i = 0; i < u; ++i) {

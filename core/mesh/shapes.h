@@ -32,6 +32,11 @@ TriMesh folded_sheet(int n, double fold_deg);
 // and fan-triangulated caps (sharp circular rims).
 TriMesh capped_cylinder(int around, int rings, double length);
 
+// The grid cube (n per side) with the corner x + y + z > plane cut off flat (plane in (1, 3)):
+// three corners of non-square angles where the cut meets the cube, beside the cube's own square
+// corners; the nearer plane is to 3, the smaller the cut.
+TriMesh cut_corner_cube(int n, double plane);
+
 // Torus with major radius R, minor radius r, `u` x `v` vertices.
 TriMesh torus(double R, double r, int u, int v);
 

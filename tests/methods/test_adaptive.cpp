@@ -335,11 +335,7 @@ TEST(Adaptive, ResidualRestoreGivesBackDetailTheFilterFlattened) {
 // the noisy input's for each of these seeds (19.30 / 20.04 / 14.04e-3 against 14.94 / 19.82 /
 // 13.14); once, beyond 2.25, 14.22 / 14.17 / 12.11.
 TEST(Adaptive, ResidualRestoreGivesBackACornerTheRoundsRounded) {
-  TriMesh clean = test::grid_cube(12);
-  for (Vec3& p : clean.positions) {
-    const double over = p.sum() - 2.4;
-    if (over > 0) p -= Vec3::Constant(over / 3.0);  // onto the plane x + y + z = 2.4
-  }
+  const TriMesh clean = shapes::cut_corner_cube(12, 2.4);
   for (uint32_t seed : {60u, 61u, 62u}) {
     const TriMesh noisy = test::add_noise(clean, 0.1, seed);
     auto out = denoise_adaptive(noisy, {}, {});
