@@ -245,18 +245,19 @@ struct MemoryKb {
   long baseline_kb = 0, peak_kb = 0, after_kb = 0;
 };
 
-// The expected result of each input: the core's output for it, read as the server reads it (the
-// same code, one thread per job: the same numbers).
+// The expected result of each input: the core's output for it with the default method, which the
+// jobs run, read as the server reads it (the same code, one thread per job: the same numbers).
 std::vector<std::vector<md::Vec3>> core_outputs(const std::vector<std::string>& inputs) {
   std::vector<std::vector<md::Vec3>> expected;
   for (const std::string& input : inputs) {
     const md::MeshDocument read = md::read_mesh(input, md::MeshFormat::kGlb).value();
     md::RunControl one_thread;
     one_thread.threads = 1;
-    expected.push_back(md::denoise_document(read, md::method_request("ntf").value(), one_thread)
-                           .value()
-                           .outputs[0]
-                           .positions);
+    expected.push_back(
+        md::denoise_document(read, md::method_request(md::default_method().name).value(), one_thread)
+            .value()
+            .outputs[0]
+            .positions);
   }
   return expected;
 }

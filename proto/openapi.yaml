@@ -355,9 +355,10 @@ components:
       name: method
       in: query
       description: >-
-        Denoising method. ntf is the paper's normal-tensor method (the default); adaptive measures its
-        scales on the mesh and scores best on the dev corpus but is not the default (README, "The adaptive
-        method"); the others are the comparison methods. GET /v1/info lists each with its parameters.
+        Denoising method. adaptive (the default) measures its scales on the mesh and scores best on the
+        dev corpus and the robustness families (README, "The adaptive method");
+        ntf is the paper's normal-tensor method, reproducing ALGORITHM.md; the others are the comparison
+        methods. GET /v1/info lists each with its parameters.
       schema: {$ref: 'tables.schema.json#/$defs/MethodName'}
   requestBodies:
     Mesh:

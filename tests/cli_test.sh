@@ -27,11 +27,15 @@ OFF
 3 3 1 5
 3 0 3 5
 END_OFF
+# The default method (adaptive) stops by itself, so its count of rounds is not fixed; ntf runs
+# exactly the iterations asked for.
 for ext in glb gltf drc off ply obj; do
   out=$("$bin" "$tmp/in.off" "$tmp/out.$ext" --iterations 5)
-  check "summary for .$ext" '[[ "$out" == *"6 vertices"*"8 faces"*"5 iterations"* ]]'
+  check "summary for .$ext" '[[ "$out" == *"6 vertices"*"8 faces"*" iterations"* ]]'
   check "file .$ext written" '[ -s "$tmp/out.$ext" ]'
 done
+out=$("$bin" "$tmp/in.off" "$tmp/ntf.glb" --method ntf --iterations 5)
+check "ntf runs the iterations asked for" '[[ "$out" == *"6 vertices"*"8 faces"*"5 iterations"* ]]'
 "$bin" -q "$tmp/out.glb" "$tmp/again.off" --saliency-csv "$tmp/s.csv"
 check "csv header" '[ "$(head -1 "$tmp/s.csv")" = "vertex,s_surface,s_crease,s_corner,class,class_name,dir_x,dir_y,dir_z" ]'
 check "csv rows" '[ "$(wc -l < "$tmp/s.csv")" -eq 7 ]'

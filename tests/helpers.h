@@ -30,6 +30,13 @@ double max_deviation_over_diagonal(const TriMesh& a, const TriMesh& b);
 // The repository root (for tests/tools and node_modules).
 std::filesystem::path source_dir();
 
+// The query of a job that runs exactly `iterations` iterations, for tests that need a job to
+// last (to cancel it, kill its replica, keep a worker busy): ntf runs every iteration asked for,
+// where the default method stops by itself once the noise is gone.
+inline std::string fixed_length_query(int iterations) {
+  return "?method=ntf&iterations=" + std::to_string(iterations);
+}
+
 }  // namespace md::test
 
 #define MD_SKIP_WITHOUT_SHARED()                                            \

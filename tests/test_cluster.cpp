@@ -186,7 +186,7 @@ TEST_F(Cluster, AJobOfAKilledReplicaIsFinishedByAnother) {
   // Long enough (1000 iterations of 8k faces, over a second on a fast machine) that the kill,
   // sent as soon as the job announces its first iteration, always lands mid-run.
   const std::string mesh = test::noisy_octahedron_file(MeshFormat::kGlb, 5, 3);
-  const json submitted = submit(0, mesh, "?iterations=1000");
+  const json submitted = submit(0, mesh, test::fixed_length_query(1000));
   const std::string id = submitted["id"];
   const std::size_t runner = wait_running(0, id, 1), other = 1 - runner;
   const auto killed = SteadyClock::now();
@@ -196,7 +196,7 @@ TEST_F(Cluster, AJobOfAKilledReplicaIsFinishedByAnother) {
               other, test::seconds_since(killed));
   ASSERT_EQ(done["state"], "succeeded") << done;
   EXPECT_EQ(done["attempts"], 2) << done;
-  EXPECT_TRUE(result(other, id) == cli_output(mesh, "--iterations 1000"))
+  EXPECT_TRUE(result(other, id) == cli_output(mesh, "--method ntf --iterations 1000"))
       << "the re-run's result differs from the CLI's output";
 }
 
@@ -205,7 +205,7 @@ TEST_F(Cluster, AJobOfAKilledReplicaIsFinishedByAnother) {
 TEST_F(Cluster, CancelAndDeleteReachAcrossReplicas) {
   ASSERT_NO_FATAL_FAILURE(start_replicas(2, {"--workers", "1"}));
   const std::string long_mesh = test::noisy_octahedron_file(MeshFormat::kGlb, 6, 5);
-  const std::string id = submit(0, long_mesh, "?iterations=1000")["id"];
+  const std::string id = submit(0, long_mesh, test::fixed_length_query(1000))["id"];
   const std::size_t runner = wait_running(0, id), other = 1 - runner;
   const auto asked = SteadyClock::now();
   EXPECT_EQ(client(other)->Delete(("/v1/jobs/" + id).c_str())->status, 202);
@@ -248,7 +248,7 @@ TEST_F(Cluster, ADatabaseRestartLosesNoJob) {
   const std::string mesh = test::noisy_octahedron_file(MeshFormat::kGlb, 5, 7);
   constexpr int kJobs = 12;  // four for each replica's one worker: some run, most wait
   std::vector<std::string> ids;
-  for (int i = 0; i < kJobs; ++i) ids.push_back(submit(i % 3, mesh, "?iterations=150")["id"]);
+  for (int i = 0; i < kJobs; ++i) ids.push_back(submit(i % 3, mesh, test::fixed_length_query(150))["id"]);
   ASSERT_EQ(job(0, ids.back())["state"], "queued") << "the jobs must outlast the submissions";
   test::PostgresServer& postgres = test::PostgresServer::shared();
   ASSERT_TRUE(postgres.stop());
@@ -271,7 +271,7 @@ TEST_F(Cluster, ADatabaseRestartLosesNoJob) {
     EXPECT_GT(not_ready[r], 0) << "replica " << r << " said ready without its database";
     EXPECT_GT(refused[r], 0) << "replica " << r << " took a submission without its database";
   }
-  const std::string expected = cli_output(mesh, "--iterations 150");
+  const std::string expected = cli_output(mesh, "--method ntf --iterations 150");
   for (std::size_t i = 0; i < ids.size(); ++i) {
     const json done = wait_done(i % 3, ids[i]);
     EXPECT_EQ(done["state"], "succeeded") << done;
@@ -363,9 +363,10 @@ TEST_F(Cluster, TheQueueBoundIsTheClusters) {
   ASSERT_NO_FATAL_FAILURE(start_replicas(2, {"--workers", "1", "--queue-size", "2"}));
   const std::string mesh = test::noisy_octahedron_file(MeshFormat::kGlb, 6, 5);
   std::vector<std::string> ids;
-  for (int i = 0; i < 2; ++i) ids.push_back(submit(i, mesh, "?iterations=1000")["id"]);
+  for (int i = 0; i < 2; ++i) ids.push_back(submit(i, mesh, test::fixed_length_query(1000))["id"]);
   for (const std::string& id : ids) wait_running(0, id);  // one on each replica
-  for (int i = 0; i < 2; ++i) ids.push_back(submit(0, mesh, "?iterations=1000")["id"]);  // both on A's side
+  for (int i = 0; i < 2; ++i)
+    ids.push_back(submit(0, mesh, test::fixed_length_query(1000))["id"]);  // both on A's side
   for (std::size_t r = 0; r < 2; ++r) {
     auto refused = client(r)->Post("/v1/jobs", mesh, "model/gltf-binary");
     ASSERT_TRUE(refused);

@@ -129,8 +129,11 @@ TEST(Gltf, GlbAndGltfRoundTripKeepVerticesTrianglesAndSaliency) {
   for (MeshFormat f : {MeshFormat::kGlb, MeshFormat::kGltf}) {
     WriteOptions w;
     w.format = f;
+    w.legend_method = f == MeshFormat::kGltf ? "ntf" : "";  // the legend names a method only if given one
     auto bytes = write_mesh(doc, result.outputs, w);
     ASSERT_TRUE(bytes.ok()) << bytes.status().message();
+    EXPECT_EQ(bytes.value().find(R"("method":"ntf")") != std::string::npos, f == MeshFormat::kGltf);
+    EXPECT_NE(bytes.value().find(R"("crease_angle_deg")"), std::string::npos);
     auto back = read_mesh(bytes.value(), f);
     ASSERT_TRUE(back.ok()) << back.status().message();
     ASSERT_EQ(back.value().parts.size(), 1u);

@@ -29,7 +29,7 @@ TEST(Methods, NamesRoundTrip) {
     EXPECT_NE(find_method(name), nullptr) << name;
   for (const MethodSpec* m : all_methods()) EXPECT_EQ(find_method(m->name), m);
   EXPECT_EQ(find_method("median"), nullptr);
-  EXPECT_EQ(default_method().name, "ntf");
+  EXPECT_EQ(default_method().name, "adaptive");
 }
 
 TEST(Methods, EachRemovesRoughnessAndOnlyLaplacianShrinksAndRoundsEdges) {

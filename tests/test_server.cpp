@@ -84,6 +84,7 @@ TEST_F(ServerTest, MultipartUploadWithFormParametersAndDracoOutput) {
   ASSERT_TRUE(res);
   ASSERT_EQ(res->status, 202) << res->body;
   const json job = json::parse(res->body);
+  EXPECT_EQ(job["parameters"]["method"], "adaptive");  // the default
   EXPECT_EQ(job["parameters"]["iterations"], 7);
   EXPECT_EQ(job["parameters"]["draco"], true);
   const json done = wait_done(job["id"]);
@@ -91,6 +92,8 @@ TEST_F(ServerTest, MultipartUploadWithFormParametersAndDracoOutput) {
   EXPECT_EQ(done["statistics"]["iterations"], 7);
   auto result = client_->Get(("/v1/jobs/" + done["id"].get<std::string>() + "/result").c_str());
   ASSERT_TRUE(result);
+  // The legend beside the saliency names the method that made it (the GLB's JSON chunk is text).
+  EXPECT_NE(result->body.find(R"("method":"adaptive")"), std::string::npos);
   test::write_file(samples_dir() / "result_draco.glb", result->body);
 }
 
@@ -116,8 +119,8 @@ TEST_F(ServerTest, ErrorsAreProblemDocumentsThatSayWhatToFix) {
   expect_job_fails(pointless, "model/x-ply", 422, "no triangle");
   EXPECT_EQ(submit(lines, MeshFormat::kOff)["parameters"]["output"], "glb");
   // A job still running (1000 iterations on 2k triangles take a second) has no result yet.
-  const json job =
-      submit(test::noisy_octahedron_file(MeshFormat::kGlb, 4), MeshFormat::kGlb, "?iterations=1000");
+  const json job = submit(test::noisy_octahedron_file(MeshFormat::kGlb, 4), MeshFormat::kGlb,
+                          test::fixed_length_query(1000));
   expect_problem(client_->Get(("/v1/jobs/" + job["id"].get<std::string>() + "/result").c_str()), 409, "");
   EXPECT_EQ(status_of(client_->Delete(("/v1/jobs/" + job["id"].get<std::string>()).c_str())), 202);
   // Chunked and gzip bodies meet the same limit, counted after decoding.
@@ -292,7 +295,7 @@ TEST_F(ServerTest, CancelStopsARunningJobAndDeleteRemovesAFinishedOne) {
   ASSERT_NO_FATAL_FAILURE(start({"--workers", "1"}));
   const std::string big =
       test::noisy_octahedron_file(MeshFormat::kGlb, 6, 3);  // 16,386 vertices, 1000 iterations
-  const json job = submit(big, MeshFormat::kGlb, "?iterations=1000");
+  const json job = submit(big, MeshFormat::kGlb, test::fixed_length_query(1000));
   const std::string id = job["id"];
   for (int i = 0; i < 500; ++i) {
     if (json::parse(body_of(client_->Get(("/v1/jobs/" + id).c_str())))["state"] == "running") break;
@@ -313,7 +316,7 @@ TEST_F(ServerTest, CancelStopsARunningJobAndDeleteRemovesAFinishedOne) {
 TEST_F(ServerTest, AFullQueueAnswers503WithRetryAfter) {
   ASSERT_NO_FATAL_FAILURE(start({"--workers", "1", "--queue-size", "1"}));
   const std::string big = test::noisy_octahedron_file(MeshFormat::kGlb, 6, 4);
-  const json running = submit(big, MeshFormat::kGlb, "?iterations=1000");
+  const json running = submit(big, MeshFormat::kGlb, test::fixed_length_query(1000));
   for (int i = 0;
        i < 500 && json::parse(body_of(client_->Get(
                       ("/v1/jobs/" + running["id"].get<std::string>()).c_str())))["state"] != "running";
@@ -424,8 +427,8 @@ TEST_F(ServerTest, RestartAfterKill9ServesFinishedResultsAndRunsInterruptedJobsA
   ASSERT_EQ(wait_done(finished["id"])["state"], "succeeded");
   const std::string result_before =
       body_of(client_->Get(("/v1/jobs/" + finished["id"].get<std::string>() + "/result").c_str()));
-  const json running =
-      submit(test::noisy_octahedron_file(MeshFormat::kGlb, 6, 5), MeshFormat::kGlb, "?iterations=1000");
+  const json running = submit(test::noisy_octahedron_file(MeshFormat::kGlb, 6, 5), MeshFormat::kGlb,
+                              test::fixed_length_query(1000));
   const json queued = submit(test::noisy_octahedron_file(MeshFormat::kGlb), MeshFormat::kGlb);
   for (int i = 0;
        i < 500 && json::parse(body_of(client_->Get(

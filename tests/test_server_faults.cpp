@@ -217,7 +217,7 @@ TEST_F(ServerFaults, DisconnectsAndCancellationsLeakNoThreadsFilesOrDescriptors)
   // A long job; 10 event streams on it that leave after the first event; then 10 queued jobs,
   // and every one of them cancelled.
   client_ = std::make_unique<httplib::Client>("127.0.0.1", server_->port());
-  const auto [long_status, long_job] = submit("?iterations=1000", 5);
+  const auto [long_status, long_job] = submit(test::fixed_length_query(1000), 5);
   ASSERT_EQ(long_status, 202);
   std::vector<std::thread> followers;
   for (int i = 0; i < 10; ++i) {
@@ -228,7 +228,7 @@ TEST_F(ServerFaults, DisconnectsAndCancellationsLeakNoThreadsFilesOrDescriptors)
   }
   for (std::thread& t : followers) t.join();
   std::vector<std::string> ids = {long_job};
-  for (int i = 0; i < 10; ++i) ids.push_back(submit("?iterations=1000", 4).second);
+  for (int i = 0; i < 10; ++i) ids.push_back(submit(test::fixed_length_query(1000), 4).second);
   for (const std::string& id : ids) EXPECT_EQ(client_->Delete(("/v1/jobs/" + id).c_str())->status, 202) << id;
   for (const std::string& id : ids) EXPECT_EQ(wait_done(id)["state"], "cancelled") << id;
   client_.reset();

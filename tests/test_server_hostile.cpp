@@ -364,8 +364,8 @@ TEST_F(Hostile, ConnectionLimitsRefuseFastPerClientAndInAll) {
 TEST_F(Hostile, EventStreamsCannotTakeEveryThreadAndEndAtShutdown) {
   ASSERT_NO_FATAL_FAILURE(start({"--workers", "1", "--shutdown-grace", "2", "--max-sse-clients", "48",
                                  "--max-connections-per-client", "0"}));
-  const std::string running = submit("?iterations=1000", 6);
-  const std::string queued = submit("?iterations=1000", 3);
+  const std::string running = submit(test::fixed_length_query(1000), 6);
+  const std::string queued = submit(test::fixed_length_query(1000), 3);
   std::vector<std::unique_ptr<test::RawConnection>> streams;
   for (int i = 0; i < 200; ++i) {
     streams.push_back(std::make_unique<test::RawConnection>(server_->port()));
@@ -414,11 +414,12 @@ TEST_F(Hostile, EventStreamsCannotTakeEveryThreadAndEndAtShutdown) {
 
 TEST_F(Hostile, A204ForDeleteIsFinalEvenAgainstAConcurrentDeleteAndARestart) {
   ASSERT_NO_FATAL_FAILURE(start({"--workers", "1"}));
-  const std::string blocker = submit("?iterations=1000", 6);  // keeps the worker busy: the others stay queued
+  const std::string blocker =
+      submit(test::fixed_length_query(1000), 6);  // keeps the worker busy: the others stay queued
   std::vector<std::string> deleted;
   int with_204 = 0;
   for (int trial = 0; trial < 40; ++trial) {
-    const std::string id = submit("?iterations=1000");
+    const std::string id = submit(test::fixed_length_query(1000));
     std::atomic<int> no_content{0};
     auto del = [&] {
       httplib::Client c("127.0.0.1", server_->port());

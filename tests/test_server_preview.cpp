@@ -74,8 +74,8 @@ TEST_F(ServerTest, APreviewIsAPngOfTheAskedSizeWithTheMeshInIt) {
 
 TEST_F(ServerTest, APreviewWaitsForTheJobToSucceed) {
   ASSERT_NO_FATAL_FAILURE(start({"--workers", "1"}));
-  const std::string id =
-      submit(test::noisy_octahedron_file(MeshFormat::kGlb, 6, 5), MeshFormat::kGlb, "?iterations=1000")["id"];
+  const std::string id = submit(test::noisy_octahedron_file(MeshFormat::kGlb, 6, 5), MeshFormat::kGlb,
+                                test::fixed_length_query(1000))["id"];
   expect_problem(client_->Get(("/v1/jobs/" + id + "/preview.png").c_str()), 409, "once it has succeeded");
   ASSERT_EQ(status_of(client_->Delete(("/v1/jobs/" + id).c_str())), 202);
   EXPECT_EQ(wait_done(id)["state"], "cancelled");

@@ -129,7 +129,8 @@ int main(int argc, char** argv) {
   md::reexec_with_process_settings(argv);
   CliArgs args;
   CLI::App app{
-      "meshdenoise: feature-preserving mesh denoising (normal tensor framework, Tsuchie & Higashi 2012)"};
+      "meshdenoise: feature-preserving mesh denoising (adaptive by default; ntf: the normal tensor framework of "
+      "Tsuchie & Higashi 2012)"};
   app.add_option("input", args.input, "input mesh (" + extensions() + ")")->required();
   app.add_option("output", args.output, "output mesh; the format follows the extension")->required();
   std::vector<std::string> names;

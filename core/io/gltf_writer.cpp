@@ -215,7 +215,7 @@ void add_legend(tinygltf::Mesh& mesh, const WriteOptions& options) {
   legend["_FEATURE_CLASS"] = tinygltf::Value(classes);
   legend["_PRINCIPAL_DIR"] =
       tinygltf::Value(std::string("surface: unit normal; crease: crease direction; else 0"));
-  legend["method"] = tinygltf::Value(options.legend_method);
+  if (!options.legend_method.empty()) legend["method"] = tinygltf::Value(options.legend_method);
   legend["crease_angle_deg"] = tinygltf::Value(options.legend_crease_angle_deg);
   extras["meshdenoise"] = tinygltf::Value(legend);
   mesh.extras = tinygltf::Value(extras);

@@ -45,10 +45,10 @@ PartOutput unscored_output(std::vector<Vec3> positions);
 
 struct WriteOptions {
   MeshFormat format = MeshFormat::kGlb;
-  bool draco = false;                 // glTF output: compress with KHR_draco_mesh_compression
-  int draco_position_bits = 14;       // quantisation of positions in Draco output (0 = lossless float)
-  int draco_compression_level = 7;    // 0 (fastest) .. 10 (smallest)
-  std::string legend_method = "ntf";  // recorded in mesh.extras next to the attribute legend
+  bool draco = false;               // glTF output: compress with KHR_draco_mesh_compression
+  int draco_position_bits = 14;     // quantisation of positions in Draco output (0 = lossless float)
+  int draco_compression_level = 7;  // 0 (fastest) .. 10 (smallest)
+  std::string legend_method;        // the method that made the saliency, in mesh.extras; none if empty
   double legend_crease_angle_deg = 10.0;
 };
 

@@ -192,7 +192,10 @@ async function run() {
     await page.$eval('#draco', (e) => { e.checked = false; });
 
     // 6. A long job, and one dropped on the page behind it (one worker): the second shows its
-    //    place in the queue and is cancelled from there, then the long one while it runs.
+    //    place in the queue and is cancelled from there, then the long one while it runs. ntf,
+    //    picked from the menu, runs every iteration asked for (the default stops by itself).
+    await page.select('#method', 'ntf');
+    await waitFor(page, 'the form shows ntf\'s parameters', () => document.getElementById('param-tensor_iterations') !== null);
     await upload(page, files.long, 1000);
     await waitFor(page, 'the long job runs', () => document.body.dataset.job === 'running');
     const longId = await page.$eval('#job-id', (e) => e.textContent);

@@ -1,4 +1,4 @@
-// adaptive: our method (denoise/adaptive.h); every scale is measured on the mesh.
+// adaptive: our method (denoise/adaptive.h) and the service's default; every scale is measured on the mesh.
 #include "denoise/adaptive.h"
 #include "denoise/method_registry.h"
 
@@ -10,8 +10,8 @@ const MethodSpec k_adaptive_method = {
     "bilateral normal filtering with every scale measured on the mesh: noise estimate, spike removal, no mixing "
     "across a bend the noise cannot explain, a wider range on coarse curved shapes without creases, open borders "
     "smoothed, discrepancy stop (sooner where the roughness is partly shape; at the smallest step where the "
-    "rounds diverge), folded faces unfolded, what the noise cannot explain given back, volume restored",
-    false,
+    "rounds diverge), folded faces unfolded, what the noise cannot explain given back, volume restored; the default",
+    true,
     {crease_angle_param("saliency of the output: edges bent more than this are creases"),
      {"iterations", ParamType::kInteger, double(AdaptiveOptions{}.max_outer_iterations), 0, 1000, false,
       false, "rounds",

@@ -1,4 +1,5 @@
-// ntf: the normal-tensor denoiser of Tsuchie & Higashi 2012 (ALGORITHM.md), the service's default.
+// ntf: the normal-tensor denoiser of Tsuchie & Higashi 2012 (ALGORITHM.md), the paper's method, one
+// parameter away from the default (`method=ntf`).
 #include "denoise/ntf.h"
 #include "denoise/method_registry.h"
 
@@ -20,8 +21,8 @@ NtfOptions ntf_options(const ParamValues& p) {
 extern const MethodSpec k_ntf_method;
 const MethodSpec k_ntf_method = {
     "ntf",
-    "normal-tensor denoising, Tsuchie & Higashi, Graphical Models 74 (2012); the default",
-    true,
+    "normal-tensor denoising, Tsuchie & Higashi, Graphical Models 74 (2012); the paper's method, reproducing ALGORITHM.md",
+    false,
     {crease_angle_param(
          "phi of Eq. 11: faces meeting at more than this make a crease (classification and saliency)"),
      {"iterations", ParamType::kInteger, double(NtfOptions{}.iterations), 0, 1000, false, false, "iterations",
