@@ -184,6 +184,10 @@ std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared
     for (double sigma : {0.05, 0.1})
       add(fine, "bunny subdivided, 14,696 triangles", s::loop_subdivided(*bunny, 1), sigma);
   add(fine, "torus 48x24", s::torus(1.0, 0.4, 48, 24), 0.05);
+
+  // A corner cut whose facet is one vertex's ring, the smallest a mesh can carry (added last, so
+  // that the cases before keep their seeds).
+  add(corners, "cube 8x8, corner cut of one ring", s::cut_corner_cube(8, 2.4), 0.1);
   return cases;
 }
 
