@@ -356,7 +356,8 @@ components:
       in: query
       description: >-
         Denoising method. adaptive (the default) measures its scales on the mesh and scores best on the
-        dev corpus and the robustness families (README, "The adaptive method");
+        dev corpus and first or within 2 % of the first in every robustness family (README, "The
+        adaptive method");
         ntf is the paper's normal-tensor method, reproducing ALGORITHM.md; the others are the comparison
         methods. GET /v1/info lists each with its parameters.
       schema: {$ref: 'tables.schema.json#/$defs/MethodName'}
