@@ -170,6 +170,7 @@ void add_ablation_variants(std::vector<std::pair<std::string, Variant>>& variant
       {"adaptive -second-difference", &md::AdaptiveOptions::use_second_difference_noise},
       {"adaptive -spikes", &md::AdaptiveOptions::use_spike_removal},
       {"adaptive -residual", &md::AdaptiveOptions::use_residual_restore},
+      {"adaptive -absorbed-return", &md::AdaptiveOptions::use_absorbed_feature_restore},
       {"adaptive -cutoff", &md::AdaptiveOptions::use_range_cutoff},
       {"adaptive -boundary", &md::AdaptiveOptions::use_moving_boundary},
       {"adaptive -unfold", &md::AdaptiveOptions::use_fold_repair},

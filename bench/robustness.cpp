@@ -5,11 +5,13 @@
 // Prints Markdown: per family, each method's Ea with the figures it made worse than the noisy
 // input; the candidate method's every figure; and the summary by family against the quality
 // issue's rule: no case worse than its input on Ea, Ev, crease error or symmetric Hausdorff
-// distance, and first or within 5 % of the first method on mean Ea in every family.
+// distance, and first or within 5 % of the first method on mean Ea in every family; with --seeds,
+// how often the candidate ends worse than the input over other draws of each case's noise.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 #include "bench_common.h"
@@ -124,17 +126,75 @@ bool print_summary(const std::vector<std::string>& families, const std::vector<C
   return all_met;
 }
 
+// How often the candidate makes each case worse than its input, over `seeds` draws of its noise
+// (the bench's own and seeds - 1 others): one seed can pass or fail a case by luck.
+struct SeedCounts {
+  int worse = 0;                 // draws with any rule figure worse than the input
+  int by_figure[4] = {};         // per kRuleFigures entry
+  double ea_in = 0, ea_out = 0;  // sums over the draws
+};
+
+std::vector<SeedCounts> count_over_seeds(const std::filesystem::path& shared_data,
+                                         const md::MethodSpec& method, int seeds,
+                                         const md::RunControl& control) {
+  std::vector<SeedCounts> counts;
+  for (int draw = 0; draw < seeds; ++draw) {
+    std::vector<std::string> skipped;
+    const auto cases =
+        md::bench::robustness_cases(shared_data, skipped, 7 + 1000 * static_cast<uint32_t>(draw));
+    counts.resize(cases.size());
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+      const QualityFigures in = md::evaluate_quality(cases[k].noisy, cases[k].clean);
+      auto out = md::denoise(cases[k].noisy, method, md::default_params(method), control);
+      if (!out.ok()) continue;  // the main pass reported it
+      const QualityFigures q = md::evaluate_quality(out.value().mesh, cases[k].clean);
+      counts[k].worse += !worse_than_input(q, in).empty();
+      for (std::size_t f = 0; f < std::size(kRuleFigures); ++f)
+        counts[k].by_figure[f] += q.*kRuleFigures[f].field > in.*kRuleFigures[f].field;
+      counts[k].ea_in += in.ea_deg;
+      counts[k].ea_out += q.ea_deg;
+    }
+  }
+  return counts;
+}
+
+void print_seed_table(const std::vector<CaseResult>& results, const std::vector<SeedCounts>& counts,
+                      const char* name, int seeds) {
+  std::printf(
+      "\n### %s over %d draws of the noise (seeds 7 + 1000 k + case)\n\n"
+      "| family | mesh | noise | mean Ea in -> out | worse than input | Ea | Ev | crease | Hd |\n"
+      "|---|---|---|---|---|---|---|---|---|\n",
+      name, seeds);
+  int cases_worse = 0, draws_worse = 0;
+  for (std::size_t k = 0; k < results.size() && k < counts.size(); ++k) {
+    const SeedCounts& c = counts[k];
+    std::printf("| %s | %s | %s | %.2f -> %.2f | %d of %d |", results[k].c->family.c_str(),
+                results[k].c->mesh.c_str(), results[k].c->noise.c_str(), c.ea_in / seeds, c.ea_out / seeds,
+                c.worse, seeds);
+    for (int n : c.by_figure) std::printf(" %d |", n);
+    std::printf("\n");
+    cases_worse += c.worse > 0;
+    draws_worse += c.worse;
+  }
+  std::printf("\n%d of %zu cases worse than their input on some draw; %d of %zu outputs in all\n",
+              cases_worse, counts.size(), draws_worse, counts.size() * static_cast<std::size_t>(seeds));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   md::reexec_with_process_settings(argv);
   std::string methods_arg, candidate_name = "adaptive";
-  int threads = 0;
+  int threads = 0, seeds = 1;
   CLI::App app{
       "bench/robustness: denoisers on generated families of meshes and noise outside the dev corpus"};
   app.add_option("--methods", methods_arg, "comma-separated methods (default: all)");
   app.add_option("--candidate", candidate_name, "the method the rule is checked for")->capture_default_str();
   app.add_option("--threads", threads, "threads (0 = all)");
+  app.add_option(
+         "--seeds", seeds,
+         "also count, over this many draws of each case's noise, how often the candidate ends worse than its input")
+      ->check(CLI::Range(1, 1000));
   CLI11_PARSE(app, argc, argv);
   std::vector<const md::MethodSpec*> methods = md::all_methods();
   if (!methods_arg.empty()) {
@@ -148,8 +208,9 @@ int main(int argc, char** argv) {
   const std::size_t candidate = candidate_at - methods.begin();
 
   std::vector<std::string> skipped;
-  const auto cases = md::bench::robustness_cases(
-      std::filesystem::path(MESHDENOISE_SOURCE_DIR).parent_path() / "shared" / "data", skipped);
+  const std::filesystem::path shared_data =
+      std::filesystem::path(MESHDENOISE_SOURCE_DIR).parent_path() / "shared" / "data";
+  const auto cases = md::bench::robustness_cases(shared_data, skipped);
   std::printf("bench/robustness: %s; %zu cases\n", md::bench::machine_line(threads).c_str(), cases.size());
   for (const std::string& s : skipped) std::printf("skipped: %s\n", s.c_str());
   md::RunControl control;
@@ -174,5 +235,8 @@ int main(int argc, char** argv) {
   const bool met = print_summary(families, results, methods, candidate);
   std::printf("\nThe rule for %s: %s\n", methods[candidate]->name.c_str(),
               met ? "met in every family" : "**not met**");
+  if (seeds > 1)
+    print_seed_table(results, count_over_seeds(shared_data, *methods[candidate], seeds, control),
+                     methods[candidate]->name.c_str(), seeds);
   return 0;
 }

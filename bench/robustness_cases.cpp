@@ -114,10 +114,10 @@ TriMesh add_isotropic_noise(const TriMesh& mesh, double sigma_rel, uint32_t seed
 }
 
 std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared_data,
-                                             std::vector<std::string>& skipped) {
+                                             std::vector<std::string>& skipped, uint32_t first_seed) {
   namespace s = shapes;
   std::vector<RobustnessCase> cases;
-  uint32_t seed = 7;  // each case its own noise
+  uint32_t seed = first_seed;  // each case its own noise
   enum class Noise { kRandomDirection, kIsotropic, kAlongNormal, kSpikes };
   auto add = [&](const char* family, const std::string& mesh, const TriMesh& clean, double level,
                  Noise kind = Noise::kRandomDirection) {

@@ -31,8 +31,9 @@ TriMesh l_block(int n);
 TriMesh add_isotropic_noise(const TriMesh& mesh, double sigma_rel, uint32_t seed);
 
 // Every case; `shared_data` is ../shared/data. Cases whose source is absent are left out, each
-// named in `skipped`.
+// named in `skipped`. The noise of the k-th case is drawn with seed first_seed + k (the bench's
+// own figures are those of first_seed 7; others give the same cases with other noise).
 std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared_data,
-                                             std::vector<std::string>& skipped);
+                                             std::vector<std::string>& skipped, uint32_t first_seed = 7);
 
 }  // namespace md::bench

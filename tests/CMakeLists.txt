@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# A method's own tests are tests/methods/test_NAME.cpp, listed like its core/denoise/methods/NAME.cpp.
+# A method's own tests are tests/methods/test_NAME*.cpp, listed like its core/denoise/methods/NAME.cpp.
 file(GLOB METHOD_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/methods/*.cpp)
 add_executable(meshdenoise_tests
   helpers.cpp

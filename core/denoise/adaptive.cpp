@@ -273,12 +273,51 @@ std::vector<double> averaging_gains(const Adjacency& adj, int threads) {
   return gains;
 }
 
+// The averaging also spreads a single vertex's large removal over its ring. Where the rounds
+// absorb a small feature (the bench's cube of 8 per side whose corner cut spans one vertex's
+// ring: the facet's centre went 12 deviations out, to the cube's corner, its ring 3-5 towards the
+// cube's edges; Hd_sym 61.45e-3 where the input had 17.36) the average gives back too little. A
+// vertex that moved by more than kFaithfulSigmas deviations, with its ring, and not towards its
+// ring from a place off it (an outlier the noise made) is moved back to that distance. At 2.5:
+// Hd_sym 15.90e-3; over 20 noise seeds, outputs worse than their input at 0.1 / 0.2 20 / 19 -> 8
+// / 7, and 13 -> 3 on a cube of 12 with the same cut; at 3.0, 12 / 9 and 4; at 2.0, 7 / 6 and 1,
+// at a small cost on the L block and the 4:1 box (README "The adaptive method").
+constexpr double kFaithfulSigmas = 2.5;
+
+// Per vertex, the move back when it moved with a feature of its ring (above), else zero. The
+// move is along the whole displacement, not the normal: the rounds take such a vertex along the
+// surface as much as across it (with one seed, the corner cut's centre moved 12.6 deviations,
+// 1.3 of them along its output normal). `to` holds the positions after the rounds.
+Vec3 absorbed_feature_return(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Adjacency& adj,
+                             double noise, std::size_t v) {
+  const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
+  const Vec3 removed = from[v] - to[v];
+  const double length = removed.norm(), bound = kFaithfulSigmas * noise;
+  if (e == b || length <= bound) return Vec3::Zero();
+  const Vec3 direction = removed / length;
+  double ring = 0.0;
+  Vec3 centre = Vec3::Zero();
+  for (uint32_t s = b; s < e; ++s) {
+    const uint32_t j = adj.neighbors[s];
+    ring += direction.dot(from[j] - to[j]);
+    centre += from[j];
+  }
+  const double count = static_cast<double>(e - b);
+  // The ring moved the same way, by more than averaged noise explains.
+  if (ring / count <= kResidualSigmas * noise / std::sqrt(count)) return Vec3::Zero();
+  // An outlier the noise put off its ring, taken back towards it, is the filter's job.
+  if (direction.dot(from[v] - centre / count) > bound) return Vec3::Zero();
+  return (length - bound) * direction;
+}
+
 // Gives back what the filter removed beyond what the noise explains: the removed offsets along
 // the output's normals, averaged (noise averages out, the filter's smooth shrinkage of detail
 // and features does not), soft-thresholded at kResidualSigmas x the deviation averaged noise of
-// the estimated size would keep. `g` is scratch (the mesh's face geometry is computed into it).
+// the estimated size would keep; or, where that is more, the move back of a vertex that moved
+// with an absorbed feature (absorbed_feature_return). `g` is scratch (the mesh's face geometry is computed
+// into it).
 void restore_structured_residual(const std::vector<Vec3>& from, const Adjacency& adj, double noise,
-                                 int threads, FaceGeometry& g, TriMesh& mesh) {
+                                 bool absorbed_features, int threads, FaceGeometry& g, TriMesh& mesh) {
   compute_face_geometry(mesh, threads, g);
   std::vector<Vec3> normals;
   vertex_normals(mesh, adj, g, threads, normals);
@@ -290,11 +329,15 @@ void restore_structured_residual(const std::vector<Vec3>& from, const Adjacency&
     removed.swap(averaged);
   }
   const std::vector<double> gains = averaging_gains(adj, threads);
+  const std::vector<Vec3> rounds =
+      absorbed_features ? mesh.positions : std::vector<Vec3>();  // read, not written
   parallel_for(removed.size(), threads, [&](std::size_t v) {
     if (adj.fixed[v]) return;
     const double threshold = kResidualSigmas * noise * gains[v], x = removed[v];
     const double back = x > threshold ? x - threshold : (x < -threshold ? x + threshold : 0.0);
-    mesh.positions[v] += back * normals[v];
+    const Vec3 feature =
+        absorbed_features ? absorbed_feature_return(from, rounds, adj, noise, v) : Vec3::Zero();
+    mesh.positions[v] += feature.squaredNorm() > back * back ? feature : Vec3(back * normals[v]);
   });
 }
 
@@ -489,7 +532,9 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   divergence = {};
   if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
   if (o.use_fold_repair) unfold_faces(adj, setup.ring, threads, g, mesh);
-  if (o.use_residual_restore) restore_structured_residual(start_positions, adj, noise, threads, g, mesh);
+  if (o.use_residual_restore)
+    restore_structured_residual(start_positions, adj, noise, o.use_absorbed_feature_restore, threads, g,
+                                mesh);
   if (o.use_volume_correction && is_closed(adj)) restore_volume(mesh, adj, input_volume, threads);
   return finish_result(std::move(mesh), std::move(convergence), since(start));
 }

@@ -29,7 +29,9 @@
 //    and bunny's faces came out folded without it;
 //  - what the filter removed and the noise cannot explain is given back: the removed offsets
 //    along the normals, averaged over the 1-ring, beyond 2.25 x what averaged noise would leave
-//    (the filter's shrinkage of detail and features is smooth, noise is not);
+//    (the filter's shrinkage of detail and features is smooth, noise is not); and a vertex that
+//    moved with its ring by more than 2.5 x the noise, not as an outlier taken back to its ring,
+//    is moved back to that distance (a small feature the rounds absorbed into a corner);
 //  - on a closed mesh the enclosed volume of the input is restored by one common offset along
 //    the vertex normals.
 // The measurements behind each part (bench/quality --ablation) are in README "The adaptive method".
@@ -65,13 +67,14 @@ struct AdaptiveOptions {
   bool use_shape_share = true;       // false: the same discrepancy target on coarse curved meshes
   bool use_curved_range = true;      // false: sigma_s on every mesh
   bool use_second_difference_noise =
-      true;                           // false: noise from the first difference only (curvature inflates it)
-  bool use_spike_removal = true;      // false: no impulse pre-pass
-  bool use_residual_restore = true;   // false: keep all the filter removed
-  bool use_range_cutoff = true;       // false: every pair weighted by the Gaussians alone
-  bool use_moving_boundary = true;    // false: every boundary vertex held fixed, as ntf holds it
-  bool use_fold_repair = true;        // false: folded faces stay folded
-  bool use_volume_correction = true;  // false: no final volume restoration
+      true;                          // false: noise from the first difference only (curvature inflates it)
+  bool use_spike_removal = true;     // false: no impulse pre-pass
+  bool use_residual_restore = true;  // false: keep all the filter removed
+  bool use_absorbed_feature_restore = true;  // false: the residual pass gives back the averaged removal only
+  bool use_range_cutoff = true;              // false: every pair weighted by the Gaussians alone
+  bool use_moving_boundary = true;           // false: every boundary vertex held fixed, as ntf holds it
+  bool use_fold_repair = true;               // false: folded faces stay folded
+  bool use_volume_correction = true;         // false: no final volume restoration
 };
 
 // Robust estimate of the noise along the normal, in length units. Two estimates, each the

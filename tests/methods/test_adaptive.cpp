@@ -11,37 +11,15 @@
 #include "helpers.h"
 #include "mesh/adjacency.h"
 #include "mesh/shapes.h"
+#include "methods/adaptive_test_helpers.h"
 
 namespace md {
 namespace {
 
-// add_noise moves each vertex by sigma_rel x mean edge x N(0,1) along a random direction, so
-// the part along the normal has deviation sigma_rel x mean edge / sqrt(3).
-double normal_part_of_noise(const TriMesh& clean, double sigma_rel) {
-  return sigma_rel * mean_edge_length(clean) / std::sqrt(3.0);
-}
-
-double rms_distance(const TriMesh& a, const TriMesh& b) {
-  double sum = 0.0;
-  for (std::size_t v = 0; v < a.vertex_count(); ++v) sum += (a.positions[v] - b.positions[v]).squaredNorm();
-  return std::sqrt(sum / static_cast<double>(a.vertex_count()));
-}
-
-// The method's output on `input` with `options` (its defaults unless given), and with one of its
-// parts switched off as well.
-struct WithAndWithout {
-  TriMesh with, without;
-};
-WithAndWithout run_with_and_without(const TriMesh& input, bool AdaptiveOptions::*part,
-                                    const AdaptiveOptions& options = {}) {
-  AdaptiveOptions without = options;
-  without.*part = false;
-  auto a = denoise_adaptive(input, options, {}), b = denoise_adaptive(input, without, {});
-  EXPECT_TRUE(a.ok()) << a.status().message();
-  EXPECT_TRUE(b.ok()) << b.status().message();
-  if (!a.ok() || !b.ok()) return {};
-  return {std::move(a).value().mesh, std::move(b).value().mesh};
-}
+using test::normal_part_of_noise;
+using test::rms_distance;
+using test::run_with_and_without;
+using test::WithAndWithout;
 
 // The estimate reads low by 5-20 %: the noisy normals lean with the noise and absorb part of
 // it (more at higher noise). The discrepancy factor is chosen on top of that (README).
@@ -300,61 +278,6 @@ TEST(Adaptive, RestoresTheEnclosedVolumeOfAClosedInput) {
   auto uncorrected = denoise_adaptive(noisy, o, {});
   ASSERT_TRUE(uncorrected.ok());
   EXPECT_GT(std::abs(signed_volume(uncorrected.value().mesh) / signed_volume(noisy) - 1.0), 1e-4);
-}
-
-// A coarse sphere (512 triangles) with bumps of 15 % of its radius: most edges bend by over 10
-// degrees, and the filter flattens part of that as if it were noise. The residual pass gives the
-// smooth part of what was removed back: the output lies closer to the clean surface, its dihedral
-// angles closer to the clean ones. (With the shape share the stop comes so early on this mesh
-// that the filter flattens next to nothing: it is off here, so that there is something to give.)
-TEST(Adaptive, ResidualRestoreGivesBackDetailTheFilterFlattened) {
-  TriMesh clean = test::subdivided_octahedron(3);
-  for (Vec3& p : clean.positions) {
-    const Vec3 u = p.normalized();
-    p = u * (1.0 + 0.15 * std::sin(4 * u.x() + 1) * std::cos(3 * u.y()) * std::sin(5 * u.z() + 0.5));
-  }
-  const TriMesh noisy = test::add_noise(clean, 0.1, 37);
-  AdaptiveOptions plain_stop;
-  plain_stop.use_shape_share = false;
-  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_residual_restore, plain_stop);
-  ASSERT_FALSE(HasFailure());
-  const QualityFigures q_with = evaluate_quality(runs.with, clean),
-                       q_without = evaluate_quality(runs.without, clean);
-  std::printf("bumpy sphere: Ev %.3g with the residual pass, %.3g without; Ea %.2f, %.2f deg\n", q_with.ev,
-              q_without.ev, q_with.ea_deg, q_without.ea_deg);
-  EXPECT_LT(q_with.ev, 0.98 * q_without.ev);
-  EXPECT_LT(q_with.ea_deg, q_without.ea_deg);
-  EXPECT_LT(q_with.noncrease_mae_deg + q_with.crease_mae_deg,
-            q_without.noncrease_mae_deg + q_without.crease_mae_deg);
-}
-
-// A cube of 12 x 12 per side with the corner x + y + z > 2.4 cut off: the cut's three corners,
-// where it meets two faces of the cube (bends of 55, 55 and 90 degrees), are rounded by the rounds,
-// a one-vertex feature. The residual pass gives it back when it averages the removed offsets once:
-// averaged twice (beyond 2 deviations, as it was), the corner stays inside, and Hd_sym ends above
-// the noisy input's for each of these seeds (19.30 / 20.04 / 14.04e-3 against 14.94 / 19.82 /
-// 13.14); once, beyond 2.25, 14.22 / 14.17 / 12.11.
-TEST(Adaptive, ResidualRestoreGivesBackACornerTheRoundsRounded) {
-  const TriMesh clean = shapes::cut_corner_cube(12, 2.4);
-  for (uint32_t seed : {60u, 61u, 62u}) {
-    const TriMesh noisy = test::add_noise(clean, 0.1, seed);
-    auto out = denoise_adaptive(noisy, {}, {});
-    ASSERT_TRUE(out.ok()) << out.status().message();
-    EXPECT_LT(evaluate_quality(out.value().mesh, clean).hd_sym, evaluate_quality(noisy, clean).hd_sym)
-        << "seed " << seed;
-  }
-}
-
-// On a flat-faced cube the filter removes noise only: what it removed averages out, and the
-// residual pass gives back next to nothing.
-TEST(Adaptive, ResidualRestoreGivesNoNoiseBackOnFlatFaces) {
-  const TriMesh clean = test::grid_cube(16);
-  const TriMesh noisy = test::add_noise(clean, 0.2, 38);
-  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_residual_restore);
-  ASSERT_FALSE(HasFailure());
-  const double noise = normal_part_of_noise(clean, 0.2);
-  EXPECT_LT(rms_distance(runs.with, runs.without), 0.05 * noise);
-  EXPECT_LT(evaluate_quality(runs.with, clean).ea_deg, evaluate_quality(runs.without, clean).ea_deg + 0.05);
 }
 
 // The Gaussian range weight alone lets the two sides of a crease mix a little in every pass

@@ -1,0 +1,123 @@
+// The adaptive method's residual pass, against what it must give back (detail and corners the
+// rounds flattened or absorbed) and what it must not (noise, outliers).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "denoise/adaptive.h"
+#include "eval/metrics.h"
+#include "helpers.h"
+#include "mesh/adjacency.h"
+#include "mesh/shapes.h"
+#include "methods/adaptive_test_helpers.h"
+
+namespace md {
+namespace {
+
+// A coarse sphere (512 triangles) with bumps of 15 % of its radius: most edges bend by over 10
+// degrees, and the filter flattens part of that as if it were noise. The residual pass gives the
+// smooth part of what was removed back: the output lies closer to the clean surface, its dihedral
+// angles closer to the clean ones. (With the shape share the stop comes so early on this mesh
+// that the filter flattens next to nothing: it is off here, so that there is something to give.)
+TEST(Adaptive, ResidualRestoreGivesBackDetailTheFilterFlattened) {
+  TriMesh clean = test::subdivided_octahedron(3);
+  for (Vec3& p : clean.positions) {
+    const Vec3 u = p.normalized();
+    p = u * (1.0 + 0.15 * std::sin(4 * u.x() + 1) * std::cos(3 * u.y()) * std::sin(5 * u.z() + 0.5));
+  }
+  const TriMesh noisy = test::add_noise(clean, 0.1, 37);
+  AdaptiveOptions plain_stop;
+  plain_stop.use_shape_share = false;
+  const test::WithAndWithout runs =
+      test::run_with_and_without(noisy, &AdaptiveOptions::use_residual_restore, plain_stop);
+  ASSERT_FALSE(HasFailure());
+  const QualityFigures q_with = evaluate_quality(runs.with, clean),
+                       q_without = evaluate_quality(runs.without, clean);
+  std::printf("bumpy sphere: Ev %.3g with the residual pass, %.3g without; Ea %.2f, %.2f deg\n", q_with.ev,
+              q_without.ev, q_with.ea_deg, q_without.ea_deg);
+  EXPECT_LT(q_with.ev, 0.98 * q_without.ev);
+  EXPECT_LT(q_with.ea_deg, q_without.ea_deg);
+  EXPECT_LT(q_with.noncrease_mae_deg + q_with.crease_mae_deg,
+            q_without.noncrease_mae_deg + q_without.crease_mae_deg);
+}
+
+// A cube of 12 x 12 per side with the corner x + y + z > 2.4 cut off: the cut's three corners,
+// where it meets two faces of the cube (bends of 55, 55 and 90 degrees), are rounded by the rounds,
+// a one-vertex feature. The residual pass gives it back when it averages the removed offsets once:
+// averaged twice (beyond 2 deviations, as it was), the corner stays inside, and Hd_sym ends above
+// the noisy input's for each of these seeds (19.30 / 20.04 / 14.04e-3 against 14.94 / 19.82 /
+// 13.14); once, beyond 2.25, 14.22 / 14.17 / 12.11.
+TEST(Adaptive, ResidualRestoreGivesBackACornerTheRoundsRounded) {
+  const TriMesh clean = shapes::cut_corner_cube(12, 2.4);
+  for (uint32_t seed : {60u, 61u, 62u}) {
+    const TriMesh noisy = test::add_noise(clean, 0.1, seed);
+    auto out = denoise_adaptive(noisy, {}, {});
+    ASSERT_TRUE(out.ok()) << out.status().message();
+    EXPECT_LT(evaluate_quality(out.value().mesh, clean).hd_sym, evaluate_quality(noisy, clean).hd_sym)
+        << "seed " << seed;
+  }
+}
+
+// A cube of 8 per side with the corner x + y + z > 2.4 cut off: the cut is a facet around one
+// vertex, and the rounds absorb it into the cube's corner (the facet's centre goes out by about
+// a grid step, 12 deviations of the noise). The averaged residual gives back too little of that;
+// the move back of vertices that moved with their ring keeps each output's Hd_sym well below
+// what the rounds made of it, and below the noisy input's on 7 of these 10 seeds (the rest end
+// 1.06-1.48 x the input's: the facet's border is still rounded; README).
+TEST(Adaptive, AbsorbedFeatureReturnKeepsACornerCutOfOneRing) {
+  const TriMesh clean = shapes::cut_corner_cube(8, 2.4);
+  int worse_than_input = 0;
+  for (uint32_t seed = 100; seed < 110; ++seed) {
+    const TriMesh noisy = test::add_noise(clean, 0.1, seed);
+    const test::WithAndWithout runs =
+        test::run_with_and_without(noisy, &AdaptiveOptions::use_absorbed_feature_restore);
+    ASSERT_FALSE(HasFailure());
+    const double input = evaluate_quality(noisy, clean).hd_sym,
+                 with = evaluate_quality(runs.with, clean).hd_sym,
+                 without = evaluate_quality(runs.without, clean).hd_sym;
+    std::printf("seed %u: Hd_sym %.2fe-3 with the return, %.2fe-3 without, input %.2fe-3\n", seed, 1e3 * with,
+                1e3 * without, 1e3 * input);
+    EXPECT_LT(with, 0.6 * without) << "seed " << seed;
+    worse_than_input += with > input;
+  }
+  EXPECT_LE(worse_than_input, 3);
+}
+
+// Outliers are the filter's to take out: two neighbouring vertices of a flat face pushed off it
+// by 8 deviations (with the spike pass off, so that the rounds take them back) move with their
+// rings, each with the other, but each sat off its ring in the direction it was taken back from,
+// and neither is given back.
+TEST(Adaptive, AbsorbedFeatureReturnGivesNoOutlierBack) {
+  const TriMesh clean = test::grid_cube(16);
+  TriMesh noisy = test::add_noise(clean, 0.1, 43);
+  const double noise = test::normal_part_of_noise(clean, 0.1);
+  const Vec3 middle(0.0, 0.0, 1.0);  // of the face z = 1
+  std::size_t v = 0;
+  for (std::size_t i = 0; i < clean.vertex_count(); ++i)
+    if ((clean.positions[i] - middle).norm() < (clean.positions[v] - middle).norm()) v = i;
+  const Adjacency adj = build_adjacency(clean);
+  const std::size_t pushed[] = {v, adj.neighbors[adj.neighbor_offsets[v]]};
+  for (std::size_t i : pushed) noisy.positions[i].z() += 8.0 * noise;
+  AdaptiveOptions no_spike_pass;
+  no_spike_pass.use_spike_removal = false;
+  const test::WithAndWithout runs =
+      test::run_with_and_without(noisy, &AdaptiveOptions::use_absorbed_feature_restore, no_spike_pass);
+  ASSERT_FALSE(HasFailure());
+  for (std::size_t i : pushed) EXPECT_LT(std::abs(runs.with.positions[i].z() - 1.0), 2.0 * noise) << i;
+  EXPECT_LT(test::rms_distance(runs.with, runs.without), 0.01 * noise);
+}
+
+// On a flat-faced cube the filter removes noise only: what it removed averages out, and the
+// residual pass gives back next to nothing.
+TEST(Adaptive, ResidualRestoreGivesNoNoiseBackOnFlatFaces) {
+  const TriMesh clean = test::grid_cube(16);
+  const TriMesh noisy = test::add_noise(clean, 0.2, 38);
+  const test::WithAndWithout runs = test::run_with_and_without(noisy, &AdaptiveOptions::use_residual_restore);
+  ASSERT_FALSE(HasFailure());
+  const double noise = test::normal_part_of_noise(clean, 0.2);
+  EXPECT_LT(test::rms_distance(runs.with, runs.without), 0.05 * noise);
+  EXPECT_LT(evaluate_quality(runs.with, clean).ea_deg, evaluate_quality(runs.without, clean).ea_deg + 0.05);
+}
+
+}  // namespace
+}  // namespace md
