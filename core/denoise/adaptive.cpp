@@ -278,10 +278,11 @@ std::vector<double> averaging_gains(const Adjacency& adj, int threads) {
 // ring: the facet's centre went 12 deviations out, to the cube's corner, its ring 3-5 towards the
 // cube's edges; Hd_sym 61.45e-3 where the input had 17.36) the average gives back too little. A
 // vertex that moved by more than kFaithfulSigmas deviations, with its ring, and not towards its
-// ring from a place off it (an outlier the noise made) is moved back to that distance. At 2.5:
-// Hd_sym 15.90e-3; over 20 noise seeds, outputs worse than their input at 0.1 / 0.2 20 / 19 -> 8
-// / 7, and 13 -> 3 on a cube of 12 with the same cut; at 3.0, 12 / 9 and 4; at 2.0, 7 / 6 and 1,
-// at a small cost on the L block and the 4:1 box (README "The adaptive method").
+// ring from a place off it (an outlier the noise made) is moved back along its displacement to
+// that distance from where it came in. At 2.5: Hd_sym 15.90e-3. Outputs worse than their input
+// over noise seeds 100-119, that cube at 0.1 / 0.2 and a cube of 12 with the same cut: 20 / 19 /
+// 13 without; 12 / 9 / 4 at 3.0; 8 / 7 / 3 at 2.5; 7 / 6 / 1 at 2.0, where the bench's L block
+// and 4:1 box begin to pay for it (README "The adaptive method", step 5).
 constexpr double kFaithfulSigmas = 2.5;
 
 // Per vertex, the move back when it moved with a feature of its ring (above), else zero. The
