@@ -134,25 +134,36 @@ struct SeedCounts {
   double ea_in = 0, ea_out = 0;  // sums over the draws
 };
 
+void add_draw(const QualityFigures& in, const QualityFigures& out, SeedCounts& counts) {
+  counts.worse += !worse_than_input(out, in).empty();
+  for (std::size_t f = 0; f < std::size(kRuleFigures); ++f)
+    counts.by_figure[f] += out.*kRuleFigures[f].field > in.*kRuleFigures[f].field;
+  counts.ea_in += in.ea_deg;
+  counts.ea_out += out.ea_deg;
+}
+
+// The counts over `seeds` draws: the first is the main pass's (`results`), the others are drawn
+// and denoised here. Empty, with the message on stderr, if the method fails on one.
 std::vector<SeedCounts> count_over_seeds(const std::filesystem::path& shared_data,
+                                         const std::vector<CaseResult>& results, std::size_t candidate,
                                          const md::MethodSpec& method, int seeds,
                                          const md::RunControl& control) {
-  std::vector<SeedCounts> counts;
-  for (int draw = 0; draw < seeds; ++draw) {
+  std::vector<SeedCounts> counts(results.size());
+  for (std::size_t k = 0; k < results.size(); ++k)
+    add_draw(results[k].noisy, results[k].by_method[candidate], counts[k]);
+  for (int draw = 1; draw < seeds; ++draw) {
     std::vector<std::string> skipped;
     const auto cases =
         md::bench::robustness_cases(shared_data, skipped, 7 + 1000 * static_cast<uint32_t>(draw));
-    counts.resize(cases.size());
-    for (std::size_t k = 0; k < cases.size(); ++k) {
-      const QualityFigures in = md::evaluate_quality(cases[k].noisy, cases[k].clean);
+    for (std::size_t k = 0; k < cases.size() && k < counts.size(); ++k) {
       auto out = md::denoise(cases[k].noisy, method, md::default_params(method), control);
-      if (!out.ok()) continue;  // the main pass reported it
-      const QualityFigures q = md::evaluate_quality(out.value().mesh, cases[k].clean);
-      counts[k].worse += !worse_than_input(q, in).empty();
-      for (std::size_t f = 0; f < std::size(kRuleFigures); ++f)
-        counts[k].by_figure[f] += q.*kRuleFigures[f].field > in.*kRuleFigures[f].field;
-      counts[k].ea_in += in.ea_deg;
-      counts[k].ea_out += q.ea_deg;
+      if (!out.ok()) {
+        std::fprintf(stderr, "%s on %s, draw %d: %s\n", method.name.c_str(), cases[k].mesh.c_str(), draw,
+                     out.status().message().c_str());
+        return {};
+      }
+      add_draw(md::evaluate_quality(cases[k].noisy, cases[k].clean),
+               md::evaluate_quality(out.value().mesh, cases[k].clean), counts[k]);
     }
   }
   return counts;
@@ -235,8 +246,11 @@ int main(int argc, char** argv) {
   const bool met = print_summary(families, results, methods, candidate);
   std::printf("\nThe rule for %s: %s\n", methods[candidate]->name.c_str(),
               met ? "met in every family" : "**not met**");
-  if (seeds > 1)
-    print_seed_table(results, count_over_seeds(shared_data, *methods[candidate], seeds, control),
-                     methods[candidate]->name.c_str(), seeds);
+  if (seeds > 1) {
+    const auto counts =
+        count_over_seeds(shared_data, results, candidate, *methods[candidate], seeds, control);
+    if (counts.empty()) return 1;
+    print_seed_table(results, counts, methods[candidate]->name.c_str(), seeds);
+  }
   return 0;
 }
