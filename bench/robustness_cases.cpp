@@ -118,17 +118,20 @@ std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared
   namespace s = shapes;
   std::vector<RobustnessCase> cases;
   uint32_t seed = first_seed;  // each case its own noise
-  enum class Noise { kRandomDirection, kIsotropic, kAlongNormal, kSpikes };
+  enum class Noise { kRandomDirection, kIsotropic, kAlongNormal, kSpikes, kRandomDirectionAndSpikes };
   auto add = [&](const char* family, const std::string& mesh, const TriMesh& clean, double level,
                  Noise kind = Noise::kRandomDirection) {
     static const char* const names[] = {"Gaussian", "3D Gaussian", "Gaussian along the normal",
-                                        "spikes of 1 edge, fraction"};
-    char noise[64];
-    std::snprintf(noise, sizeof noise, "%s %g", names[static_cast<int>(kind)], level);
+                                        "spikes of 1 edge, fraction", "Gaussian"};
+    char noise[96];
+    std::snprintf(noise, sizeof noise, "%s %g%s", names[static_cast<int>(kind)], level,
+                  kind == Noise::kRandomDirectionAndSpikes ? " and spikes of 1 edge, fraction 0.05" : "");
     TriMesh noisy = kind == Noise::kIsotropic     ? add_isotropic_noise(clean, level, seed)
                     : kind == Noise::kAlongNormal ? s::add_normal_noise(clean, level, seed)
                     : kind == Noise::kSpikes      ? s::add_spikes(clean, level, 1.0, seed)
-                                                  : s::add_noise(clean, level, seed);
+                    : kind == Noise::kRandomDirectionAndSpikes
+                        ? s::add_spikes(s::add_noise(clean, level, seed), 0.05, 1.0, seed + 500)
+                        : s::add_noise(clean, level, seed);
     cases.push_back({family, mesh, noise, clean, std::move(noisy)});
     ++seed;
   };
@@ -188,6 +191,11 @@ std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared
   // A corner cut whose facet is one vertex's ring, the smallest a mesh can carry (added last, so
   // that the cases before keep their seeds).
   add(corners, "cube 8x8, corner cut of one ring", s::cut_corner_cube(8, 2.4), 0.1);
+
+  // Impulse outliers among Gaussian noise, as scanners deliver them (a spike of one edge on 5 % of
+  // the vertices, their own seed): the spikes inflate the noise estimate and stand close to it.
+  add(other, "torus", s::torus(1.0, 0.4, 64, 32), 0.1, Noise::kRandomDirectionAndSpikes);
+  if (fandisk) add(other, "FanDisk", *fandisk, 0.1, Noise::kRandomDirectionAndSpikes);
   return cases;
 }
 

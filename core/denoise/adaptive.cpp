@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "denoise/adaptive_regime.h"
+#include "denoise/adaptive_spikes.h"
 #include "denoise/face_ops.h"
 #include "util/parallel.h"
 #include "util/team_governor.h"
@@ -21,6 +22,7 @@ using adaptive::first_and_second_difference_noise;
 using adaptive::median_of;
 using adaptive::noise_of;
 using adaptive::NoiseEstimates;
+using adaptive::remove_spikes;
 using adaptive::shape_share_of_target;
 using adaptive::vertex_normals;
 using Clock = std::chrono::steady_clock;
@@ -132,92 +134,6 @@ double estimate_normal_noise(const TriMesh& mesh, const Adjacency& adj, bool use
 }
 
 namespace {
-
-// A spike is a vertex far off the plane of its 1-ring while that ring is flat to within the
-// noise and lies on the plane of the ring beyond it (the 2-ring): the surface goes on flat
-// around the vertex and only the vertex leaves it. Gaussian noise puts a vertex 4 sigma off with
-// probability 6e-5; along a crease the 1-ring bends, and at a corner whose 1-ring is flat (the
-// apex of an octahedron) the 1-ring sits off the 2-ring's plane, so neither is taken for a spike.
-constexpr double kSpikeSigmas = 4.0;
-constexpr double kOnPlaneSigmas = 2.0;
-constexpr int kSpikePasses = 5;  // a spike next to another may be found only once that one is gone
-
-// Least-squares plane through `points`: centre and unit normal.
-std::pair<Vec3, Vec3> fit_plane(const std::vector<Vec3>& points) {
-  Vec3 centre = Vec3::Zero();
-  for (const Vec3& p : points) centre += p;
-  centre /= static_cast<double>(points.size());
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const Vec3& p : points) scatter.noalias() += (p - centre) * (p - centre).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-  solver.computeDirect(scatter);
-  return {centre, solver.eigenvectors().col(0)};
-}
-
-double median_distance(const std::vector<Vec3>& points, const Vec3& centre, const Vec3& normal,
-                       std::vector<double>& scratch) {
-  scratch.clear();
-  for (const Vec3& p : points) scratch.push_back(std::abs(normal.dot(p - centre)));
-  return median_of(scratch);
-}
-
-// The move that puts v on its 1-ring's plane if v is a spike, else zero.
-Vec3 spike_correction(const TriMesh& mesh, const Adjacency& adj, std::size_t v, double noise) {
-  thread_local std::vector<Vec3> ring, outer;
-  thread_local std::vector<uint32_t> outer_ids;
-  thread_local std::vector<double> scratch;
-  const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
-  if (adj.fixed[v] || e - b < 3) return Vec3::Zero();
-  ring.clear();
-  outer_ids.clear();
-  for (uint32_t s = b; s < e; ++s) {
-    const uint32_t j = adj.neighbors[s];
-    ring.push_back(mesh.positions[j]);
-    for (uint32_t t = adj.neighbor_offsets[j]; t < adj.neighbor_offsets[j + 1]; ++t)
-      outer_ids.push_back(adj.neighbors[t]);
-  }
-  std::sort(outer_ids.begin(), outer_ids.end());
-  outer_ids.erase(std::unique(outer_ids.begin(), outer_ids.end()), outer_ids.end());
-  outer.clear();
-  for (uint32_t u : outer_ids)
-    if (u != v && !std::binary_search(adj.neighbors.begin() + b, adj.neighbors.begin() + e, u))
-      outer.push_back(mesh.positions[u]);
-  if (outer.size() < 3) return Vec3::Zero();
-  const auto [centre, normal] = fit_plane(ring);
-  double ring_sq = 0.0;
-  for (const Vec3& p : ring) ring_sq += normal.dot(p - centre) * normal.dot(p - centre);
-  const double limit = kOnPlaneSigmas * noise;
-  if (std::sqrt(ring_sq / static_cast<double>(ring.size())) > limit)
-    return Vec3::Zero();  // the ring bends: a crease
-  const auto [outer_centre, outer_normal] = fit_plane(outer);
-  if (median_distance(ring, outer_centre, outer_normal, scratch) > limit)
-    return Vec3::Zero();  // a corner's apex
-  const double offset = normal.dot(mesh.positions[v] - centre);
-  const double k = static_cast<double>(ring.size());
-  return std::abs(offset) > kSpikeSigmas * noise * std::sqrt(1.0 + 1.0 / k) ? Vec3(-offset * normal)
-                                                                            : Vec3::Zero();
-}
-
-// Moves every spike onto its surroundings' plane: a median-type filter for impulse noise, which
-// the bilateral filter would keep (its range weight sees a spike's faces as a feature). Jacobi
-// passes, each vertex writing only its own correction. Returns the number of vertices moved.
-std::size_t remove_spikes(TriMesh& mesh, const Adjacency& adj, double noise, int threads) {
-  std::vector<Vec3> correction(mesh.vertex_count());
-  std::size_t moved_total = 0;
-  for (int pass = 0; pass < kSpikePasses; ++pass) {
-    parallel_for(mesh.vertex_count(), threads,
-                 [&](std::size_t v) { correction[v] = spike_correction(mesh, adj, v, noise); });
-    std::size_t moved = 0;
-    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-      if (correction[v].isZero(0.0)) continue;
-      mesh.positions[v] += correction[v];
-      ++moved;
-    }
-    moved_total += moved;
-    if (moved == 0) break;
-  }
-  return moved_total;
-}
 
 // The removed offsets are averaged over the vertex and its 1-ring this many times (Jacobi), and
 // given back beyond this many deviations of what i.i.d. noise would leave after that averaging.
@@ -488,8 +404,10 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   const double input_volume = signed_volume(input);
 
   TriMesh mesh = input;
-  if (o.use_spike_removal && remove_spikes(mesh, adj, noise, threads) > 0)
+  if (o.use_spike_removal &&
+      remove_spikes(mesh, adj, {noise, kNoiseFloor * setup.unit, o.use_second_difference_noise}, threads) > 0)
     compute_face_geometry(mesh, threads, setup.geometry);
+
   const std::vector<Vec3> start_positions = mesh.positions;  // the discrepancy is measured from here
   FaceGeometry& g = setup.geometry;
   std::vector<Vec3> normals, next, before;  // kept across rounds: no round allocates

@@ -9,8 +9,10 @@
 //    two Taubin-smoothed copies of the input show) the range sigma widens, inside that cutoff:
 //    the narrow one would take the shape's own bends for features and sharpen them into facets;
 //  - the noise along the normal is estimated robustly (estimate_normal_noise);
-//  - impulse spikes (vertices far off the plane their flat surroundings continue, measured in
-//    that noise) are projected back first, since the bilateral filter would keep them;
+//  - impulse spikes (vertices far off the surface their surroundings continue, a robust quadric
+//    through the 2-ring or the 1-ring's plane, measured in that noise, and again in the noise
+//    without the spikes found) are projected back first, since the bilateral filter would keep
+//    them;
 //  - boundary vertices move like interior ones, to the planes of their own faces, except where
 //    those faces meet at a feature (nothing would hold the vertex along it); ntf, after
 //    ALGORITHM.md section 7, holds every boundary vertex, which leaves an open scan's border as
