@@ -19,7 +19,6 @@ namespace {
 using adaptive::area_normal_sums;
 using adaptive::curved_share;
 using adaptive::first_and_second_difference_noise;
-using adaptive::median_of;
 using adaptive::noise_of;
 using adaptive::NoiseEstimates;
 using adaptive::remove_spikes;
