@@ -406,7 +406,6 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   if (o.use_spike_removal &&
       remove_spikes(mesh, adj, {noise, kNoiseFloor * setup.unit, o.use_second_difference_noise}, threads) > 0)
     compute_face_geometry(mesh, threads, setup.geometry);
-
   const std::vector<Vec3> start_positions = mesh.positions;  // the discrepancy is measured from here
   FaceGeometry& g = setup.geometry;
   std::vector<Vec3> normals, next, before;  // kept across rounds: no round allocates

@@ -32,8 +32,10 @@ namespace {
 //    spike sit on it. One neighbour off to the same side makes a pair of spikes, taken when each
 //    finds the other so;
 //  - at a corner, and on a crease whose line the fit does follow, the quadric bends with the
-//    1-ring (by about 55 degrees at a cube's corner), where a sheet that a 2-ring samples bends
-//    little (about 11 degrees on the bench's torus of 64 x 32): past kMaxBendDeg the fit is no sheet.
+//    1-ring (by 37-49 degrees at the corners of the bench's cube of 8 that it took for spikes
+//    without the bound), where a sheet that a 2-ring samples bends little (the bench's torus with
+//    spikes: 12.7 degrees at the median, 16.4 at the 99th percentile of its vertices): past
+//    kMaxBendDeg the fit is no sheet.
 //    Over 20 draws of the shapes of tests/methods/test_adaptive_spikes.cpp, at noise 0.1 and 0.2,
 //    no crease or corner vertex moves at 20 degrees that the plane test alone leaves; at 30, one
 //    of the octahedron's at each noise; without the bound, up to 4 per shape, and the bench's

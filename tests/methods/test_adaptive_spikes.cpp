@@ -151,7 +151,7 @@ std::vector<uint8_t> feature_vertices(const TriMesh& clean) {
 }
 
 // A quadric cannot follow two sides of a crease or the three of a corner: it bends to follow
-// the 1-ring (by 45-55 degrees at a cube's corner) and the vertex on the feature then stands off
+// the 1-ring (by 37-49 degrees at a cube's corner) and the vertex on the feature then stands off
 // it alone, as a spike would. Such vertices are no spikes: at noise 0.1 none moves, on the cube,
 // the octahedron and the cube with a corner cut, over 20 draws each.
 TEST(AdaptiveSpikes, MovesNoCreaseOrCornerVertexOfGaussianNoisyShapes) {
