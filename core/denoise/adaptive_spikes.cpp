@@ -342,7 +342,7 @@ std::size_t remove_spikes_in(TriMesh& mesh, const Adjacency& adj, double noise, 
 }  // namespace
 
 // At 10 % spikes of one edge, the bench's cube has a noise estimate of 0.03 where its surface
-// has none, and its spikes stand 4.9 of those deviations off, below the quadric test's 6: the
+// has none, and its spikes stand 4.75 of those deviations off, below the quadric test's 6: the
 // search in the estimate without the spikes found finds the rest. It is repeated while the
 // estimate falls below kSpikeNoiseFall x the last; a few Gaussian outliers taken back leave it
 // where it was. The filter's own noise stays the input's estimate: in the one without the spikes
