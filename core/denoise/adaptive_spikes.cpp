@@ -106,14 +106,10 @@ void gather_rings(const Adjacency& adj, std::size_t v, std::vector<uint32_t>& ri
       outer.push_back(adj.neighbors[t]);
   std::sort(outer.begin(), outer.end());
   outer.erase(std::unique(outer.begin(), outer.end()), outer.end());
-  thread_local std::vector<uint32_t> sorted_ring;
-  sorted_ring.assign(ring.begin(), ring.end());
-  std::sort(sorted_ring.begin(), sorted_ring.end());
-  outer.erase(std::remove_if(outer.begin(), outer.end(),
-                             [&](uint32_t u) {
-                               return u == v || std::binary_search(sorted_ring.begin(), sorted_ring.end(), u);
-                             }),
-              outer.end());
+  outer.erase(
+      std::remove_if(outer.begin(), outer.end(),
+                     [&](uint32_t u) { return u == v || std::binary_search(ring.begin(), ring.end(), u); }),
+      outer.end());  // the 1-ring is ascending (Adjacency::neighbors)
 }
 
 using Row = Eigen::Matrix<double, 6, 1>;

@@ -9,6 +9,7 @@
 
 #include "denoise/adaptive.h"
 #include "denoise/adaptive_spikes.h"
+#include "eval/feature_accuracy.h"
 #include "eval/surface_distance.h"
 #include "helpers.h"
 #include "mesh/adjacency.h"
@@ -132,24 +133,6 @@ TEST(AdaptiveSpikes, TakesBackAPairOfSpikesAndLeavesARowOfThree) {
   }
 }
 
-// Vertices whose clean faces bend by more than 30 degrees: creases and corners.
-std::vector<uint8_t> feature_vertices(const TriMesh& clean) {
-  const Adjacency adj = build_adjacency(clean);
-  std::vector<Vec3> normals(clean.face_count());
-  for (std::size_t f = 0; f < clean.face_count(); ++f) {
-    const auto& t = clean.triangles[f];
-    normals[f] = (clean.positions[t[1]] - clean.positions[t[0]])
-                     .cross(clean.positions[t[2]] - clean.positions[t[0]])
-                     .normalized();
-  }
-  std::vector<uint8_t> feature(clean.vertex_count(), 0);
-  for (std::size_t v = 0; v < clean.vertex_count(); ++v)
-    for (uint32_t a = adj.face_offsets[v]; a < adj.face_offsets[v + 1]; ++a)
-      for (uint32_t b = a + 1; b < adj.face_offsets[v + 1]; ++b)
-        if (normals[adj.face_ids[a]].dot(normals[adj.face_ids[b]]) < std::cos(M_PI / 6.0)) feature[v] = 1;
-  return feature;
-}
-
 // A quadric cannot follow two sides of a crease or the three of a corner: it bends to follow
 // the 1-ring (by 37-49 degrees at a cube's corner) and the vertex on the feature then stands off
 // it alone, as a spike would. Such vertices are no spikes: at noise 0.1 none moves, on the cube,
@@ -158,7 +141,7 @@ TEST(AdaptiveSpikes, MovesNoCreaseOrCornerVertexOfGaussianNoisyShapes) {
   const TriMesh shapes[] = {test::grid_cube(16), test::subdivided_octahedron(4),
                             shapes::cut_corner_cube(16, 2.0)};
   for (const TriMesh& clean : shapes) {
-    const std::vector<uint8_t> feature = feature_vertices(clean);
+    const std::vector<FeatureClass> classes = dihedral_classes(clean, 30.0);
     std::size_t moved = 0, on_features = 0;
     for (uint32_t seed = 100; seed < 120; ++seed) {
       const TriMesh noisy = test::add_noise(clean, 0.1, seed);
@@ -166,7 +149,7 @@ TEST(AdaptiveSpikes, MovesNoCreaseOrCornerVertexOfGaussianNoisyShapes) {
       for (std::size_t v = 0; v < clean.vertex_count(); ++v) {
         if (out.positions[v] == noisy.positions[v]) continue;
         ++moved;
-        on_features += feature[v];
+        on_features += classes[v] == FeatureClass::kCrease || classes[v] == FeatureClass::kCorner;
       }
     }
     std::printf("%zu vertices: %zu moved over 20 draws, %zu of them on a feature\n", clean.vertex_count(),
