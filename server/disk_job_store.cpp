@@ -127,10 +127,29 @@ md::Status DiskJobStore::save(Entry& e) {
 }
 
 // While the process runs, memory holds the truth and the record on disk trails it: a record that
-// cannot be written now (a full disk) is written by the job's next change. What a restart would
-// read instead is safe: a job still queued or running on disk is run (again).
+// cannot be written now (a full disk) is written by the job's next change. For a claim or a
+// release, what a restart would read instead is safe: a job still queued or running on disk is
+// run (again).
 void DiskJobStore::save_or_warn(Entry& e) {
   if (md::Status saved = save(e); !saved.ok()) log_warn("job " + e.record.id + ": " + saved.message());
+}
+
+// An outcome or a cancel request is on disk before a GET can read it, so a kill -9 right after a
+// client saw "succeeded" cannot turn the job back into a queued one (and delete its result). A
+// record that cannot be written still changes in memory, as in save_or_warn().
+void DiskJobStore::write_then_apply(Entry& e, const std::function<void(JobRecord&)>& change) {
+  JobRecord next;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    next = e.record;
+  }
+  change(next);
+  if (!e.deleted)
+    if (md::Status saved = write_atomic(job_dir(next.id) / "job.json", to_wire(record_to_json(next)));
+        !saved.ok())
+      log_warn("job " + next.id + ": " + saved.message());
+  std::lock_guard<std::mutex> lock(mutex_);
+  change(e.record);
 }
 
 void DiskJobStore::recover(JobRecord& job) {
@@ -307,19 +326,32 @@ md::StatusOr<JobRecord> DiskJobStore::cancel(const std::string& id) {
     std::lock_guard<std::mutex> lock(mutex_);
     e = is_valid_job_id(id) ? entry(id) : nullptr;
     if (!e) return no_such_job(id);
-    JobRecord& job = e->record;
-    if (job.state == JobState::kQueued) {
-      std::erase(queue_, id);
-      job.state = JobState::kCancelled;
-      job.stage = state_name(job.state);
-      job.finished = Clock::now();
-      ++job.version;
-    } else if (job.state == JobState::kRunning && !job.cancel_requested) {
-      job.cancel_requested = true;
-      ++job.version;
-    }
   }
-  save_or_warn(*e);
+  {
+    // Under io no other change of state can run in between: claim() needs the job in the queue,
+    // finish() and release() take io.
+    std::lock_guard<std::mutex> io(e->io);
+    JobState state;
+    bool asked;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      state = e->record.state;
+      asked = e->record.cancel_requested;
+      if (state == JobState::kQueued) std::erase(queue_, id);
+    }
+    if (state == JobState::kQueued)
+      write_then_apply(*e, [finished = Clock::now()](JobRecord& job) {
+        job.state = JobState::kCancelled;
+        job.stage = state_name(job.state);
+        job.finished = finished;
+        ++job.version;
+      });
+    else if (state == JobState::kRunning && !asked)
+      write_then_apply(*e, [](JobRecord& job) {
+        job.cancel_requested = true;
+        ++job.version;
+      });
+  }
   events_.publish(id);
   return get(id);
 }
@@ -438,6 +470,8 @@ md::Status DiskJobStore::finish(const JobRecord& job, const std::string* result)
     e = owned(job);
     if (!e) return no_such_job(job.id);
   }
+  std::lock_guard<std::mutex> io(e->io);
+  if (e->deleted) return no_such_job(job.id);
   JobRecord done = job;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -448,25 +482,20 @@ md::Status DiskJobStore::finish(const JobRecord& job, const std::string* result)
       result = nullptr;
     }
   }
-  if (result) {
-    std::lock_guard<std::mutex> io(e->io);
-    if (e->deleted) return no_such_job(job.id);
-    // A disk that cannot take the result will not take it on a retry either: the job fails.
+  // A disk that cannot take the result will not take it on a retry either: the job fails.
+  if (result)
     if (md::Status stored = write_atomic(result_path(job), *result); !stored.ok()) {
       done.state = JobState::kFailed;
       done.error =
           problem_from_status(md::Status(stored.code(), "cannot store the result: " + stored.message()));
       result = nullptr;
     }
-  }
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    JobRecord& stored = e->record;
+  write_then_apply(*e, [&done, result, finished = Clock::now()](JobRecord& stored) {
     stored.state = done.state;
     stored.stage = state_name(done.state);
     stored.error = done.error;
     stored.statistics = done.statistics;
-    stored.finished = Clock::now();
+    stored.finished = finished;
     stored.owner.clear();
     stored.cancel_requested = false;
     if (result) {
@@ -474,8 +503,7 @@ md::Status DiskJobStore::finish(const JobRecord& job, const std::string* result)
       stored.progress = 1.0;
     }
     ++stored.version;
-  }
-  save_or_warn(*e);
+  });
   events_.publish(job.id);
   return md::Status::Ok();
 }

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -69,7 +70,10 @@ class DiskJobStore final : public JobStore {
   void enqueue(const JobRecord& job);  // under mutex_: in creation order
   md::Status save(Entry& entry);       // writes the record as it is now
   void save_or_warn(Entry& entry);     // save(), logging a failure (the change stands in memory)
-  void recover(JobRecord& job);        // open(): a job that was running when the server stopped
+  // Applies `change` to a copy of the record, writes that, then applies it in memory; the caller
+  // holds entry.io. For the changes a restart must not take back once a client could read them.
+  void write_then_apply(Entry& entry, const std::function<void(JobRecord&)>& change);
+  void recover(JobRecord& job);  // open(): a job that was running when the server stopped
 
   DiskStoreOptions options_;
   JobEvents& events_;

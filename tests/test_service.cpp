@@ -12,6 +12,7 @@
 
 #include "disk_job_store.h"
 #include "helpers.h"
+#include "io/file_bytes.h"
 #include "job_runner.h"
 #include "metrics.h"
 #include "pg/pg_job_store.h"
@@ -147,6 +148,51 @@ TEST(DiskJobStore, AJobCutOffByARestartRunsAgainUntilItsLastAttempt) {
     other.owner = "replica-b";
     EXPECT_EQ(store.update(other).status().code(), md::StatusCode::kNotFound);
     EXPECT_EQ(store.heartbeat("replica-b", {id}).value().lost, std::vector<std::string>{id});
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// What a GET reads of an outcome or a cancel is on disk already: a kill -9 the moment after a
+// client saw "succeeded" or "cancelled" cannot bring the job back as queued. A reader polls the
+// store while the jobs end and, each time it sees one ended, reads the record a restart would read.
+TEST(DiskJobStore, AnEndAClientCanReadIsOnDiskBeforeItCanBeRead) {
+  const auto dir = md::test::make_temp_dir("disk-store");
+  LocalJobEvents events;
+  DiskJobStore store({dir, std::chrono::seconds(3600)}, events);
+  ASSERT_TRUE(store.open().ok());
+  const auto state_on_disk = [&](const std::string& id) {
+    std::string text;
+    EXPECT_TRUE(md::read_file_bytes((dir / "jobs" / id / "job.json").string(), text));
+    const auto record = record_from_json(nlohmann::json::parse(text, nullptr, false));
+    return record ? std::string(state_name(record->state)) : std::string("unreadable");
+  };
+  const std::string result = "result bytes";
+  for (int i = 0; i < 10; ++i) {
+    const std::string ran = add_job(store), dropped = add_job(store);
+    const JobRecord running = *store.claim("me").value();
+    std::atomic<bool> done{false};
+    std::vector<std::string> seen;  // "memory state / disk state" of each end the reader saw first
+    std::thread reader([&] {
+      bool ran_seen = false, dropped_seen = false;
+      while (!(ran_seen && dropped_seen) && !done) {
+        for (auto [id, seen_it] : {std::pair{&ran, &ran_seen}, std::pair{&dropped, &dropped_seen}}) {
+          const JobRecord now = store.get(*id).value();
+          if (*seen_it || !(is_terminal(now.state) || now.cancel_requested)) continue;
+          *seen_it = true;
+          seen.push_back(std::string(state_name(now.state)) + " / " + state_on_disk(*id));
+        }
+      }
+    });
+    EXPECT_EQ(store.cancel(dropped).value().state, JobState::kCancelled);
+    JobRecord succeeded = running;
+    succeeded.state = JobState::kSucceeded;
+    ASSERT_TRUE(store.finish(succeeded, &result).ok());
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    done = true;
+    reader.join();
+    EXPECT_EQ(seen.size(), 2u);
+    for (const std::string& pair : seen)
+      EXPECT_TRUE(pair == "succeeded / succeeded" || pair == "cancelled / cancelled") << pair;
   }
   std::filesystem::remove_all(dir);
 }
