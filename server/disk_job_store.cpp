@@ -328,8 +328,9 @@ md::StatusOr<JobRecord> DiskJobStore::cancel(const std::string& id) {
     if (!e) return no_such_job(id);
   }
   {
-    // Under io no other change of state can run in between: claim() needs the job in the queue,
-    // finish() and release() take io.
+    // Under io, finish() cannot end the job in between, and claim() cannot take it once it is out
+    // of the queue. A release() in between leaves a queued job asked to stop: its next run stops
+    // at its first progress write and ends cancelled.
     std::lock_guard<std::mutex> io(e->io);
     JobState state;
     bool asked;
