@@ -1,7 +1,7 @@
 // The runner and the stores without HTTP: a core that throws or runs out of memory fails its own
 // job and nothing else; the worker goes on with the next job. The disk store keeps its records
-// across a restart and runs a job that a restart cut off again; the event fan-out wakes a
-// subscriber on its topic only.
+// across a restart, writes an outcome before it can be read, and runs a job that a restart cut
+// off again; the event fan-out wakes a subscriber on its topic only.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -173,12 +173,12 @@ TEST(DiskJobStore, AnEndAClientCanReadIsOnDiskBeforeItCanBeRead) {
     std::atomic<bool> done{false};
     std::vector<std::string> seen;  // "memory state / disk state" of each end the reader saw first
     std::thread reader([&] {
-      bool ran_seen = false, dropped_seen = false;
-      while (!(ran_seen && dropped_seen) && !done) {
-        for (auto [id, seen_it] : {std::pair{&ran, &ran_seen}, std::pair{&dropped, &dropped_seen}}) {
+      bool ran_ended = false, dropped_ended = false;
+      while (!(ran_ended && dropped_ended) && !done) {
+        for (auto [id, ended] : {std::pair{&ran, &ran_ended}, std::pair{&dropped, &dropped_ended}}) {
           const JobRecord now = store.get(*id).value();
-          if (*seen_it || !(is_terminal(now.state) || now.cancel_requested)) continue;
-          *seen_it = true;
+          if (*ended || !is_terminal(now.state)) continue;
+          *ended = true;
           seen.push_back(std::string(state_name(now.state)) + " / " + state_on_disk(*id));
         }
       }
@@ -186,7 +186,7 @@ TEST(DiskJobStore, AnEndAClientCanReadIsOnDiskBeforeItCanBeRead) {
     EXPECT_EQ(store.cancel(dropped).value().state, JobState::kCancelled);
     JobRecord succeeded = running;
     succeeded.state = JobState::kSucceeded;
-    ASSERT_TRUE(store.finish(succeeded, &result).ok());
+    EXPECT_TRUE(store.finish(succeeded, &result).ok());  // not ASSERT: the reader must be joined
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     done = true;
     reader.join();
