@@ -115,6 +115,10 @@ void DiskJobStore::enqueue(const JobRecord& job) {
   queue_.insert(later, job.id);
 }
 
+md::Status DiskJobStore::write_record(const JobRecord& record) const {
+  return write_atomic(job_dir(record.id) / "job.json", to_wire(record_to_json(record)));
+}
+
 md::Status DiskJobStore::save(Entry& e) {
   std::lock_guard<std::mutex> io(e.io);
   if (e.deleted) return md::Status::Ok();
@@ -123,7 +127,7 @@ md::Status DiskJobStore::save(Entry& e) {
     std::lock_guard<std::mutex> lock(mutex_);
     record = e.record;
   }
-  return write_atomic(job_dir(record.id) / "job.json", to_wire(record_to_json(record)));
+  return write_record(record);
 }
 
 // While the process runs, memory holds the truth and the record on disk trails it: a record that
@@ -145,8 +149,7 @@ void DiskJobStore::write_then_apply(Entry& e, const std::function<void(JobRecord
   }
   change(next);
   if (!e.deleted)
-    if (md::Status saved = write_atomic(job_dir(next.id) / "job.json", to_wire(record_to_json(next)));
-        !saved.ok())
+    if (md::Status saved = write_record(next); !saved.ok())
       log_warn("job " + next.id + ": " + saved.message());
   std::lock_guard<std::mutex> lock(mutex_);
   change(e.record);
@@ -231,7 +234,7 @@ md::StatusOr<JobStore::Created> DiskJobStore::create(const NewJob& request) {
     return md::Unavailable(message);
   }
   md::Status stored = write_atomic(input_path(job), request.input);
-  if (stored.ok()) stored = write_atomic(dir / "job.json", to_wire(record_to_json(job)));
+  if (stored.ok()) stored = write_record(job);
   if (!stored.ok()) {
     fs::remove_all(dir, ec);
     return md::Status(stored.code(), "cannot store the upload: " + stored.message());

@@ -67,9 +67,10 @@ class DiskJobStore final : public JobStore {
   std::shared_ptr<Entry> entry(const std::string& id) const;  // under mutex_; null when unknown
   // The entry of a running job that `job` (its owner and attempt) still holds; under mutex_.
   std::shared_ptr<Entry> owned(const JobRecord& job) const;
-  void enqueue(const JobRecord& job);  // under mutex_: in creation order
-  md::Status save(Entry& entry);       // writes the record as it is now
-  void save_or_warn(Entry& entry);     // save(), logging a failure (the change stands in memory)
+  void enqueue(const JobRecord& job);                      // under mutex_: in creation order
+  md::Status write_record(const JobRecord& record) const;  // its job.json, atomically
+  md::Status save(Entry& entry);                           // writes the record as it is now
+  void save_or_warn(Entry& entry);  // save(), logging a failure (the change stands in memory)
   // Applies `change` to a copy of the record, writes that, then applies it in memory; the caller
   // holds entry.io. For the changes a restart must not take back once a client could read them.
   void write_then_apply(Entry& entry, const std::function<void(JobRecord&)>& change);
