@@ -272,7 +272,12 @@ TEST_F(ServerTest, FinishedJobsExpireAfterTheRetention) {
     status = status_of(client_->Get(path.c_str()));
   }
   EXPECT_EQ(status, 404);
-  EXPECT_FALSE(fs::exists(data_ / "jobs" / job["id"].get<std::string>()));
+  // The store forgets the job first and deletes its folder after (so that no read finds a job
+  // whose files are gone): the 404 can come a moment before the folder goes.
+  const fs::path folder = data_ / "jobs" / job["id"].get<std::string>();
+  for (int i = 0; i < 100 && fs::exists(folder); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_FALSE(fs::exists(folder));
 }
 
 TEST_F(ServerTest, ApiKeyIsRequiredExceptOnProbes) {
