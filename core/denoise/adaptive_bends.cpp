@@ -24,7 +24,7 @@ constexpr double kNoiseCeiling = 0.15;
 // ring of edges); spreading at 1.0 x takes noise back on smooth curved meshes (README, step 9).
 constexpr double kSeedGrowth = 4.0;
 constexpr double kSpreadGrowth = 1.5;
-constexpr int kRounds = 8;  // rounds of spreading; the bunny's regions stop growing after 6-8
+constexpr int kRounds = 8;  // rounds of spreading: a region reaches 8 rings of edges past a seed
 // A face of the input agrees with a neighbour whose normal is within kAgreeWithin x the noise
 // over the face spacing of its own (chord length). A seed needs a face with fewer than
 // kAgreeingNeighbours such neighbours in its ring, where at least kDisagreeingShare of the ring

@@ -1,10 +1,9 @@
 // Internal to the adaptive method (adaptive.cpp): the return of the bends the rounds made at the
 // tips of a smooth mesh. Where the faces of a ring bend 30-75 degrees from each other and no two
-// agree on a plane (the tips of a coarse mesh Loop-subdivided, as scanners' meshes of small
-// parts are), the bilateral filter pulls half of them to each side and makes a wedge of a tip:
-// on the bench's subdivided bunny a 60 degree edge came out at about 100, and the crease error
-// rose from 5.00 to 14.95 deg at sigma 0.05. The noise cannot explain such a growth; the input's
-// own bends are the best guess there is.
+// agree on a plane (the tips of a coarse mesh Loop-subdivided), the bilateral filter pulls half
+// of them to each side and makes a wedge of a tip: on the bench's subdivided bunny a 60 degree
+// edge came out at about 100, and the crease error rose from 5.00 to 14.95 deg at sigma 0.05.
+// The noise cannot explain such a growth; the input's own bends are the best guess there is.
 #pragma once
 
 #include <cstddef>
