@@ -173,7 +173,6 @@ void add_ablation_variants(std::vector<std::pair<std::string, Variant>>& variant
       {"adaptive -absorbed-return", &md::AdaptiveOptions::use_absorbed_feature_restore},
       {"adaptive -cutoff", &md::AdaptiveOptions::use_range_cutoff},
       {"adaptive -boundary", &md::AdaptiveOptions::use_moving_boundary},
-      {"adaptive -bend-return", &md::AdaptiveOptions::use_bend_return},
       {"adaptive -unfold", &md::AdaptiveOptions::use_fold_repair},
       {"adaptive -volume", &md::AdaptiveOptions::use_volume_correction}};
   for (const auto& [label, part] : parts) {

@@ -25,7 +25,6 @@ add_library(meshdenoise_core STATIC
   denoise/smoothing_methods.cpp
   denoise/normal_methods.cpp
   denoise/adaptive.cpp
-  denoise/adaptive_bends.cpp
   denoise/adaptive_regime.cpp
   denoise/adaptive_spikes.cpp
   denoise/method_registry.cpp

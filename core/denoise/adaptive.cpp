@@ -6,7 +6,6 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "denoise/adaptive_bends.h"
 #include "denoise/adaptive_regime.h"
 #include "denoise/adaptive_spikes.h"
 #include "denoise/face_ops.h"
@@ -446,12 +445,9 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   }
   std::vector<Vec3>().swap(before);  // the rounds' buffers go before the passes that follow allocate
   bilateral = {};
+  buffers = {};
   divergence = {};
   if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
-  if (o.use_bend_return)
-    adaptive::return_grown_bends({&start_positions, &setup.ring, noise, setup.unit, o.vertex_passes}, adj,
-                                 threads, g, buffers, mesh);
-  buffers = {};  // kept for the return's vertex updates
   if (o.use_fold_repair) unfold_faces(adj, setup.ring, threads, g, mesh);
   if (o.use_residual_restore)
     restore_structured_residual(start_positions, adj, noise, o.use_absorbed_feature_restore, threads, g,

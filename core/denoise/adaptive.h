@@ -24,10 +24,6 @@
 //    that shape away; on a fine smooth mesh the same excess is a smooth bend and the whole
 //    target stays); and where the rounds diverge (their steps grow for five rounds in a row, as
 //    on long thin triangles under noise of about their short side), at the smallest step;
-//  - bends the rounds made at the tips of a smooth mesh (where no two faces of a ring agree on a
-//    plane, the filter pulls half of them to each side and makes a wedge) are given back: the
-//    faces of edges whose dihedral angle grew by more than the noise explains take their input
-//    normals as the targets of a few vertex updates (adaptive_bends.h);
 //  - faces that the noise folded over (a normal turned by more than 90 degrees from the side
 //    its neighbours agree on) are unfolded after the rounds by moving their vertices along the
 //    surface (within the tangent plane, along a crease, not at a corner), which neither the
@@ -79,7 +75,6 @@ struct AdaptiveOptions {
   bool use_absorbed_feature_restore = true;  // false: the residual pass gives back the averaged removal only
   bool use_range_cutoff = true;              // false: every pair weighted by the Gaussians alone
   bool use_moving_boundary = true;           // false: every boundary vertex held fixed, as ntf holds it
-  bool use_bend_return = true;               // false: the bends the rounds made at tips stay
   bool use_fold_repair = true;               // false: folded faces stay folded
   bool use_volume_correction = true;         // false: no final volume restoration
 };
