@@ -495,9 +495,10 @@ TEST_F(Hostile, ResultsAreStreamedFromDiskInBoundedMemory) {
 
 TEST_F(Hostile, SyncRequestsAreCancelledWhenTheirClientLeavesAndRefusedAtShutdown) {
   ASSERT_NO_FATAL_FAILURE(start({"--workers", "1", "--shutdown-grace", "1"}));
-  const std::string mesh = test::noisy_octahedron_file(MeshFormat::kGlb, 6);  // 1000 iterations: many seconds
+  // ntf by name: 1000 iterations run many seconds and stop within one iteration of a cancel
+  const std::string mesh = test::noisy_octahedron_file(MeshFormat::kGlb, 6);
   auto sync_request = [&](int iterations) {
-    return "POST /v1/denoise?iterations=" + std::to_string(iterations) +
+    return "POST /v1/denoise" + test::fixed_length_query(iterations) +
            " HTTP/1.1\r\nHost: t\r\nContent-Type: model/gltf-binary\r\nContent-Length: " +
            std::to_string(mesh.size()) + "\r\n\r\n" + mesh;
   };
