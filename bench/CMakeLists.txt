@@ -16,6 +16,11 @@ target_link_libraries(io PRIVATE meshdenoise_pipeline CLI11::CLI11)
 target_compile_definitions(io PRIVATE MESHDENOISE_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 set_target_properties(io PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
+add_executable(cancel cancel.cpp)
+target_link_libraries(cancel PRIVATE meshdenoise_pipeline CLI11::CLI11)
+target_compile_definitions(cancel PRIVATE MESHDENOISE_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+set_target_properties(cancel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
 find_package(benchmark REQUIRED)
 add_executable(speed speed.cpp)
 target_link_libraries(speed PRIVATE meshdenoise_pipeline benchmark::benchmark)

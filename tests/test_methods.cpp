@@ -72,6 +72,9 @@ TEST(Methods, CancelProgressAndThreadsAreHonouredByEvery) {
     };
     EXPECT_EQ(denoise(noisy, o, control).status().code(), StatusCode::kCancelled) << m;
     EXPECT_LE(reports, 3) << m;
+    reports = 0;  // raised before the run: it ends before its first report
+    EXPECT_EQ(denoise(noisy, o, control).status().code(), StatusCode::kCancelled) << m;
+    EXPECT_EQ(reports, 0) << m;
     RunControl one, two;
     one.threads = 1;
     two.threads = 2;

@@ -371,6 +371,37 @@ void unfold_faces(const Adjacency& adj, const FaceRing& ring, int threads, FaceG
   }
 }
 
+// The scales a run works in, measured on its input.
+struct RunScales {
+  double noise = 0;             // along the normal, in length units
+  double target = 0;            // the discrepancy stop's RMS movement
+  double sigma_s = 0;           // the range sigma (widened on a coarse curved mesh)
+  double feature_distance = 0;  // normals further apart are on two sides of a feature (range_cutoff)
+};
+
+Status cancelled_status() { return Status(StatusCode::kCancelled, "cancelled"); }
+
+// kCancelled when `control` cancels: each measure is a pass over the whole mesh (together about
+// a second at 1M triangles), so a cancel is looked at after each.
+StatusOr<RunScales> measure_scales(const TriMesh& input, const AdaptiveOptions& o, const FilterSetup& setup,
+                                   const RunControl& control) {
+  if (control.cancelled()) return cancelled_status();
+  RunScales scales;
+  // The floor (a millionth of the face spacing) keeps the rules below defined on a noise-free
+  // mesh, whose estimate can be exactly 0; it moves nothing visible.
+  const NoiseEstimates estimates =
+      first_and_second_difference_noise(input, setup.adj, setup.geometry, control.threads);
+  scales.noise = std::max(noise_of(estimates, o.use_second_difference_noise), kNoiseFloor * setup.unit);
+  scales.target =
+      o.discrepancy * scales.noise * (o.use_shape_share ? shape_share_of_target(estimates, setup.unit) : 1.0);
+  if (control.cancelled()) return cancelled_status();
+  const double curved = o.use_curved_range ? curved_share(input, setup.adj, control) : 0.0;
+  if (control.cancelled()) return cancelled_status();
+  scales.sigma_s = o.sigma_s + curved * std::max(0.0, o.curved_sigma_s - o.sigma_s);
+  scales.feature_distance = std::max(o.range_cutoff * o.sigma_s, o.noise_cutoff * scales.noise / setup.unit);
+  return scales;
+}
+
 }  // namespace
 
 StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOptions& o,
@@ -384,17 +415,9 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   const int threads = control.threads;
   FilterSetup setup = prepare_filter(input, threads);
   const Adjacency& adj = setup.adj;
-  // The floor (a millionth of the face spacing) keeps the rules below defined on a noise-free
-  // mesh, whose estimate can be exactly 0; it moves nothing visible.
-  const NoiseEstimates estimates = first_and_second_difference_noise(input, adj, setup.geometry, threads);
-  const double noise = std::max(noise_of(estimates, o.use_second_difference_noise), kNoiseFloor * setup.unit);
-  const double target =
-      o.discrepancy * noise * (o.use_shape_share ? shape_share_of_target(estimates, setup.unit) : 1.0);
-  const double curved = o.use_curved_range ? curved_share(input, adj, control) : 0.0;
-  const double sigma_s = o.sigma_s + curved * std::max(0.0, o.curved_sigma_s - o.sigma_s);
-  // Normals further apart than this are on two sides of a feature (AdaptiveOptions::range_cutoff).
-  const double feature_distance = std::max(o.range_cutoff * o.sigma_s, o.noise_cutoff * noise / setup.unit);
-  BilateralKernel kernel{setup.unit, sigma_s};
+  MD_ASSIGN_OR_RETURN(const RunScales scales, measure_scales(input, o, setup, control));
+  const double noise = scales.noise, target = scales.target, feature_distance = scales.feature_distance;
+  BilateralKernel kernel{setup.unit, scales.sigma_s};
   if (o.use_range_cutoff) kernel.max_normal_distance = feature_distance;
   const std::vector<uint8_t> boundary =
       o.use_moving_boundary ? boundary_vertices(adj) : std::vector<uint8_t>();
@@ -404,8 +427,9 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
 
   TriMesh mesh = input;
   if (o.use_spike_removal &&
-      remove_spikes(mesh, adj, {noise, kNoiseFloor * setup.unit, o.use_second_difference_noise}, threads) > 0)
+      remove_spikes(mesh, adj, {noise, kNoiseFloor * setup.unit, o.use_second_difference_noise}, control) > 0)
     compute_face_geometry(mesh, threads, setup.geometry);
+  if (control.cancelled()) return cancelled_status();
   const std::vector<Vec3> start_positions = mesh.positions;  // the discrepancy is measured from here
   FaceGeometry& g = setup.geometry;
   std::vector<Vec3> normals, next, before;  // kept across rounds: no round allocates
@@ -418,7 +442,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   TeamGovernor governor(threads);  // the team of each round (util/team_governor.h)
   IterationClock round_clock;
   for (int it = 0; it < total; ++it) {
-    if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+    if (control.cancelled()) return cancelled_status();
     const int team = governor.team();
     if (it > 0) compute_face_geometry(mesh, team, g);
     normals = g.normals;
@@ -447,7 +471,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   bilateral = {};
   buffers = {};
   divergence = {};
-  if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+  if (control.cancelled()) return cancelled_status();
   if (o.use_fold_repair) unfold_faces(adj, setup.ring, threads, g, mesh);
   if (o.use_residual_restore)
     restore_structured_residual(start_positions, adj, noise, o.use_absorbed_feature_restore, threads, g,

@@ -304,7 +304,8 @@ void dilate(const Adjacency& adj, int threads, std::vector<uint8_t>& marked, std
 }
 
 // The passes of one search in `noise`.
-std::size_t remove_spikes_in(TriMesh& mesh, const Adjacency& adj, double noise, int threads) {
+std::size_t remove_spikes_in(TriMesh& mesh, const Adjacency& adj, double noise, const RunControl& control) {
+  const int threads = control.threads;
   const std::size_t n = mesh.vertex_count();
   std::vector<SpikeTest> tests(n);
   std::vector<Vec3> moves(n), normals;
@@ -314,7 +315,7 @@ std::size_t remove_spikes_in(TriMesh& mesh, const Adjacency& adj, double noise, 
   // vertices within two edges of a moved one can change their result.
   std::vector<uint8_t> stale(n, 1), scratch;
   std::size_t moved_total = 0;
-  for (int pass = 0; pass < kSpikePasses; ++pass) {
+  for (int pass = 0; pass < kSpikePasses && !control.cancelled(); ++pass) {
     normal_umbrellas(mesh, adj, threads, g, normals, umbrella);
     parallel_for(n, threads, [&](std::size_t v) {
       if (stale[v]) tests[v] = spike_test(mesh, adj, umbrella, v, noise);
@@ -344,14 +345,16 @@ std::size_t remove_spikes_in(TriMesh& mesh, const Adjacency& adj, double noise, 
 // where it was. The filter's own noise stays the input's estimate: in the one without the spikes
 // its stop came earlier and left more of the spikes the search could not tell (bench/robustness
 // over 20 draws: the cube with spikes worse than its input on 20 draws, the torus on 13).
-std::size_t remove_spikes(TriMesh& mesh, const Adjacency& adj, const SpikeNoise& spike_noise, int threads) {
+std::size_t remove_spikes(TriMesh& mesh, const Adjacency& adj, const SpikeNoise& spike_noise,
+                          const RunControl& control) {
+  const int threads = control.threads;
   double noise = spike_noise.noise;
   std::size_t moved = 0;
   FaceGeometry g;
   for (int search = 0; search < kSpikeSearches; ++search) {
-    const std::size_t found = remove_spikes_in(mesh, adj, noise, threads);
+    const std::size_t found = remove_spikes_in(mesh, adj, noise, control);
     moved += found;
-    if (found == 0) break;
+    if (found == 0 || control.cancelled()) break;
     compute_face_geometry(mesh, threads, g);
     const double without = std::max(
         noise_of(first_and_second_difference_noise(mesh, adj, g, threads), spike_noise.use_second_difference),

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 
+#include "denoise/run_control.h"
 #include "mesh/adjacency.h"
 #include "mesh/tri_mesh.h"
 
@@ -22,8 +23,10 @@ struct SpikeNoise {
 // the noise), onto that surface; a pair of neighbouring spikes, off to the same side, counts as
 // one. Spikes inflate the noise estimate they are measured in, so the search runs again in the
 // estimate without those found while that estimate falls. Jacobi passes, each vertex writing
-// only its own move, so the result does not depend on `threads`. Returns the number of moves.
-std::size_t remove_spikes(TriMesh& mesh, const Adjacency& adj, const SpikeNoise& noise, int threads);
+// only its own move, so the result does not depend on `control.threads`. Returns the number of
+// moves; when `control` cancels, the passes stop where they are (the caller sees the cancel).
+std::size_t remove_spikes(TriMesh& mesh, const Adjacency& adj, const SpikeNoise& noise,
+                          const RunControl& control);
 
 }  // namespace adaptive
 }  // namespace md

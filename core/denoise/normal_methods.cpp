@@ -95,12 +95,17 @@ StatusOr<DenoiseResult> denoise_bilateral_normal(const TriMesh& input, const Bil
 namespace {
 
 // Faces whose centroid lies within `radius` of face f's, found by growing over the face ring.
-FaceRing radius_neighbourhoods(const FaceRing& ring, const FaceGeometry& g, double radius) {
+// One thread (about 0.5 s at 1M triangles, bench/cancel), so it looks at a cancel every
+// kCancelStride faces and then stops unfinished (the caller sees the cancel).
+constexpr std::size_t kCancelStride = 4096;
+FaceRing radius_neighbourhoods(const FaceRing& ring, const FaceGeometry& g, double radius,
+                               const RunControl& control) {
   const std::size_t m = g.centroids.size();
   FaceRing out;
   out.offsets.assign(m + 1, 0);
   std::vector<uint32_t> frontier, found, mark(m, UINT32_MAX);
   for (std::size_t f = 0; f < m; ++f) {
+    if (f % kCancelStride == 0 && control.cancelled()) return out;
     found.clear();
     frontier.assign(1, static_cast<uint32_t>(f));
     mark[f] = static_cast<uint32_t>(f);
@@ -179,13 +184,14 @@ StatusOr<DenoiseResult> denoise_guided_normal(const TriMesh& input, const Guided
   const FilterSetup setup = prepare_filter(input, control.threads);
   const FaceGeometry& g = setup.geometry;
   const double unit = setup.unit;
-  const FaceRing neighbourhood = radius_neighbourhoods(setup.ring, g, o.radius_multiple * unit);
+  const FaceRing neighbourhood = radius_neighbourhoods(setup.ring, g, o.radius_multiple * unit, control);
   std::vector<Vec3> normals = g.normals, guide(normals.size()), next(normals.size());
   BilateralBuffers bilateral;
   int step = 0;
   const int total = o.normal_iterations + o.vertex_iterations;
   for (int it = 0; it < o.normal_iterations; ++it) {
-    if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+    if (control.cancelled())
+      return Status(StatusCode::kCancelled, "cancelled");  // also ends an unfinished neighbourhood
     guidance_normals(input, setup.ring, g, normals, control.threads, guide);
     bilateral_normal_pass(neighbourhood, g, guide, {o.sigma_c_multiple * unit, o.sigma_s}, control.threads,
                           normals, next, bilateral);

@@ -3,6 +3,7 @@
 // structure larger than a pair).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -25,8 +26,10 @@ TriMesh without_spikes(const TriMesh& mesh, int threads = 1, bool hold_the_estim
   const Adjacency adj = build_adjacency(mesh);
   const double noise = estimate_normal_noise(mesh, adj);
   TriMesh out = mesh;
+  RunControl control;
+  control.threads = threads;
   adaptive::remove_spikes(out, adj, {noise, hold_the_estimate ? noise : 1e-6 * mean_edge_length(mesh), true},
-                          threads);
+                          control);
   return out;
 }
 
@@ -96,6 +99,23 @@ TEST(AdaptiveSpikes, SearchesAgainInTheNoiseWithoutTheSpikesFound) {
   }
   EXPECT_GT(again.taken_back, 0.8 * static_cast<double>(again.spikes));
   EXPECT_GT(again.taken_back, once.taken_back + again.spikes / 5);
+}
+
+// The pass is the longest step before the first round (0.85 s of about 1.8 at 1M triangles,
+// bench/cancel), so it looks at a cancel between its passes: cancelled before it starts, it moves
+// no spike.
+TEST(AdaptiveSpikes, MovesNothingOnceCancelled) {
+  const TriMesh spiky = shapes::add_spikes(test::torus(1.0, 0.4, 64, 32), 0.1, 1.0, 60);
+  const Adjacency adj = build_adjacency(spiky);
+  const double noise = estimate_normal_noise(spiky, adj);
+  std::atomic<bool> cancel{true};
+  RunControl control;
+  control.cancel = &cancel;
+  TriMesh out = spiky;
+  EXPECT_EQ(adaptive::remove_spikes(out, adj, {noise, 1e-6 * mean_edge_length(spiky), true}, control), 0u);
+  EXPECT_EQ(out.positions, spiky.positions);
+  cancel = false;
+  EXPECT_GT(adaptive::remove_spikes(out, adj, {noise, 1e-6 * mean_edge_length(spiky), true}, control), 100u);
 }
 
 // Vertices of the face z = 1 of the noisy 16 x 16 cube, along +x from its middle.
