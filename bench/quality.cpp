@@ -167,6 +167,7 @@ void add_ablation_variants(std::vector<std::pair<std::string, Variant>>& variant
       {"adaptive -shape-share", &md::AdaptiveOptions::use_shape_share},
       {"adaptive -curved-range", &md::AdaptiveOptions::use_curved_range},
       {"adaptive -divergence-stop", &md::AdaptiveOptions::use_divergence_stop},
+      {"adaptive -drift-stop", &md::AdaptiveOptions::use_drift_stop},
       {"adaptive -second-difference", &md::AdaptiveOptions::use_second_difference_noise},
       {"adaptive -spikes", &md::AdaptiveOptions::use_spike_removal},
       {"adaptive -residual", &md::AdaptiveOptions::use_residual_restore},

@@ -91,6 +91,42 @@ void restore_volume(TriMesh& mesh, const Adjacency& adj, double target, int thre
   }
 }
 
+// The discrepancy stop takes the rounds' movement from the start for noise taken away. Where they
+// converge, that movement rises while the noise goes and then levels off (the bench's cube with
+// 3D noise at 0.2: 0.86 x the noise estimate at round 8, 0.88 at 40; the corpus sphere at 0.2:
+// 1.21 and 1.25), and the later rounds still improve the result. On shapes with narrow curved
+// strips or cut corners (the FanDisk's fillets, the chamfer block, the cube with a corner cut)
+// the filter goes on moving those at a steady rate, faceting them: the movement grows by about
+// 0.01 x the noise a round until it meets the target (the FanDisk with 3D noise: 0.92 at round
+// 8, 1.23 at 40, the target 1.3 at round 50), and every figure gets worse from about round 10
+// (Ea 1.51 -> 1.96 deg, Hd_sym above the input's on 10 of 20 draws). That is drift, not noise
+// taken away: the rounds stop once the last kDriftWindow of them added more than kDriftRate x
+// the noise a round to the movement without slowing down (at least kDriftKeep x what the window
+// before added; the rise of the first rounds slows fast). A window of 4 also stopped the cube
+// whose corner cut is one vertex's ring half-way through the rounds that absorb its facet, before
+// the residual pass can give it back (Hd_sym 2.1 x the input's on one of 10 seeds); 6 stops none
+// there. Swept (README): rates 0.003-0.0075 and windows 5-6 give the same counts over the bench's
+// draws (73 outputs worse than their input, 84 without), a window of 8 75, a keep of 1.0 83.
+constexpr double kDriftRate = 0.005;
+constexpr int kDriftWindow = 6;
+constexpr double kDriftKeep = 0.8;
+
+class DriftWatch {
+ public:
+  // After a round, with the RMS movement from the start: true when the rounds drift.
+  bool drifting(double movement, double noise) {
+    movement_.push_back(movement);
+    const std::size_t k = movement_.size(), w = kDriftWindow;
+    if (k <= 2 * w) return false;
+    const double last = movement_[k - 1] - movement_[k - 1 - w];
+    const double before = movement_[k - 1 - w] - movement_[k - 1 - 2 * w];
+    return last > static_cast<double>(w) * kDriftRate * noise && last >= kDriftKeep * before;
+  }
+
+ private:
+  std::vector<double> movement_;
+};
+
 double rms_movement(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Adjacency& adj) {
   double sum = 0.0;
   std::size_t count = 0;
@@ -439,6 +475,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   std::vector<double> convergence;
   const int total = o.max_outer_iterations;
   DivergenceWatch divergence;
+  DriftWatch drift;
   TeamGovernor governor(threads);  // the team of each round (util/team_governor.h)
   IterationClock round_clock;
   for (int it = 0; it < total; ++it) {
@@ -455,12 +492,13 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     if (moving_boundary) hold_vertices(adj, boundary, normals, feature_distance, team, held);
     for (int p = 0; p < o.vertex_passes; ++p)
       vertex_update_from_normals(mesh, adj, moving_boundary ? held : adj.fixed, normals, team, buffers);
-    const bool reached =
-        o.use_discrepancy_stop && rms_movement(start_positions, mesh.positions, adj) >= target;
+    const double moved = o.use_discrepancy_stop ? rms_movement(start_positions, mesh.positions, adj) : 0.0;
+    const bool reached = o.use_discrepancy_stop && moved >= target;
+    const bool drifting = o.use_discrepancy_stop && o.use_drift_stop && drift.drifting(moved, noise);
     if (reached) land_on_target(start_positions, before, target, adj, mesh.positions);
     convergence.push_back(mean_displacement(before, mesh.positions));
     const double step = convergence.back();
-    const bool stop = reached || (o.use_discrepancy_stop && step < kFixedPoint * noise) ||
+    const bool stop = reached || drifting || (o.use_discrepancy_stop && step < kFixedPoint * noise) ||
                       (o.use_discrepancy_stop && o.use_divergence_stop &&
                        divergence.diverged(step, before, mesh.positions));
     control.report("denoise", stop ? total : it + 1, total);  // a stop ends the stage
@@ -471,6 +509,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   bilateral = {};
   buffers = {};
   divergence = {};
+  drift = {};
   if (control.cancelled()) return cancelled_status();
   if (o.use_fold_repair) unfold_faces(adj, setup.ring, threads, g, mesh);
   if (o.use_residual_restore)

@@ -22,8 +22,10 @@
 //    where the first-difference estimate exceeds the second by more than their spread and that
 //    excess, the shape's part, bends the surface a lot between faces (the movement would take
 //    that shape away; on a fine smooth mesh the same excess is a smooth bend and the whole
-//    target stays); and where the rounds diverge (their steps grow for five rounds in a row, as
-//    on long thin triangles under noise of about their short side), at the smallest step;
+//    target stays); where the rounds diverge (their steps grow for five rounds in a row, as
+//    on long thin triangles under noise of about their short side), at the smallest step; and
+//    where they drift (the movement grows at a steady rate after the noise is gone, as the
+//    filter facets narrow curved strips), there;
 //  - faces that the noise folded over (a normal turned by more than 90 degrees from the side
 //    its neighbours agree on) are unfolded after the rounds by moving their vertices along the
 //    surface (within the tangent plane, along a crease, not at a corner), which neither the
@@ -66,8 +68,9 @@ struct AdaptiveOptions {
   double noise_cutoff = 3.75;
   bool use_discrepancy_stop = true;  // false: always run max_outer_iterations
   bool use_divergence_stop = true;   // false: run on while the rounds' steps grow (with the stop on)
-  bool use_shape_share = true;       // false: the same discrepancy target on coarse curved meshes
-  bool use_curved_range = true;      // false: sigma_s on every mesh
+  bool use_drift_stop = true;    // false: run on while the movement grows at a steady rate (with the stop on)
+  bool use_shape_share = true;   // false: the same discrepancy target on coarse curved meshes
+  bool use_curved_range = true;  // false: sigma_s on every mesh
   bool use_second_difference_noise =
       true;                          // false: noise from the first difference only (curvature inflates it)
   bool use_spike_removal = true;     // false: no impulse pre-pass

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <map>
+#include <string>
+#include <utility>
 
 #include "denoise/adaptive.h"
 #include "eval/metrics.h"
@@ -143,9 +145,12 @@ TEST(Adaptive, GivesBackThePositionsOfTheSmallestStepWhenTheRoundsDiverge) {
   const TriMesh clean = shapes::capped_cylinder(48, 4, 4.0);
   for (uint32_t seed : {11u, 19u, 20u, 24u}) {
     const TriMesh noisy = test::add_noise(clean, 0.2, seed);
-    AdaptiveOptions running_on;
+    // The drift stop also ends such runs (their movement grows steadily): off in both, so that
+    // the watch is measured alone.
+    AdaptiveOptions watched, running_on;
+    watched.use_drift_stop = running_on.use_drift_stop = false;
     running_on.use_divergence_stop = false;
-    auto with = denoise_adaptive(noisy, {}, {}), without = denoise_adaptive(noisy, running_on, {});
+    auto with = denoise_adaptive(noisy, watched, {}), without = denoise_adaptive(noisy, running_on, {});
     ASSERT_TRUE(with.ok() && without.ok());
     EXPECT_GE(longest_rise(without.value().convergence), 5) << "seed " << seed << ": the rounds converge";
     EXPECT_LT(with.value().iterations_run, without.value().iterations_run) << "seed " << seed;
@@ -168,6 +173,51 @@ TEST(Adaptive, LeavesRunsWhoseStepsShrinkAsTheyAre) {
     for (double sigma : {0.1, 0.3, 0.5}) {
       const TriMesh noisy = test::add_noise(clean, sigma, 56);
       const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_divergence_stop);
+      EXPECT_EQ(runs.with.positions, runs.without.positions)
+          << clean.vertex_count() << " vertices, sigma " << sigma;
+    }
+  }
+}
+
+// Where the filter facets narrow curved strips or a cut corner, its rounds move the mesh at a
+// steady rate after the noise is gone, and each of them adds error; the drift stop ends them
+// there. The bench's cube with a corner cut at 0.2 and its torus with noise and 5 % spikes, with
+// seeds of their own: without the stop 22-47 rounds, Ea 1.87-2.28 and 1.44-1.78 deg; with it
+// 14-26 rounds, Ea 1.81-2.19 and 0.81-1.25.
+TEST(Adaptive, StopsWhenTheRoundsDriftAtASteadyRate) {
+  const TriMesh cut = shapes::cut_corner_cube(16, 2.0), torus = test::torus(1.0, 0.4, 64, 32);
+  for (uint32_t seed : {61u, 62u, 63u, 64u}) {
+    const std::pair<const TriMesh*, TriMesh> cases[] = {
+        {&cut, test::add_noise(cut, 0.2, seed)},
+        {&torus, shapes::add_spikes(test::add_noise(torus, 0.1, seed), 0.05, 1.0, seed + 500)}};
+    for (const auto& [clean, noisy] : cases) {
+      AdaptiveOptions running_on;
+      running_on.use_drift_stop = false;
+      auto with = denoise_adaptive(noisy, {}, {}), without = denoise_adaptive(noisy, running_on, {});
+      ASSERT_TRUE(with.ok() && without.ok());
+      const QualityFigures input = evaluate_quality(noisy, *clean),
+                           stopped = evaluate_quality(with.value().mesh, *clean),
+                           drifted = evaluate_quality(without.value().mesh, *clean);
+      const std::string what =
+          std::to_string(clean->vertex_count()) + " vertices, seed " + std::to_string(seed);
+      EXPECT_LT(with.value().iterations_run, without.value().iterations_run) << what;
+      EXPECT_LT(stopped.ea_deg, drifted.ea_deg) << what;
+      EXPECT_LT(stopped.ev, drifted.ev) << what;
+      EXPECT_LT(stopped.hd_sym, input.hd_sym) << what;
+    }
+  }
+}
+
+// Where the rounds converge, however slowly (the cube, the octahedron, the folded sheet and the
+// 7.6:1 cylinder sharpen their creases over 40-60 rounds at 0.1), the movement levels off, and
+// the drift stop leaves the run as it is.
+TEST(Adaptive, LeavesRunsThatConvergeSlowlyAsTheyAre) {
+  const TriMesh shapes[] = {test::grid_cube(12), test::subdivided_octahedron(4), shapes::folded_sheet(24, 90),
+                            shapes::capped_cylinder(48, 4, 4.0)};
+  for (const TriMesh& clean : shapes) {
+    for (double sigma : {0.1, 0.3, 0.5}) {
+      const TriMesh noisy = test::add_noise(clean, sigma, 56);
+      const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_drift_stop);
       EXPECT_EQ(runs.with.positions, runs.without.positions)
           << clean.vertex_count() << " vertices, sigma " << sigma;
     }
@@ -387,7 +437,11 @@ TEST(Adaptive, UnfoldsAVertexPushedAlongAFlatSheetPastItsNeighbour) {
 TEST(Adaptive, UnfoldsWhatHeavyNoiseFoldsOnACoarseCurvedMeshWithoutMovingItOffTheSurface) {
   const TriMesh clean = test::torus(1.0, 0.4, 24, 12);
   const TriMesh noisy = shapes::add_normal_noise(clean, 0.5, 45);
-  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_fold_repair);
+  // The folds the whole run of rounds makes (the drift stop ends it at round 31 of 40, leaving 15
+  // folded faces to the repair instead of 18; either way 3 remain).
+  AdaptiveOptions all_rounds;
+  all_rounds.use_drift_stop = false;
+  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_fold_repair, all_rounds);
   ASSERT_FALSE(HasFailure());
   const QualityFigures unfolded = evaluate_quality(runs.with, clean),
                        folded = evaluate_quality(runs.without, clean);
