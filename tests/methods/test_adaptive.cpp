@@ -163,18 +163,23 @@ TEST(Adaptive, GivesBackThePositionsOfTheSmallestStepWhenTheRoundsDiverge) {
   }
 }
 
-// Where the rounds converge a step may still rise for a round or two (with this seed, the cube at
-// 0.3 and 0.5 by 1.38 and 1.28 x, the octahedron at 0.5 by 1.83 x, each for one round): the
-// watch leaves such runs as they are.
-TEST(Adaptive, LeavesRunsWhoseStepsShrinkAsTheyAre) {
+// Where the rounds converge, neither watch ends them: a step may still rise for a round or two
+// (with this seed, the cube at 0.3 and 0.5 by 1.38 and 1.28 x, the octahedron at 0.5 by 1.83 x,
+// each for one round), and the movement levels off however slowly the creases sharpen (the cube,
+// the octahedron, the folded sheet and the 7.6:1 cylinder take 40-60 rounds at 0.1).
+TEST(Adaptive, LeavesConvergingRunsAsTheyAre) {
   const TriMesh shapes[] = {test::grid_cube(12), test::subdivided_octahedron(4), shapes::folded_sheet(24, 90),
                             shapes::capped_cylinder(48, 4, 4.0)};
   for (const TriMesh& clean : shapes) {
     for (double sigma : {0.1, 0.3, 0.5}) {
       const TriMesh noisy = test::add_noise(clean, sigma, 56);
-      const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_divergence_stop);
-      EXPECT_EQ(runs.with.positions, runs.without.positions)
-          << clean.vertex_count() << " vertices, sigma " << sigma;
+      for (bool AdaptiveOptions::*watch :
+           {&AdaptiveOptions::use_divergence_stop, &AdaptiveOptions::use_drift_stop}) {
+        const WithAndWithout runs = run_with_and_without(noisy, watch);
+        EXPECT_EQ(runs.with.positions, runs.without.positions)
+            << clean.vertex_count() << " vertices, sigma " << sigma
+            << (watch == &AdaptiveOptions::use_drift_stop ? ", drift stop" : ", divergence stop");
+      }
     }
   }
 }
@@ -204,22 +209,6 @@ TEST(Adaptive, StopsWhenTheRoundsDriftAtASteadyRate) {
       EXPECT_LT(stopped.ea_deg, drifted.ea_deg) << what;
       EXPECT_LT(stopped.ev, drifted.ev) << what;
       EXPECT_LT(stopped.hd_sym, input.hd_sym) << what;
-    }
-  }
-}
-
-// Where the rounds converge, however slowly (the cube, the octahedron, the folded sheet and the
-// 7.6:1 cylinder sharpen their creases over 40-60 rounds at 0.1), the movement levels off, and
-// the drift stop leaves the run as it is.
-TEST(Adaptive, LeavesRunsThatConvergeSlowlyAsTheyAre) {
-  const TriMesh shapes[] = {test::grid_cube(12), test::subdivided_octahedron(4), shapes::folded_sheet(24, 90),
-                            shapes::capped_cylinder(48, 4, 4.0)};
-  for (const TriMesh& clean : shapes) {
-    for (double sigma : {0.1, 0.3, 0.5}) {
-      const TriMesh noisy = test::add_noise(clean, sigma, 56);
-      const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_drift_stop);
-      EXPECT_EQ(runs.with.positions, runs.without.positions)
-          << clean.vertex_count() << " vertices, sigma " << sigma;
     }
   }
 }
