@@ -105,8 +105,9 @@ void restore_volume(TriMesh& mesh, const Adjacency& adj, double target, int thre
 // before added; the rise of the first rounds slows fast). A window of 4 also stopped the cube
 // whose corner cut is one vertex's ring half-way through the rounds that absorb its facet, before
 // the residual pass can give it back (Hd_sym 2.15 x the input's on one of 10 seeds); 6 changes 2
-// of 40 seeds there (mean Hd_sym 1.007 x the input's, 1.010 without). Swept (README): rates 0.003-0.0075 and windows 5-6 give the same counts over the bench's
-// draws (73 outputs worse than their input, 84 without), a window of 8 75, a keep of 1.0 83.
+// of 40 seeds there (mean Hd_sym 1.007 x the input's, 1.010 without). Swept (README): rates
+// 0.003-0.0075 and windows 5-6 give the same counts over the bench's draws (72-73 outputs worse
+// than their input, 84 without), a window of 8 75, a keep of 1.0 83.
 constexpr double kDriftRate = 0.005;
 constexpr int kDriftWindow = 6;
 constexpr double kDriftKeep = 0.8;
