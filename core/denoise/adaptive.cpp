@@ -499,9 +499,11 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     if (reached) land_on_target(start_positions, before, target, adj, mesh.positions);
     convergence.push_back(mean_displacement(before, mesh.positions));
     const double step = convergence.back();
-    const bool stop = reached || drifting || (o.use_discrepancy_stop && step < kFixedPoint * noise) ||
+    // A divergence found in the same round as a drift still gives back its smallest step.
+    const bool stop = reached || (o.use_discrepancy_stop && step < kFixedPoint * noise) ||
                       (o.use_discrepancy_stop && o.use_divergence_stop &&
-                       divergence.diverged(step, before, mesh.positions));
+                       divergence.diverged(step, before, mesh.positions)) ||
+                      drifting;
     control.report("denoise", stop ? total : it + 1, total);  // a stop ends the stage
     if (stop) break;
     round_clock.lap(governor);
