@@ -416,13 +416,11 @@ struct RunScales {
   double feature_distance = 0;  // normals further apart are on two sides of a feature (range_cutoff)
 };
 
-Status cancelled_status() { return Status(StatusCode::kCancelled, "cancelled"); }
-
 // kCancelled when `control` cancels: each measure is a pass over the whole mesh (together about
 // a second at 1M triangles), so a cancel is looked at after each.
 StatusOr<RunScales> measure_scales(const TriMesh& input, const AdaptiveOptions& o, const FilterSetup& setup,
                                    const RunControl& control) {
-  if (control.cancelled()) return cancelled_status();
+  if (control.cancelled()) return Cancelled();
   RunScales scales;
   // The floor (a millionth of the face spacing) keeps the rules below defined on a noise-free
   // mesh, whose estimate can be exactly 0; it moves nothing visible.
@@ -431,9 +429,9 @@ StatusOr<RunScales> measure_scales(const TriMesh& input, const AdaptiveOptions& 
   scales.noise = std::max(noise_of(estimates, o.use_second_difference_noise), kNoiseFloor * setup.unit);
   scales.target =
       o.discrepancy * scales.noise * (o.use_shape_share ? shape_share_of_target(estimates, setup.unit) : 1.0);
-  if (control.cancelled()) return cancelled_status();
+  if (control.cancelled()) return Cancelled();
   const double curved = o.use_curved_range ? curved_share(input, setup.adj, control) : 0.0;
-  if (control.cancelled()) return cancelled_status();
+  if (control.cancelled()) return Cancelled();
   scales.sigma_s = o.sigma_s + curved * std::max(0.0, o.curved_sigma_s - o.sigma_s);
   scales.feature_distance = std::max(o.range_cutoff * o.sigma_s, o.noise_cutoff * scales.noise / setup.unit);
   return scales;
@@ -466,7 +464,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   if (o.use_spike_removal &&
       remove_spikes(mesh, adj, {noise, kNoiseFloor * setup.unit, o.use_second_difference_noise}, control) > 0)
     compute_face_geometry(mesh, threads, setup.geometry);
-  if (control.cancelled()) return cancelled_status();
+  if (control.cancelled()) return Cancelled();
   const std::vector<Vec3> start_positions = mesh.positions;  // the discrepancy is measured from here
   FaceGeometry& g = setup.geometry;
   std::vector<Vec3> normals, next, before;  // kept across rounds: no round allocates
@@ -480,7 +478,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   TeamGovernor governor(threads);  // the team of each round (util/team_governor.h)
   IterationClock round_clock;
   for (int it = 0; it < total; ++it) {
-    if (control.cancelled()) return cancelled_status();
+    if (control.cancelled()) return Cancelled();
     const int team = governor.team();
     if (it > 0) compute_face_geometry(mesh, team, g);
     normals = g.normals;
@@ -513,7 +511,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   buffers = {};
   divergence = {};
   drift = {};
-  if (control.cancelled()) return cancelled_status();
+  if (control.cancelled()) return Cancelled();
   if (o.use_fold_repair) unfold_faces(adj, setup.ring, threads, g, mesh);
   if (o.use_residual_restore)
     restore_structured_residual(start_positions, adj, noise, o.use_absorbed_feature_restore, threads, g,

@@ -103,7 +103,7 @@ Status explicit_steps(TriMesh& mesh, const Adjacency& adj, int iterations, const
   FaceGeometry g;
   std::vector<Vec3> next(mesh.vertex_count());
   for (int it = 0; it < iterations; ++it) {
-    if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+    if (control.cancelled()) return Cancelled();
     compute_face_geometry(mesh, control.threads, g);
     parallel_for(mesh.vertex_count(), control.threads,
                  [&](std::size_t i) { next[i] = adj.fixed[i] ? mesh.positions[i] : moved(i, g); });

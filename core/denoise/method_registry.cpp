@@ -146,7 +146,7 @@ StatusOr<MethodRequest> method_request(std::string_view name, const ParamValues&
 StatusOr<DenoiseResult> add_saliency(StatusOr<DenoiseResult> r, double crease_angle_deg,
                                      const RunControl& control) {
   if (!r.ok()) return r;
-  if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+  if (control.cancelled()) return Cancelled();
   DenoiseResult& result = r.value();
   const auto t0 = std::chrono::steady_clock::now();
   result.saliency = compute_saliency(result.mesh, crease_angle_deg, control.threads);  // §5

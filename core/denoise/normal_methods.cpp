@@ -35,7 +35,7 @@ StatusOr<DenoiseResult> vertex_updates(TriMesh mesh, const Adjacency& adj, const
   std::vector<double> convergence;
   VertexUpdateBuffers buffers;
   for (int it = 0; it < iterations; ++it) {
-    if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+    if (control.cancelled()) return Cancelled();
     const std::vector<Vec3> before = mesh.positions;
     vertex_update_from_normals(mesh, adj, adj.fixed, normals, control.threads, buffers);
     convergence.push_back(mean_displacement(before, mesh.positions));
@@ -88,7 +88,7 @@ StatusOr<DenoiseResult> denoise_bilateral_normal(const TriMesh& input, const Bil
   const std::vector<Vec3> filtered =
       bilateral_filter(setup.ring, setup.geometry, o.sigma_c_multiple * setup.unit, o.sigma_s,
                        o.normal_iterations, control.threads, control, step, total);
-  if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+  if (control.cancelled()) return Cancelled();
   return vertex_updates(input, setup.adj, filtered, o.vertex_iterations, control, step, total, start);
 }
 
@@ -190,8 +190,7 @@ StatusOr<DenoiseResult> denoise_guided_normal(const TriMesh& input, const Guided
   int step = 0;
   const int total = o.normal_iterations + o.vertex_iterations;
   for (int it = 0; it < o.normal_iterations; ++it) {
-    if (control.cancelled())
-      return Status(StatusCode::kCancelled, "cancelled");  // also ends an unfinished neighbourhood
+    if (control.cancelled()) return Cancelled();  // also ends an unfinished neighbourhood
     guidance_normals(input, setup.ring, g, normals, control.threads, guide);
     bilateral_normal_pass(neighbourhood, g, guide, {o.sigma_c_multiple * unit, o.sigma_s}, control.threads,
                           normals, next, bilateral);

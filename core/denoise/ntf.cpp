@@ -206,7 +206,7 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
   TeamGovernor governor(threads);  // the team of each iteration (util/team_governor.h)
   IterationClock iteration_clock;
   for (int n = 0; n < options.iterations; ++n) {
-    if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+    if (control.cancelled()) return Cancelled();
     const int team = governor.team();
     auto t0 = Clock::now();
     if constexpr (kOptimised) {
@@ -232,7 +232,7 @@ StatusOr<DenoiseResult> run_ntf(const TriMesh& input, const NtfOptions& options,
     iteration_clock.lap(governor);
   }
 
-  if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+  if (control.cancelled()) return Cancelled();
   const auto t0 = Clock::now();
   std::vector<Vec3> face_normals = std::move(ws.field.face_normals);
   ws = Workspace<T>{};  // §5 needs none of it: its memory goes back before the saliency pass

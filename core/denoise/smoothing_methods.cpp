@@ -36,7 +36,7 @@ StatusOr<DenoiseResult> umbrella_method(const TriMesh& input, const std::vector<
   std::vector<Vec3> next(mesh.vertex_count()), before;
   std::vector<double> convergence;
   for (int it = 0; it < iterations; ++it) {
-    if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+    if (control.cancelled()) return Cancelled();
     before = mesh.positions;
     for (double step : steps) umbrella_step(mesh.positions, adj, step, control.threads, next);
     convergence.push_back(mean_displacement(before, mesh.positions));
@@ -65,7 +65,7 @@ Status taubin_smooth(std::vector<Vec3>& positions, const Adjacency& adj, const T
                      const RunControl& c) {
   std::vector<Vec3> next;
   for (int it = 0; it < o.iterations; ++it) {
-    if (c.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+    if (c.cancelled()) return Cancelled();
     umbrella_step(positions, adj, o.lambda, c.threads, next);
     umbrella_step(positions, adj, o.mu, c.threads, next);
   }

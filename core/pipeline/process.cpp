@@ -8,7 +8,7 @@ StatusOr<ProcessResult> process(std::string input, const ProcessOptions& options
   MD_ASSIGN_OR_RETURN(MeshDocument doc, read_mesh(input, options.input_format, options.limits));
   std::string().swap(input);
   MD_ASSIGN_OR_RETURN(DocumentResult denoised, denoise_document(doc, options.method, control));
-  if (control.cancelled()) return Status(StatusCode::kCancelled, "cancelled");
+  if (control.cancelled()) return Cancelled();
   control.report("writing", 0, 1);
   WriteOptions write = options.write;
   write.legend_method = options.method.method->name;

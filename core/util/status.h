@@ -45,6 +45,8 @@ inline Status LimitExceeded(std::string m) { return {StatusCode::kLimitExceeded,
 inline Status Unavailable(std::string m) { return {StatusCode::kUnavailable, std::move(m)}; }
 inline Status ResourceExhausted(std::string m) { return {StatusCode::kResourceExhausted, std::move(m)}; }
 inline Status NotFound(std::string m) { return {StatusCode::kNotFound, std::move(m)}; }
+// The caller asked the work to stop (RunControl::cancel): every cancelled method returns this.
+inline Status Cancelled() { return {StatusCode::kCancelled, "cancelled"}; }
 
 // A value or the Status that explains why there is none.
 template <typename T>

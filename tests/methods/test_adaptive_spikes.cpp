@@ -111,11 +111,12 @@ TEST(AdaptiveSpikes, MovesNothingOnceCancelled) {
   std::atomic<bool> cancel{true};
   RunControl control;
   control.cancel = &cancel;
+  const adaptive::SpikeNoise measured{noise, 1e-6 * mean_edge_length(spiky), true};
   TriMesh out = spiky;
-  EXPECT_EQ(adaptive::remove_spikes(out, adj, {noise, 1e-6 * mean_edge_length(spiky), true}, control), 0u);
+  EXPECT_EQ(adaptive::remove_spikes(out, adj, measured, control), 0u);
   EXPECT_EQ(out.positions, spiky.positions);
   cancel = false;
-  EXPECT_GT(adaptive::remove_spikes(out, adj, {noise, 1e-6 * mean_edge_length(spiky), true}, control), 100u);
+  EXPECT_GT(adaptive::remove_spikes(out, adj, measured, control), 100u);
 }
 
 // Vertices of the face z = 1 of the noisy 16 x 16 cube, along +x from its middle.
