@@ -173,6 +173,7 @@ void add_ablation_variants(std::vector<std::pair<std::string, Variant>>& variant
       {"adaptive -residual", &md::AdaptiveOptions::use_residual_restore},
       {"adaptive -absorbed-return", &md::AdaptiveOptions::use_absorbed_feature_restore},
       {"adaptive -cutoff", &md::AdaptiveOptions::use_range_cutoff},
+      {"adaptive -plane-cut", &md::AdaptiveOptions::use_plane_cut},
       {"adaptive -boundary", &md::AdaptiveOptions::use_moving_boundary},
       {"adaptive -unfold", &md::AdaptiveOptions::use_fold_repair},
       {"adaptive -volume", &md::AdaptiveOptions::use_volume_correction}};

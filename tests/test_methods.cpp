@@ -193,6 +193,40 @@ TEST(BilateralPass, APairBeyondTheNormalLimitGivesNothing) {
   EXPECT_GT(largest_tilt({unit, 0.35}), 1e-6);
 }
 
+// A face on a plane takes nothing from a neighbour beyond the plane limit, though the pair is
+// within the kernel's own limit: on a cube whose one side has a vertex lifted (its six faces
+// tilted by 22-29 degrees), the flat faces beside the bump keep their normals exactly, where the
+// Gaussian alone tilts them towards it; the bump's own faces, whose ring disagrees with them,
+// are not on a plane.
+TEST(BilateralPass, AFaceOnAPlaneTakesNothingBeyondThePlaneLimit) {
+  TriMesh mesh = test::grid_cube(8);
+  const Adjacency adj = build_adjacency(mesh);
+  const FaceRing ring = build_face_ring(mesh, adj);
+  uint32_t lifted = 0;  // the vertex nearest the middle of the side z = 1
+  for (uint32_t v = 0; v < mesh.vertex_count(); ++v)
+    if ((mesh.positions[v] - Vec3(0, 0, 1)).norm() < (mesh.positions[lifted] - Vec3(0, 0, 1)).norm())
+      lifted = v;
+  mesh.positions[lifted].z() += 0.1;  // a grid step is 0.25
+  FaceGeometry g;
+  compute_face_geometry(mesh, 1, g);
+  std::vector<uint8_t> on_plane;
+  mark_faces_on_plane(ring, g.normals, 0.2, 0.75, 1, on_plane);
+  for (uint32_t s = adj.face_offsets[lifted]; s < adj.face_offsets[lifted + 1]; ++s)
+    EXPECT_EQ(on_plane[adj.face_ids[s]], 0) << "face " << adj.face_ids[s] << " of the bump";
+  BilateralBuffers buffers;
+  auto largest_tilt_on_plane = [&](const BilateralKernel& kernel) {
+    std::vector<Vec3> out(g.normals.size());
+    bilateral_normal_pass(ring, g, g.normals, kernel, 1, g.normals, out, buffers);
+    double tilt = 0.0;
+    for (std::size_t f = 0; f < out.size(); ++f)
+      if (on_plane[f]) tilt = std::max(tilt, (out[f] - g.normals[f]).norm());
+    return tilt;
+  };
+  const double unit = mean_adjacent_centroid_distance(mesh, ring, g);
+  EXPECT_GT(largest_tilt_on_plane({unit, 0.35, 1.0}), 1e-3);
+  EXPECT_LT(largest_tilt_on_plane({unit, 0.35, 1.0, &on_plane, 0.2}), 1e-12);
+}
+
 TEST(MethodTable, EveryEntryIsComplete) {
   int defaults = 0;
   for (const MethodSpec* m : all_methods()) {

@@ -30,6 +30,17 @@ using Clock = std::chrono::steady_clock;
 constexpr double kFixedPoint = 1e-3;
 constexpr double kNoiseFloor = 1e-6;
 
+// The range cutoff's floor (2.5 range sigmas, a 52 degree bend) keeps the bends of curved
+// surfaces, which exceed the noise on a fine mesh at low noise; but on a plane it lets a
+// neighbour across a shallower crease pull the faces towards it. A crease that the mesh's
+// edges cross at a slant is a band of triangles bent 30-50 degrees between two planes (the
+// bench's cube with a corner cut at 0.1): the planes' faces averaged the band in and rounded
+// the crease, and 18 of 20 draws ended worse than their input. So a pair with a face whose ring
+// agrees with it within the noise cutoff (kPlaneShare of its neighbours or more: a face on a
+// plane) is cut at the noise cutoff alone. Off on coarse curved meshes, whose faces bend from
+// each other by more than the noise (adaptive_regime.h).
+constexpr double kPlaneShare = 0.75;
+
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // The rounds of a filter that converges take shorter and shorter steps. On triangles much
@@ -414,6 +425,8 @@ struct RunScales {
   double target = 0;            // the discrepancy stop's RMS movement
   double sigma_s = 0;           // the range sigma (widened on a coarse curved mesh)
   double feature_distance = 0;  // normals further apart are on two sides of a feature (range_cutoff)
+  double noise_distance = 0;    // the normal difference the noise explains (noise_cutoff)
+  double curved = 0;            // curved_share of the input
 };
 
 // kCancelled when `control` cancels: each measure is a pass over the whole mesh (together about
@@ -430,10 +443,13 @@ StatusOr<RunScales> measure_scales(const TriMesh& input, const AdaptiveOptions& 
   scales.target =
       o.discrepancy * scales.noise * (o.use_shape_share ? shape_share_of_target(estimates, setup.unit) : 1.0);
   if (control.cancelled()) return Cancelled();
-  const double curved = o.use_curved_range ? curved_share(input, setup.adj, control) : 0.0;
+  // Measured for the plane cut too, which stands only on meshes that are not coarse and curved.
+  scales.curved = o.use_curved_range || o.use_plane_cut ? curved_share(input, setup.adj, control) : 0.0;
   if (control.cancelled()) return Cancelled();
-  scales.sigma_s = o.sigma_s + curved * std::max(0.0, o.curved_sigma_s - o.sigma_s);
-  scales.feature_distance = std::max(o.range_cutoff * o.sigma_s, o.noise_cutoff * scales.noise / setup.unit);
+  const double widening = o.use_curved_range ? scales.curved : 0.0;
+  scales.sigma_s = o.sigma_s + widening * std::max(0.0, o.curved_sigma_s - o.sigma_s);
+  scales.noise_distance = o.noise_cutoff * scales.noise / setup.unit;
+  scales.feature_distance = std::max(o.range_cutoff * o.sigma_s, scales.noise_distance);
   return scales;
 }
 
@@ -454,6 +470,13 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   const double noise = scales.noise, target = scales.target, feature_distance = scales.feature_distance;
   BilateralKernel kernel{setup.unit, scales.sigma_s};
   if (o.use_range_cutoff) kernel.max_normal_distance = feature_distance;
+  std::vector<uint8_t> on_plane;
+  const bool plane_cut = o.use_range_cutoff && o.use_plane_cut && scales.curved == 0.0 &&
+                         scales.noise_distance < feature_distance;
+  if (plane_cut) {
+    kernel.on_plane = &on_plane;
+    kernel.plane_max_normal_distance = scales.noise_distance;
+  }
   const std::vector<uint8_t> boundary =
       o.use_moving_boundary ? boundary_vertices(adj) : std::vector<uint8_t>();
   // A closed mesh (the usual case) has none: its update holds adj.fixed, with no pass per round.
@@ -483,6 +506,8 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     if (it > 0) compute_face_geometry(mesh, team, g);
     normals = g.normals;
     next.resize(normals.size());
+    if (plane_cut)
+      mark_faces_on_plane(setup.ring, normals, scales.noise_distance, kPlaneShare, team, on_plane);
     for (int p = 0; p < o.normal_passes; ++p) {
       bilateral_normal_pass(setup.ring, g, normals, kernel, team, normals, next, bilateral);
       normals.swap(next);

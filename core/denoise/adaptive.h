@@ -77,6 +77,7 @@ struct AdaptiveOptions {
   bool use_residual_restore = true;  // false: keep all the filter removed
   bool use_absorbed_feature_restore = true;  // false: the residual pass gives back the averaged removal only
   bool use_range_cutoff = true;              // false: every pair weighted by the Gaussians alone
+  bool use_plane_cut = true;                 // false: faces on a plane cut at the range cutoff too
   bool use_moving_boundary = true;           // false: every boundary vertex held fixed, as ntf holds it
   bool use_fold_repair = true;               // false: folded faces stay folded
   bool use_volume_correction = true;         // false: no final volume restoration

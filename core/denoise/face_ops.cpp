@@ -77,17 +77,33 @@ double mean_adjacent_centroid_distance(const TriMesh& mesh, const FaceRing& ring
   return count ? sum / static_cast<double>(count) : 1.0;
 }
 
+void mark_faces_on_plane(const FaceRing& ring, const std::vector<Vec3>& normals, double max_distance,
+                         double min_share, int threads, std::vector<uint8_t>& on_plane) {
+  const double max_sq = max_distance * max_distance;
+  on_plane.resize(normals.size());
+  parallel_for(normals.size(), threads, [&](std::size_t f) {
+    const uint32_t first = ring.offsets[f], last = ring.offsets[f + 1];
+    const auto within = std::count_if(ring.faces.begin() + first, ring.faces.begin() + last, [&](uint32_t h) {
+      return (normals[f] - normals[h]).squaredNorm() <= max_sq;
+    });
+    on_plane[f] = last > first && static_cast<double>(within) >= min_share * (last - first);
+  });
+}
+
 void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const std::vector<Vec3>& guide,
                            const BilateralKernel& kernel, int threads, const std::vector<Vec3>& in,
                            std::vector<Vec3>& out, BilateralBuffers& buffers) {
   const double inv_c = 1.0 / (2.0 * kernel.sigma_c * kernel.sigma_c),
                inv_s = 1.0 / (2.0 * kernel.sigma_s * kernel.sigma_s);
   const double max_range_sq = kernel.max_normal_distance * kernel.max_normal_distance;  // inf: no cut
+  const double plane_range_sq = kernel.plane_max_normal_distance * kernel.plane_max_normal_distance;
+  const std::vector<uint8_t>* on_plane = kernel.on_plane;
   // Ws Wr as one exponential of the summed exponents: half the calls (which were 40 % of
   // adaptive's time), the same weight to a few units in the last place.
   auto pair_weight = [&](std::size_t f, uint32_t h) {
     const double range_sq = (guide[f] - guide[h]).squaredNorm();
-    if (range_sq > max_range_sq) return 0.0;
+    const bool plane_pair = on_plane && ((*on_plane)[f] || (*on_plane)[h]);
+    if (range_sq > (plane_pair ? plane_range_sq : max_range_sq)) return 0.0;
     return std::exp(-((g.centroids[f] - g.centroids[h]).squaredNorm() * inv_c + range_sq * inv_s));
   };
   std::vector<Vec3>& area_normals = buffers.area_normals;  // area_g n_g: one gather per neighbour

@@ -3,6 +3,7 @@
 // from filtered normals of Sun et al. 2007.
 #pragma once
 
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -41,12 +42,20 @@ struct BilateralBuffers {
 
 // The bilateral filter's weights: Gaussians of sigma_c on the centroid distance and of sigma_s
 // on the normal (guide) difference, and a normal difference beyond which a pair has no weight
-// at all (none by default: the published filters have none).
+// at all (none by default: the published filters have none). A pair with a face marked in
+// `on_plane` (see mark_faces_on_plane) is cut already beyond plane_max_normal_distance.
 struct BilateralKernel {
   double sigma_c = 1.0;
   double sigma_s = 0.35;
   double max_normal_distance = std::numeric_limits<double>::infinity();
+  const std::vector<uint8_t>* on_plane = nullptr;  // per face; none: every pair as above
+  double plane_max_normal_distance = std::numeric_limits<double>::infinity();
 };
+
+// on_plane[f] = 1 where at least `min_share` of f's ring neighbours have normals within
+// `max_distance` of f's: f lies on a plane up to what that distance allows.
+void mark_faces_on_plane(const FaceRing& ring, const std::vector<Vec3>& normals, double max_distance,
+                         double min_share, int threads, std::vector<uint8_t>& on_plane);
 
 // n_f <- normalize(sum_g area_g Ws(|c_f - c_g|) Wr(|guide_f - guide_g|) n_g) over f and its
 // neighbours (Zheng et al. 2011 Eq. 3; with guide = normals it is the plain bilateral filter).
