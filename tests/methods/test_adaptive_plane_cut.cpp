@@ -16,7 +16,7 @@ namespace {
 // floor of 52. Without the cut, the cube's faces averaged that band in and rounded the creases,
 // and these seeds ended with a crease error above the noisy input's (6.37 / 6.54 / 6.88 deg
 // against 5.97 / 5.87 / 5.74); with it every figure ends below the input's and below the run
-// without it (over seeds 40-59: Ea 1.37 -> 1.01 deg, Hd_sym 10.7 -> 8.0e-3).
+// without it (over seeds 40-59: Ea 1.38 -> 1.01 deg, Hd_sym 10.66 -> 8.05e-3).
 TEST(Adaptive, PlaneCutKeepsACreaseThatCrossesTheTriangles) {
   const TriMesh clean = shapes::cut_corner_cube(16, 2.0);
   for (uint32_t seed : {46u, 47u, 48u}) {
