@@ -5,6 +5,10 @@
 //    more than 2.5 range sigmas) are on two sides of a feature: they get no weight from each
 //    other, where the Gaussian alone gives 1-2 % per pass across a 60-110 degree crease, which
 //    over the 50-60 rounds of a run rounds it (a 60 degree fold came out at about 50);
+//  - a face on a plane (its ring agrees with it within the noise) takes no neighbour beyond the
+//    noise alone, whatever the bend: a crease that the edges cross at a slant is a band of
+//    triangles bent below the 2.5 sigmas, which the planes would average in (off on coarse
+//    curved meshes, whose faces bend from each other by more than the noise);
 //  - on a coarse curved mesh without creases (bent by 10-20 degrees between most faces, as
 //    two Taubin-smoothed copies of the input show) the range sigma widens, inside that cutoff:
 //    the narrow one would take the shape's own bends for features and sharpen them into facets;
