@@ -22,6 +22,11 @@ using nlohmann::json;
 using test::seconds_since;
 using test::SteadyClock;
 
+// What the server allows itself after SIGTERM's grace (a budget, not a speed): stopped jobs
+// have 5 s to be given back to the queue (durable writes, which a busy disk can make take
+// seconds), then requests and event streams 1 s.
+constexpr double kExitAfterGraceSeconds = 5 + 1;
+
 class Hostile : public test::ServerFixture {
  protected:
   // One request on a fresh connection: the status of the first answer (0: none within the timeout).
@@ -408,7 +413,7 @@ TEST_F(Hostile, EventStreamsCannotTakeEveryThreadAndEndAtShutdown) {
   std::printf(
       "SIGTERM with 48 open streams: exited after %.2f s (grace 2 s); %d streams ended with a final event\n",
       exit_seconds, final_events);
-  EXPECT_LT(exit_seconds, 3.5);
+  EXPECT_LT(exit_seconds, 2 + kExitAfterGraceSeconds);
   EXPECT_EQ(final_events, 48);
 }
 
@@ -523,8 +528,8 @@ TEST_F(Hostile, SyncRequestsAreCancelledWhenTheirClientLeavesAndRefusedAtShutdow
   EXPECT_LT(cancelled_after, 2.0);
   for (const char* state : {"queued", "running", "succeeded", "failed", "cancelled"})
     EXPECT_EQ(jobs_in(state), 0) << state << ": the abandoned job was not removed";
-  // One running, one queued behind it; SIGTERM: the queued one gets 503, the running one an
-  // answer too, and the process exits within the grace plus one second.
+  // One running, one queued behind it; SIGTERM: the queued one gets 503 at once, the running one
+  // when the grace has run out, and the process exits within the grace and its budget after.
   test::RawConnection running(server_->port()), queued(server_->port());
   running.send(sync_request(1000));
   ASSERT_LT(wait_until([&] { return jobs_in("running") == 1; }, 10), 10);
@@ -535,12 +540,14 @@ TEST_F(Hostile, SyncRequestsAreCancelledWhenTheirClientLeavesAndRefusedAtShutdow
   const auto refused = queued.read_response(5000);
   EXPECT_EQ(refused.status, 503) << refused.head << refused.body;
   EXPECT_NE(refused.head.find("Retry-After"), std::string::npos);
-  EXPECT_NE(running.read_response(5000).status, 0) << "the running sync request got no answer";
+  // Stopped at the grace and given back to the queue, not run to its end: 503 as well.
+  const auto stopped = running.read_response(5000);
+  EXPECT_EQ(stopped.status, 503) << stopped.head << stopped.body;
   EXPECT_EQ(server_->stop(SIGTERM, 10), 0);
   std::printf(
-      "SIGTERM with a running and a queued sync request: 503 for the queued one, exit after %.2f s (grace 1 s)\n",
+      "SIGTERM with a running and a queued sync request: 503 for both, exit after %.2f s (grace 1 s)\n",
       seconds_since(t));
-  EXPECT_LT(seconds_since(t), 2.5);
+  EXPECT_LT(seconds_since(t), 1 + kExitAfterGraceSeconds);
 }
 
 }  // namespace
