@@ -425,6 +425,7 @@ struct RunScales {
   double target = 0;            // the discrepancy stop's RMS movement
   double sigma_s = 0;           // the range sigma (widened on a coarse curved mesh)
   double feature_distance = 0;  // normals further apart are on two sides of a feature (range_cutoff)
+  double cutoff_distance = 0;   // the filter's cut: the same in the range sigma in use
   double noise_distance = 0;    // the normal difference the noise explains (noise_cutoff)
   double curved = 0;            // curved_share of the input
 };
@@ -444,12 +445,21 @@ StatusOr<RunScales> measure_scales(const TriMesh& input, const AdaptiveOptions& 
       o.discrepancy * scales.noise * (o.use_shape_share ? shape_share_of_target(estimates, setup.unit) : 1.0);
   if (control.cancelled()) return Cancelled();
   // Measured for the plane cut too, which stands only on meshes that are not coarse and curved.
-  scales.curved = o.use_curved_range || o.use_plane_cut ? curved_share(input, setup.adj, control) : 0.0;
+  scales.curved = o.use_curved_range || o.use_plane_cut
+                      ? curved_share(input, setup.adj, o.use_smooth_shapes, control)
+                      : 0.0;
   if (control.cancelled()) return Cancelled();
   const double widening = o.use_curved_range ? scales.curved : 0.0;
   scales.sigma_s = o.sigma_s + widening * std::max(0.0, o.curved_sigma_s - o.sigma_s);
   scales.noise_distance = o.noise_cutoff * scales.noise / setup.unit;
   scales.feature_distance = std::max(o.range_cutoff * o.sigma_s, scales.noise_distance);
+  // In range sigmas of the sigma in use: where it widens (2.5 x 1.0 on a fully curved mesh, above
+  // any normal difference), a shape bent 30-70 degrees between faces in tight spots is not cut
+  // at 52 degrees, where the noise put some pairs over and others not and the rounds sharpened
+  // the bends (the corpus bunny at 0.3: crease error 23.1 -> 19.3 deg; torus at 0.3: Ea 5.60 -> 4.40).
+  scales.cutoff_distance = o.use_widened_cutoff
+                               ? std::max(o.range_cutoff * scales.sigma_s, scales.noise_distance)
+                               : scales.feature_distance;
   return scales;
 }
 
@@ -469,7 +479,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   MD_ASSIGN_OR_RETURN(const RunScales scales, measure_scales(input, o, setup, control));
   const double noise = scales.noise, target = scales.target, feature_distance = scales.feature_distance;
   BilateralKernel kernel{setup.unit, scales.sigma_s};
-  if (o.use_range_cutoff) kernel.max_normal_distance = feature_distance;
+  if (o.use_range_cutoff) kernel.max_normal_distance = scales.cutoff_distance;
   std::vector<uint8_t> on_plane;
   const bool plane_cut = o.use_range_cutoff && o.use_plane_cut && scales.curved == 0.0 &&
                          scales.noise_distance < feature_distance;

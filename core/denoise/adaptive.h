@@ -9,9 +9,10 @@
 //    noise alone, whatever the bend: a crease that the edges cross at a slant is a band of
 //    triangles bent below the 2.5 sigmas, which the planes would average in (off on coarse
 //    curved meshes, whose faces bend from each other by more than the noise);
-//  - on a coarse curved mesh without creases (bent by 10-20 degrees between most faces, as
-//    two Taubin-smoothed copies of the input show) the range sigma widens, inside that cutoff:
-//    the narrow one would take the shape's own bends for features and sharpen them into facets;
+//  - on a curved mesh without creases (coarse, bent by 10-20 degrees between most faces; or
+//    finer but flat nowhere, as two Taubin-smoothed copies of the input show) the range sigma
+//    widens, and the cutoff with it: the narrow ones would take the shape's own bends for
+//    features and sharpen them into facets;
 //  - the noise along the normal is estimated robustly (estimate_normal_noise);
 //  - impulse spikes (vertices far off the surface their surroundings continue, a robust quadric
 //    through the 2-ring or the 1-ring's plane, measured in that noise, and again in the noise
@@ -60,14 +61,15 @@ struct AdaptiveOptions {
   int normal_passes = 2;  // bilateral face-normal passes per round
   int vertex_passes = 8;  // vertex updates per round, towards the filtered normals
   double sigma_s = 0.35;  // range sigma on |n_f - n_g| (Zheng et al.'s value)
-  double curved_sigma_s = 1.0;  // the range sigma on a coarse curved mesh without creases (swept in README)
+  double curved_sigma_s = 1.0;  // the range sigma on a curved mesh without creases (swept in README)
   double discrepancy = 1.3;     // stop at an RMS movement of this x the estimated noise (Morozov's tau > 1:
                                 // the movement also holds the filter's own error; swept in README)
   // Faces whose normals differ by more than the larger of these lie on two sides of a feature and
-  // get no weight from each other: range_cutoff x sigma_s, and noise_cutoff x the estimated noise
-  // over the face spacing, which noise alone rarely exceeds (adjacent faces' normals differ by
-  // about 0.9 x that ratio at the median, 2.9 x at the 90th percentile, on the corpus's flat
-  // shapes at sigma 0.1), so that noise is never taken for a feature.
+  // get no weight from each other: range_cutoff x the range sigma (sigma_s, wider on a curved
+  // mesh), and noise_cutoff x the estimated noise over the face spacing, which noise alone
+  // rarely exceeds (adjacent faces' normals differ by about 0.9 x that ratio at the median, 2.9 x
+  // at the 90th percentile, on the corpus's flat shapes at sigma 0.1), so that noise is never
+  // taken for a feature.
   double range_cutoff = 2.5;
   double noise_cutoff = 3.75;
   bool use_discrepancy_stop = true;  // false: always run max_outer_iterations
@@ -75,6 +77,8 @@ struct AdaptiveOptions {
   bool use_drift_stop = true;    // false: run on while the movement grows at a steady rate (with the stop on)
   bool use_shape_share = true;   // false: the same discrepancy target on coarse curved meshes
   bool use_curved_range = true;  // false: sigma_s on every mesh
+  bool use_smooth_shapes = true;   // false: only coarse curved meshes widen the range sigma
+  bool use_widened_cutoff = true;  // false: cut at range_cutoff x sigma_s where the sigma widens
   bool use_second_difference_noise =
       true;                          // false: noise from the first difference only (curvature inflates it)
   bool use_spike_removal = true;     // false: no impulse pre-pass

@@ -168,12 +168,25 @@ namespace {
 //    the first reads high from creases rounded by the smoothing (a 258-vertex octahedron: 17
 //    deg), and this one reads 10-13 % (a cube of 8 x 8 per side 8 %; a 48-sided cylinder of
 //    7.6:1 triangles 13-18 %); the bunny 3-5 %, the corpus torus at most 3 %.
-// The wider sigma acts inside the range cutoff of sigma_s: faces across a crease still get no
-// weight from each other.
 constexpr double kCurvedBendFrom = 8.0, kCurvedBendTo = 12.0;     // degrees, 75th percentile
 constexpr double kCreaseAngle = 40.0;                             // degrees
 constexpr double kCreaseShareFrom = 0.05, kCreaseShareTo = 0.08;  // of the edges
 constexpr int kCreaseIterations = 2, kBendIterations = 20;        // Taubin's lambda|mu pairs
+
+// A smooth shape, finer than a coarse curved one but flat nowhere (the bench's bunny subdivided
+// once: its 75th percentile 6.3 deg, below kCurvedBendFrom, but only 30 % of its edges flat,
+// bent by kFlatAngle or less after the 20 iterations) and without creases (0.3 % of the edges
+// over kCreaseAngle after 2). The CAD shapes of the corpus and the bench keep 39-76 % of their
+// edges flat at every noise level, the corpus sphere 15-38 %; every one of them with 39-47 %
+// has 2.8 % creases or more, and the folded sheets, which have 0.4-2.4 %, are 66-76 % flat.
+// There too the narrow sigma takes tight bends for features (an ear bent 30-70 degrees between
+// faces) and sharpens them: crease error 5.00 -> 15.59 deg at sigma 0.05 (9.00 -> 23.41 at 0.1).
+constexpr double kFlatAngle = 2.0;                                            // degrees
+constexpr double kFlatShareFrom = 0.34, kFlatShareTo = 0.42;                  // of the edges
+constexpr double kSmoothCreaseShareFrom = 0.01, kSmoothCreaseShareTo = 0.02;  // of the edges
+
+// 1 at or below `from`, 0 at or above `to`, linear between.
+double falling(double x, double from, double to) { return std::clamp((to - x) / (to - from), 0.0, 1.0); }
 
 // The angles (degrees) between the two faces of each interior edge, at `positions`.
 std::vector<double> dihedral_angles(const TriMesh& mesh, const Adjacency& adj,
@@ -191,7 +204,8 @@ std::vector<double> dihedral_angles(const TriMesh& mesh, const Adjacency& adj,
 
 }  // namespace
 
-double curved_share(const TriMesh& input, const Adjacency& adj, const RunControl& control) {
+double curved_share(const TriMesh& input, const Adjacency& adj, bool smooth_shapes,
+                    const RunControl& control) {
   std::vector<Vec3> smoothed = input.positions;
   TaubinOptions taubin;
   taubin.iterations = kCreaseIterations;
@@ -207,7 +221,14 @@ double curved_share(const TriMesh& input, const Adjacency& adj, const RunControl
   std::nth_element(angles.begin(), p75, angles.end());
   const double bent = std::clamp((*p75 - kCurvedBendFrom) / (kCurvedBendTo - kCurvedBendFrom), 0.0, 1.0);
   const double crease_share = creases / static_cast<double>(lightly.size());
-  return bent * std::clamp((kCreaseShareTo - crease_share) / (kCreaseShareTo - kCreaseShareFrom), 0.0, 1.0);
+  const double coarse_curved = bent * falling(crease_share, kCreaseShareFrom, kCreaseShareTo);
+  if (!smooth_shapes) return coarse_curved;
+  const double flat_share = static_cast<double>(std::count_if(angles.begin(), angles.end(),
+                                                              [](double a) { return a <= kFlatAngle; })) /
+                            static_cast<double>(angles.size());
+  const double smooth = falling(flat_share, kFlatShareFrom, kFlatShareTo) *
+                        falling(crease_share, kSmoothCreaseShareFrom, kSmoothCreaseShareTo);
+  return std::max(coarse_curved, smooth);
 }
 
 }  // namespace adaptive

@@ -41,9 +41,11 @@ double noise_of(const NoiseEstimates& e, bool use_second_difference);
 // mesh whose roughness at the ring's scale is partly shape. `unit`: the face spacing.
 double shape_share_of_target(const NoiseEstimates& e, double unit);
 
-// How far (0 to 1) the mesh is a coarse curved one without creases, where the range sigma
-// widens from sigma_s to curved_sigma_s; 0 when `control` cancels.
-double curved_share(const TriMesh& input, const Adjacency& adj, const RunControl& control);
+// How far (0 to 1) the mesh is a coarse curved one without creases, or (with `smooth_shapes`) a
+// finer smooth one flat nowhere, where the range sigma widens from sigma_s to curved_sigma_s;
+// 0 when `control` cancels.
+double curved_share(const TriMesh& input, const Adjacency& adj, bool smooth_shapes,
+                    const RunControl& control);
 
 }  // namespace adaptive
 }  // namespace md
