@@ -37,8 +37,8 @@ constexpr double kNoiseFloor = 1e-6;
 // bench's cube with a corner cut at 0.1): the planes' faces averaged the band in and rounded
 // the crease, and 18 of 20 draws ended worse than their input. So a pair with a face whose ring
 // agrees with it within the noise cutoff (kPlaneShare of its neighbours or more: a face on a
-// plane) is cut at the noise cutoff alone. Off on coarse curved meshes, whose faces bend from
-// each other by more than the noise (adaptive_regime.h).
+// plane) is cut at the noise cutoff alone. Off on curved meshes (coarse ones and smooth ones
+// flat nowhere), whose faces bend from each other by more than the noise (adaptive_regime.h).
 constexpr double kPlaneShare = 0.75;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -423,7 +423,7 @@ void unfold_faces(const Adjacency& adj, const FaceRing& ring, int threads, FaceG
 struct RunScales {
   double noise = 0;             // along the normal, in length units
   double target = 0;            // the discrepancy stop's RMS movement
-  double sigma_s = 0;           // the range sigma (widened on a coarse curved mesh)
+  double sigma_s = 0;           // the range sigma (widened on a curved mesh)
   double feature_distance = 0;  // normals further apart are on two sides of a feature (range_cutoff)
   double cutoff_distance = 0;   // the filter's cut: the same in the range sigma in use
   double noise_distance = 0;    // the normal difference the noise explains (noise_cutoff)
@@ -444,7 +444,7 @@ StatusOr<RunScales> measure_scales(const TriMesh& input, const AdaptiveOptions& 
   scales.target =
       o.discrepancy * scales.noise * (o.use_shape_share ? shape_share_of_target(estimates, setup.unit) : 1.0);
   if (control.cancelled()) return Cancelled();
-  // Measured for the plane cut too, which stands only on meshes that are not coarse and curved.
+  // Measured for the plane cut too, which stands only on meshes that are not curved.
   scales.curved = o.use_curved_range || o.use_plane_cut
                       ? curved_share(input, setup.adj, o.use_smooth_shapes, control)
                       : 0.0;

@@ -7,8 +7,8 @@
 //    over the 50-60 rounds of a run rounds it (a 60 degree fold came out at about 50);
 //  - a face on a plane (its ring agrees with it within the noise) takes no neighbour beyond the
 //    noise alone, whatever the bend: a crease that the edges cross at a slant is a band of
-//    triangles bent below the 2.5 sigmas, which the planes would average in (off on coarse
-//    curved meshes, whose faces bend from each other by more than the noise);
+//    triangles bent below the 2.5 sigmas, which the planes would average in (off on the
+//    curved meshes below, whose faces bend from each other by more than the noise);
 //  - on a curved mesh without creases (coarse, bent by 10-20 degrees between most faces; or
 //    finer but flat nowhere, as two Taubin-smoothed copies of the input show) the range sigma
 //    widens, and the cutoff with it: the narrow ones would take the shape's own bends for
