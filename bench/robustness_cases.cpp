@@ -196,6 +196,12 @@ std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared
   // the vertices, their own seed): the spikes inflate the noise estimate and stand close to it.
   add(other, "torus", s::torus(1.0, 0.4, 64, 32), 0.1, Noise::kRandomDirectionAndSpikes);
   if (fandisk) add(other, "FanDisk", *fandisk, 0.1, Noise::kRandomDirectionAndSpikes);
+
+  // Tight bumps on a fine smooth mesh at low noise, the subdivided bunny's tips without ../shared:
+  // a sphere of 2,048 triangles with six bumps of 0.3 x its radius, 0.1 radians wide (48 of its
+  // edges bent 37-62 degrees, half of the others below 5).
+  for (double sigma : {0.05, 0.1})
+    add(fine, "sphere with six tight bumps, 2,048 triangles", s::bumped_sphere(4, 0.3, 0.1), sigma);
   return cases;
 }
 

@@ -218,6 +218,21 @@ TriMesh torus(double R, double r, int u, int v) {
   return m;
 }
 
+TriMesh bumped_sphere(int levels, double height, double width) {
+  TriMesh m = subdivided_octahedron(levels);
+  const Vec3 tips[] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (Vec3& p : m.positions) {
+    const Vec3 direction = p.normalized();
+    double radius = 1.0;
+    for (const Vec3& tip : tips) {
+      const double angle = std::acos(std::clamp(direction.dot(tip), -1.0, 1.0));
+      radius += height * std::exp(-angle * angle / (2.0 * width * width));
+    }
+    p = radius * direction;
+  }
+  return m;
+}
+
 TriMesh add_noise(const TriMesh& mesh, double sigma_rel, uint32_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0);

@@ -40,6 +40,11 @@ TriMesh cut_corner_cube(int n, double plane);
 // Torus with major radius R, minor radius r, `u` x `v` vertices.
 TriMesh torus(double R, double r, int u, int v);
 
+// The octahedron of `levels` projected onto the unit sphere, with six round bumps at the ends of
+// the axes: the radius grows by `height` x exp(-a^2 / (2 width^2)) at an angle of a radians
+// from each axis. Smooth and bent at every edge; a narrow width makes tight bumps.
+TriMesh bumped_sphere(int levels, double height, double width);
+
 // Every vertex moved by sigma_rel * mean edge * N(0,1) along a uniformly random direction (the
 // corpus noise model of METRICS.md), from a fixed seed.
 TriMesh add_noise(const TriMesh& mesh, double sigma_rel, uint32_t seed);

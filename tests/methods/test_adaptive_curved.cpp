@@ -2,9 +2,6 @@
 // ones, and finer ones flat nowhere), and that there the range sigma widens with its cutoff.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
-
 #include "denoise/adaptive.h"
 #include "denoise/adaptive_regime.h"
 #include "eval/metrics.h"
@@ -16,23 +13,6 @@
 namespace md {
 namespace {
 
-// A sphere of 2,048 triangles with six round bumps (height `height`, angular width `width`
-// radians) at the ends of the axes: smooth, bent at every edge, flat nowhere.
-TriMesh bumped_sphere(double height, double width) {
-  TriMesh mesh = shapes::subdivided_octahedron(4);
-  const Vec3 tips[] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  for (Vec3& p : mesh.positions) {
-    const Vec3 direction = p.normalized();
-    double radius = 1.0;
-    for (const Vec3& tip : tips) {
-      const double angle = std::acos(std::clamp(direction.dot(tip), -1.0, 1.0));
-      radius += height * std::exp(-angle * angle / (2.0 * width * width));
-    }
-    p = radius * direction;
-  }
-  return mesh;
-}
-
 double curved_share_of(const TriMesh& mesh, bool smooth_shapes) {
   return adaptive::curved_share(mesh, build_adjacency(mesh), smooth_shapes, {});
 }
@@ -42,7 +22,7 @@ double curved_share_of(const TriMesh& mesh, bool smooth_shapes) {
 // clean normals than the narrow one, which takes its bends for features (seeds 1-2 at 0.05 and
 // 0.1: Ea 1.31 / 1.33 / 2.03 / 1.92 deg against 1.56 / 1.55 / 2.18 / 2.04).
 TEST(Adaptive, ASmoothShapeFlatNowhereTakesTheWiderRangeSigma) {
-  const TriMesh clean = bumped_sphere(0.15, 0.15);
+  const TriMesh clean = shapes::bumped_sphere(4, 0.15, 0.15);  // 2,048 triangles
   for (double sigma : {0.05, 0.1})
     for (uint32_t seed : {1u, 2u}) {
       const TriMesh noisy = test::add_noise(clean, sigma, seed);
