@@ -248,6 +248,16 @@ std::vector<double> averaging_gains(const Adjacency& adj, int threads) {
 // and 4:1 box begin to pay for it (README "The adaptive method", step 5).
 constexpr double kFaithfulSigmas = 2.5;
 
+// An outlier the noise made ends near its ring once the rounds have taken it back. A vertex that
+// still stands off its ring by more than this many deviations (along its move) is a tip of the
+// shape that the noise cannot explain, and the rounds' sinking of it is absorption, not outlier
+// removal: the bench's sphere with six tight bumps at sigma 0.05, whose tips stand some 25
+// deviations over their rings, sank them 5 deviations (crease error 3.44 -> 4.80 deg, Hd_sym
+// 3.37 -> 4.35e-3). Counted on the input's offset instead, at 5 deviations, the corpus torus at
+// 0.1 lost a vertex its curvature had put off its ring (Hd_sym 2.57 -> 3.48e-3); at 3 on the
+// output's offset no case of the corpus changes.
+constexpr double kTipSigmas = 3.0;
+
 // Per vertex, the move back when it moved with a feature of its ring (above), else zero. The
 // move is along the whole displacement, not the normal: the rounds take such a vertex along the
 // surface as much as across it (with one seed, the corner cut's centre moved 12.6 deviations,
@@ -259,7 +269,7 @@ Vec3 absorbed_feature_return(const std::vector<Vec3>& from, const std::vector<Ve
   const double length = removed.norm(), bound = kFaithfulSigmas * noise;
   if (e == b || length <= bound) return Vec3::Zero();
   const Vec3 direction = removed / length;
-  double ring = 0.0;
+  double ring = 0.0;  // the ring's mean move along `direction`
   Vec3 centre = Vec3::Zero();
   for (uint32_t s = b; s < e; ++s) {
     const uint32_t j = adj.neighbors[s];
@@ -267,10 +277,13 @@ Vec3 absorbed_feature_return(const std::vector<Vec3>& from, const std::vector<Ve
     centre += from[j];
   }
   const double count = static_cast<double>(e - b);
+  ring /= count;
   // The ring moved the same way, by more than averaged noise explains.
-  if (ring / count <= kResidualSigmas * noise / std::sqrt(count)) return Vec3::Zero();
-  // An outlier the noise put off its ring, taken back towards it, is the filter's job.
-  if (direction.dot(from[v] - centre / count) > bound) return Vec3::Zero();
+  if (ring <= kResidualSigmas * noise / std::sqrt(count)) return Vec3::Zero();
+  // An outlier the noise put off its ring, taken back towards it, is the filter's job; a tip
+  // still off its ring after the rounds is not.
+  const double offset_in = direction.dot(from[v] - centre / count), offset_out = offset_in - (length - ring);
+  if (offset_in > bound && offset_out <= kTipSigmas * noise) return Vec3::Zero();
   return (length - bound) * direction;
 }
 

@@ -83,6 +83,38 @@ TEST(Adaptive, AbsorbedFeatureReturnKeepsACornerCutOfOneRing) {
   EXPECT_LE(worse_than_input, 3);
 }
 
+// A sphere of 2,048 triangles with six bumps a grid step wide and 0.3 of its radius high: each tip
+// stands some 25 deviations of the noise over its ring, and the rounds sink the bump, the tip by
+// about 5 deviations. That tip is still far off its ring after the rounds, no outlier taken back,
+// and the move back returns it to 2.5 deviations of where it came in (2.53 here, after the volume
+// restoration): the bumps' dihedral angles (48 edges over 30 degrees) end closer to the clean
+// ones than without the return.
+TEST(Adaptive, AbsorbedFeatureReturnGivesBackATipTheRoundsSank) {
+  const TriMesh clean = shapes::bumped_sphere(4, 0.3, 0.1);
+  std::vector<std::size_t> tips;
+  for (std::size_t v = 0; v < clean.vertex_count(); ++v)
+    if (clean.positions[v].cwiseAbs().maxCoeff() > 1.29) tips.push_back(v);
+  ASSERT_EQ(tips.size(), 6u);
+  for (uint32_t seed : {11u, 12u, 13u}) {
+    const TriMesh noisy = test::add_noise(clean, 0.05, seed);
+    const test::WithAndWithout runs =
+        test::run_with_and_without(noisy, &AdaptiveOptions::use_absorbed_feature_restore);
+    ASSERT_FALSE(HasFailure());
+    const double with = evaluate_quality(runs.with, clean).crease_mae_deg,
+                 without = evaluate_quality(runs.without, clean).crease_mae_deg;
+    std::printf("seed %u: crease error %.2f deg with the return, %.2f without, input %.2f\n", seed, with,
+                without, evaluate_quality(noisy, clean).crease_mae_deg);
+    EXPECT_LT(with, 0.8 * without) << "seed " << seed;
+    const double bound = 2.5 * estimate_normal_noise(noisy, build_adjacency(noisy));
+    for (std::size_t v : tips) {
+      std::printf("  tip %zu: moved %.2f deviations with the return, %.2f without\n", v,
+                  (runs.with.positions[v] - noisy.positions[v]).norm() / bound * 2.5,
+                  (runs.without.positions[v] - noisy.positions[v]).norm() / bound * 2.5);
+      EXPECT_LT((runs.with.positions[v] - noisy.positions[v]).norm(), 1.1 * bound) << "seed " << seed;
+    }
+  }
+}
+
 // Outliers are the filter's to take out: two neighbouring vertices of a flat face pushed off it
 // by 8 deviations (with the spike pass off, so that the rounds take them back) move with their
 // rings, each with the other, but each sat off its ring in the direction it was taken back from,
