@@ -27,6 +27,7 @@ add_library(meshdenoise_core STATIC
   denoise/adaptive.cpp
   denoise/adaptive_regime.cpp
   denoise/adaptive_spikes.cpp
+  denoise/adaptive_stop.cpp
   denoise/method_registry.cpp
   ${METHOD_SOURCES}
   ${CMAKE_CURRENT_BINARY_DIR}/method_list.cpp

@@ -8,7 +8,9 @@
 
 #include "denoise/adaptive_regime.h"
 #include "denoise/adaptive_spikes.h"
+#include "denoise/adaptive_stop.h"
 #include "denoise/face_ops.h"
+#include "denoise/methods.h"
 #include "util/parallel.h"
 #include "util/team_governor.h"
 
@@ -17,11 +19,17 @@ namespace md {
 namespace {
 
 using adaptive::area_normal_sums;
-using adaptive::curved_share;
+using adaptive::curved_shares;
+using adaptive::CurvedShares;
+using adaptive::DivergenceWatch;
+using adaptive::DriftWatch;
 using adaptive::first_and_second_difference_noise;
+using adaptive::land_on_target;
+using adaptive::MoveMetric;
 using adaptive::noise_of;
 using adaptive::NoiseEstimates;
 using adaptive::remove_spikes;
+using adaptive::rms_movement;
 using adaptive::shape_share_of_target;
 using adaptive::vertex_normals;
 using Clock = std::chrono::steady_clock;
@@ -42,44 +50,6 @@ constexpr double kNoiseFloor = 1e-6;
 constexpr double kPlaneShare = 0.75;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// The rounds of a filter that converges take shorter and shorter steps. On triangles much
-// thinner than the noise is high (the bench's cylinder of 7.6:1 triangles at sigma 0.2) the
-// vertex update drifts instead: after some twenty rounds the step grows round after round, and
-// each such round adds error (its Ea 9.8 deg after 20 rounds, 15.6 after the 49 the discrepancy
-// stop ran; Hd_sym 32.6 and 92.1e-3, the noisy input's 67.5). A step above kDivergenceRise x the
-// smallest so far for kDivergenceRounds rounds in a row is taken for that drift, and the positions
-// after the smallest step are given back. Elsewhere a rise lasts at most 4 rounds (the bench's
-// graded cube: 1.31, 1.18, 1.30, 1.11 x), most a single round (1.2-1.6 x, on CAD shapes at
-// sigma 0.5); rises of 1.1-1.3 x over 4-8 rounds change the same case and no other (README).
-constexpr double kDivergenceRise = 1.2;
-constexpr int kDivergenceRounds = 5;
-
-class DivergenceWatch {
- public:
-  // After a round that took `step` from `before` to `positions`: true when the rounds diverge,
-  // with `positions` set back to those after the smallest step.
-  bool diverged(double step, const std::vector<Vec3>& before, std::vector<Vec3>& positions) {
-    if (rounds_++ == 0 || step < smallest_) {
-      smallest_ = step;
-      rising_ = 0;
-      saved_ = false;  // the smallest step's positions are `positions`, saved at the next round
-      return false;
-    }
-    if (!saved_) best_ = before;  // the round before this one took the smallest step
-    saved_ = true;
-    rising_ = step > kDivergenceRise * smallest_ ? rising_ + 1 : 0;
-    if (rising_ < kDivergenceRounds) return false;
-    positions = best_;
-    return true;
-  }
-
- private:
-  double smallest_ = 0;
-  int rounds_ = 0, rising_ = 0;
-  bool saved_ = false;
-  std::vector<Vec3> best_;
-};
 
 // Moves the free vertices of a closed mesh by one common distance t along their normals so that
 // the enclosed volume returns to `target`: two Newton steps with dV/dt = sum_i |grad_i V|,
@@ -102,74 +72,30 @@ void restore_volume(TriMesh& mesh, const Adjacency& adj, double target, int thre
   }
 }
 
-// The discrepancy stop takes the rounds' movement from the start for noise taken away. Where they
-// converge, that movement rises while the noise goes and then levels off (the bench's cube with
-// 3D noise at 0.2: 0.86 x the noise estimate at round 8, 0.88 at 40; the corpus sphere at 0.2:
-// 1.21 and 1.25), and the later rounds still improve the result. On shapes with narrow curved
-// strips or cut corners (the FanDisk's fillets, the chamfer block, the cube with a corner cut)
-// the filter goes on moving those at a steady rate, faceting them: the movement grows by about
-// 0.01 x the noise a round until it meets the target (the FanDisk with 3D noise: 0.92 at round
-// 8, 1.23 at 40, the target 1.3 at round 50), and every figure gets worse from about round 10
-// (Ea 1.51 -> 1.96 deg, Hd_sym above the input's on 10 of 20 draws). That is drift, not noise
-// taken away: the rounds stop once the last kDriftWindow of them added more than kDriftRate x
-// the noise a round to the movement without slowing down (at least kDriftKeep x what the window
-// before added; the rise of the first rounds slows fast). A window of 4 also stopped the cube
-// whose corner cut is one vertex's ring half-way through the rounds that absorb its facet, before
-// the residual pass can give it back (Hd_sym 2.15 x the input's on one of 10 seeds); 6 changes 2
-// of 40 seeds there (mean Hd_sym 1.007 x the input's, 1.010 without). Swept (README): rates
-// 0.003-0.0075 and windows 5-6 give the same counts over the bench's draws (72-73 outputs worse
-// than their input, 84 without), a window of 8 75, a keep of 1.0 83.
-constexpr double kDriftRate = 0.005;
-constexpr int kDriftWindow = 6;
-constexpr double kDriftKeep = 0.8;
-
-class DriftWatch {
- public:
-  // After a round, with the RMS movement from the start: true when the rounds drift.
-  bool drifting(double movement, double noise) {
-    movement_.push_back(movement);
-    const std::size_t k = movement_.size(), w = kDriftWindow;
-    if (k <= 2 * w) return false;
-    const double last = movement_[k - 1] - movement_[k - 1 - w];
-    const double before = movement_[k - 1 - w] - movement_[k - 1 - 2 * w];
-    return last > static_cast<double>(w) * kDriftRate * noise && last >= kDriftKeep * before;
+// On a coarse curved mesh without creases the rounds are, by its low-pass share w
+// (CurvedShares), Taubin's lambda|mu pairs rather than the bilateral filter and its update. The
+// filter averages neighbouring face normals that the shape bends 10-30 degrees apart, and the
+// update bends the surface to them: each round flattens the shape a little more (a 32 x 16 torus
+// at 0.1, the stop off: Ea 1.88 / 1.67 / 1.83 / 2.36 deg after 1 / 2 / 3 / 5 rounds; taubin's 20
+// pairs 0.78), where Taubin's pass band keeps the bends and takes the noise. The discrepancy stop
+// stays, its move measured along the input's vertex normals by w (MoveMetric: a pair also moves
+// vertices along the surface, which takes no noise away), and so does the shape share of its
+// target, which keeps detail such as the bunny's ears. A round with w in (0, 1) is the blend
+// before + (1 - w) (filter's move) + w (pair's move), so that no mesh near the boundary is sent
+// one way or the other by its noise. The pairs hold every boundary vertex, as taubin does.
+Status lowpass_round(const std::vector<Vec3>& before, double w, const Adjacency& adj,
+                     const RunControl& control, std::vector<Vec3>& lowpassed, std::vector<Vec3>& positions) {
+  lowpassed = before;
+  TaubinOptions pair;
+  pair.iterations = 1;
+  MD_RETURN_IF_ERROR(taubin_smooth(lowpassed, adj, pair, control));
+  if (w >= 1.0) {
+    positions.swap(lowpassed);
+    return Status::Ok();
   }
-
- private:
-  std::vector<double> movement_;
-};
-
-double rms_movement(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Adjacency& adj) {
-  double sum = 0.0;
-  std::size_t count = 0;
-  for (std::size_t v = 0; v < from.size(); ++v) {
-    if (adj.fixed[v]) continue;
-    sum += (to[v] - from[v]).squaredNorm();
-    ++count;
-  }
-  return count ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
-}
-
-// The last step overshot the discrepancy target: go back along it to the point whose RMS
-// movement from `input` is the target. Along the step p(t) = before + t (after - before), the
-// mean squared movement over the free vertices is a t^2 + b t + c; its root in (0, 1] is t.
-void land_on_target(const std::vector<Vec3>& input, const std::vector<Vec3>& before, double target,
-                    const Adjacency& adj, std::vector<Vec3>& positions) {
-  double a = 0.0, b = 0.0, c = 0.0;
-  std::size_t count = 0;
-  for (std::size_t v = 0; v < positions.size(); ++v) {
-    if (adj.fixed[v]) continue;
-    const Vec3 offset = before[v] - input[v], step = positions[v] - before[v];
-    a += step.squaredNorm();
-    b += 2.0 * offset.dot(step);
-    c += offset.squaredNorm();
-    ++count;
-  }
-  if (count == 0 || !(a > 0.0)) return;
-  c -= target * target * static_cast<double>(count);  // c < 0: `before` was still short of the target
-  const double t = std::clamp((-b + std::sqrt(std::max(b * b - 4.0 * a * c, 0.0))) / (2.0 * a), 0.0, 1.0);
   for (std::size_t v = 0; v < positions.size(); ++v)
-    positions[v] = before[v] + t * (positions[v] - before[v]);
+    positions[v] = before[v] + (1.0 - w) * (positions[v] - before[v]) + w * (lowpassed[v] - before[v]);
+  return Status::Ok();
 }
 
 }  // namespace
@@ -291,10 +217,11 @@ Vec3 absorbed_feature_return(const std::vector<Vec3>& from, const std::vector<Ve
 // the output's normals, averaged (noise averages out, the filter's smooth shrinkage of detail
 // and features does not), soft-thresholded at kResidualSigmas x the deviation averaged noise of
 // the estimated size would keep; or, where that is more, the move back of a vertex that moved
-// with an absorbed feature (absorbed_feature_return). `g` is scratch (the mesh's face geometry is computed
-// into it).
+// with an absorbed feature (absorbed_feature_return); `share` of it, the rest of the rounds being
+// Taubin's low-pass (lowpass_round). `g` is scratch (the mesh's face geometry is computed into it).
 void restore_structured_residual(const std::vector<Vec3>& from, const Adjacency& adj, double noise,
-                                 bool absorbed_features, int threads, FaceGeometry& g, TriMesh& mesh) {
+                                 double share, bool absorbed_features, int threads, FaceGeometry& g,
+                                 TriMesh& mesh) {
   compute_face_geometry(mesh, threads, g);
   std::vector<Vec3> normals;
   vertex_normals(mesh, adj, g, threads, normals);
@@ -314,7 +241,7 @@ void restore_structured_residual(const std::vector<Vec3>& from, const Adjacency&
     const double back = x > threshold ? x - threshold : (x < -threshold ? x + threshold : 0.0);
     const Vec3 feature =
         absorbed_features ? absorbed_feature_return(from, rounds, adj, noise, v) : Vec3::Zero();
-    mesh.positions[v] += feature.squaredNorm() > back * back ? feature : Vec3(back * normals[v]);
+    mesh.positions[v] += share * (feature.squaredNorm() > back * back ? feature : Vec3(back * normals[v]));
   });
 }
 
@@ -441,6 +368,7 @@ struct RunScales {
   double cutoff_distance = 0;   // the filter's cut: the same in the range sigma in use
   double noise_distance = 0;    // the normal difference the noise explains (noise_cutoff)
   double curved = 0;            // curved_share of the input
+  double lowpass = 0;           // how far the rounds are Taubin's low-pass (CurvedShares)
 };
 
 // kCancelled when `control` cancels: each measure is a pass over the whole mesh (together about
@@ -458,9 +386,11 @@ StatusOr<RunScales> measure_scales(const TriMesh& input, const AdaptiveOptions& 
       o.discrepancy * scales.noise * (o.use_shape_share ? shape_share_of_target(estimates, setup.unit) : 1.0);
   if (control.cancelled()) return Cancelled();
   // Measured for the plane cut too, which stands only on meshes that are not curved.
-  scales.curved = o.use_curved_range || o.use_plane_cut
-                      ? curved_share(input, setup.adj, o.use_smooth_shapes, control)
-                      : 0.0;
+  if (o.use_curved_range || o.use_plane_cut || o.use_curved_lowpass) {
+    const CurvedShares shares = curved_shares(input, setup.adj, control);
+    scales.lowpass = shares.lowpass;
+    scales.curved = o.use_smooth_shapes ? std::max(shares.coarse, shares.smooth) : shares.coarse;
+  }
   if (control.cancelled()) return Cancelled();
   const double widening = o.use_curved_range ? scales.curved : 0.0;
   scales.sigma_s = o.sigma_s + widening * std::max(0.0, o.curved_sigma_s - o.sigma_s);
@@ -476,6 +406,62 @@ StatusOr<RunScales> measure_scales(const TriMesh& input, const AdaptiveOptions& 
   return scales;
 }
 
+// One round of the bilateral filter (normal_passes) and the vertex update (vertex_passes), with
+// its kernel and the buffers it keeps across rounds: no round allocates.
+class FilterRound {
+ public:
+  FilterRound(const FilterSetup& setup, const AdaptiveOptions& o, const RunScales& scales)
+      : setup_(setup), o_(o), scales_(scales), kernel_{setup.unit, scales.sigma_s} {
+    if (o.use_range_cutoff) kernel_.max_normal_distance = scales.cutoff_distance;
+    plane_cut_ = o.use_range_cutoff && o.use_plane_cut && scales.curved == 0.0 &&
+                 scales.noise_distance < scales.feature_distance;
+    if (plane_cut_) {
+      kernel_.on_plane = &on_plane_;
+      kernel_.plane_max_normal_distance = scales.noise_distance;
+    }
+    if (o.use_moving_boundary) boundary_ = boundary_vertices(setup.adj);
+    // A closed mesh (the usual case) has none: its update holds adj.fixed, with no pass per round.
+    moving_boundary_ = std::find(boundary_.begin(), boundary_.end(), 1) != boundary_.end();
+  }
+  FilterRound(const FilterRound&) = delete;
+  FilterRound& operator=(const FilterRound&) = delete;
+
+  // Filters the face normals of `g`, the geometry of `mesh`, and moves `mesh` towards them.
+  void run(const FaceGeometry& g, int team, TriMesh& mesh) {
+    normals_ = g.normals;
+    next_.resize(normals_.size());
+    if (plane_cut_)
+      mark_faces_on_plane(setup_.ring, normals_, scales_.noise_distance, kPlaneShare, team, on_plane_);
+    for (int p = 0; p < o_.normal_passes; ++p) {
+      bilateral_normal_pass(setup_.ring, g, normals_, kernel_, team, normals_, next_, bilateral_);
+      normals_.swap(next_);
+    }
+    const Adjacency& adj = setup_.adj;
+    if (moving_boundary_) hold_vertices(adj, boundary_, normals_, scales_.feature_distance, team, held_);
+    for (int p = 0; p < o_.vertex_passes; ++p)
+      vertex_update_from_normals(mesh, adj, moving_boundary_ ? held_ : adj.fixed, normals_, team, buffers_);
+  }
+
+  // Frees the buffers before the passes after the rounds allocate theirs.
+  void release() {
+    std::vector<Vec3>().swap(normals_);
+    std::vector<Vec3>().swap(next_);
+    bilateral_ = {};
+    buffers_ = {};
+  }
+
+ private:
+  const FilterSetup& setup_;
+  const AdaptiveOptions& o_;
+  const RunScales& scales_;
+  BilateralKernel kernel_;
+  bool plane_cut_ = false, moving_boundary_ = false;
+  std::vector<uint8_t> on_plane_, boundary_, held_;
+  std::vector<Vec3> normals_, next_;
+  BilateralBuffers bilateral_;
+  VertexUpdateBuffers buffers_;
+};
+
 }  // namespace
 
 StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOptions& o,
@@ -490,20 +476,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   FilterSetup setup = prepare_filter(input, threads);
   const Adjacency& adj = setup.adj;
   MD_ASSIGN_OR_RETURN(const RunScales scales, measure_scales(input, o, setup, control));
-  const double noise = scales.noise, target = scales.target, feature_distance = scales.feature_distance;
-  BilateralKernel kernel{setup.unit, scales.sigma_s};
-  if (o.use_range_cutoff) kernel.max_normal_distance = scales.cutoff_distance;
-  std::vector<uint8_t> on_plane;
-  const bool plane_cut = o.use_range_cutoff && o.use_plane_cut && scales.curved == 0.0 &&
-                         scales.noise_distance < feature_distance;
-  if (plane_cut) {
-    kernel.on_plane = &on_plane;
-    kernel.plane_max_normal_distance = scales.noise_distance;
-  }
-  const std::vector<uint8_t> boundary =
-      o.use_moving_boundary ? boundary_vertices(adj) : std::vector<uint8_t>();
-  // A closed mesh (the usual case) has none: its update holds adj.fixed, with no pass per round.
-  const bool moving_boundary = std::find(boundary.begin(), boundary.end(), 1) != boundary.end();
+  const double noise = scales.noise, target = scales.target;
   const double input_volume = signed_volume(input);
 
   TriMesh mesh = input;
@@ -512,11 +485,14 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     compute_face_geometry(mesh, threads, setup.geometry);
   if (control.cancelled()) return Cancelled();
   const std::vector<Vec3> start_positions = mesh.positions;  // the discrepancy is measured from here
+  // How far the rounds are Taubin's low-pass rather than the bilateral filter (lowpass_round).
+  const double lowpass = o.use_curved_lowpass ? scales.lowpass : 0.0;
+  std::vector<Vec3> start_normals, lowpassed;
+  if (lowpass > 0.0) vertex_normals(mesh, adj, setup.geometry, threads, start_normals);
+  const MoveMetric metric{&start_normals, lowpass};
   FaceGeometry& g = setup.geometry;
-  std::vector<Vec3> normals, next, before;  // kept across rounds: no round allocates
-  std::vector<uint8_t> held;
-  BilateralBuffers bilateral;
-  VertexUpdateBuffers buffers;
+  FilterRound filter(setup, o, scales);
+  std::vector<Vec3> before;  // kept across rounds, as the filter's buffers are
   std::vector<double> convergence;
   const int total = o.max_outer_iterations;
   DivergenceWatch divergence;
@@ -527,22 +503,15 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     if (control.cancelled()) return Cancelled();
     const int team = governor.team();
     if (it > 0) compute_face_geometry(mesh, team, g);
-    normals = g.normals;
-    next.resize(normals.size());
-    if (plane_cut)
-      mark_faces_on_plane(setup.ring, normals, scales.noise_distance, kPlaneShare, team, on_plane);
-    for (int p = 0; p < o.normal_passes; ++p) {
-      bilateral_normal_pass(setup.ring, g, normals, kernel, team, normals, next, bilateral);
-      normals.swap(next);
-    }
     before = mesh.positions;
-    if (moving_boundary) hold_vertices(adj, boundary, normals, feature_distance, team, held);
-    for (int p = 0; p < o.vertex_passes; ++p)
-      vertex_update_from_normals(mesh, adj, moving_boundary ? held : adj.fixed, normals, team, buffers);
-    const double moved = o.use_discrepancy_stop ? rms_movement(start_positions, mesh.positions, adj) : 0.0;
+    if (lowpass < 1.0) filter.run(g, team, mesh);
+    if (lowpass > 0.0)
+      MD_RETURN_IF_ERROR(lowpass_round(before, lowpass, adj, control, lowpassed, mesh.positions));
+    const double moved =
+        o.use_discrepancy_stop ? rms_movement(start_positions, mesh.positions, adj, metric) : 0.0;
     const bool reached = o.use_discrepancy_stop && moved >= target;
     const bool drifting = o.use_discrepancy_stop && o.use_drift_stop && drift.drifting(moved, noise);
-    if (reached) land_on_target(start_positions, before, target, adj, mesh.positions);
+    if (reached) land_on_target(start_positions, before, target, adj, metric, mesh.positions);
     convergence.push_back(mean_displacement(before, mesh.positions));
     const double step = convergence.back();
     // A divergence found in the same round as a drift still gives back its smallest step.
@@ -555,15 +524,15 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     round_clock.lap(governor);
   }
   std::vector<Vec3>().swap(before);  // the rounds' buffers go before the passes that follow allocate
-  bilateral = {};
-  buffers = {};
+  std::vector<Vec3>().swap(lowpassed);
+  filter.release();
   divergence = {};
   drift = {};
   if (control.cancelled()) return Cancelled();
   if (o.use_fold_repair) unfold_faces(adj, setup.ring, threads, g, mesh);
-  if (o.use_residual_restore)
-    restore_structured_residual(start_positions, adj, noise, o.use_absorbed_feature_restore, threads, g,
-                                mesh);
+  if (o.use_residual_restore && lowpass < 1.0)
+    restore_structured_residual(start_positions, adj, noise, 1.0 - lowpass, o.use_absorbed_feature_restore,
+                                threads, g, mesh);
   if (o.use_volume_correction && is_closed(adj)) restore_volume(mesh, adj, input_volume, threads);
   return finish_result(std::move(mesh), std::move(convergence), since(start));
 }

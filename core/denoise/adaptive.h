@@ -13,6 +13,10 @@
 //    finer but flat nowhere, as two Taubin-smoothed copies of the input show) the range sigma
 //    widens, and the cutoff with it: the narrow ones would take the shape's own bends for
 //    features and sharpen them into facets;
+//  - on a coarse curved mesh (not on the finer smooth shapes) the rounds are Taubin's lambda|mu
+//    pairs instead, by its share blended with the filter's round: the filter averages normals that
+//    the shape bends 10-30 degrees apart, and the update bends the surface to them, a little more
+//    flat each round, where Taubin's pass band keeps the bends and takes the noise;
 //  - the noise along the normal is estimated robustly (estimate_normal_noise);
 //  - impulse spikes (vertices far off the surface their surroundings continue, a robust quadric
 //    through the 2-ring or the 1-ring's plane, measured in that noise, and again in the noise
@@ -40,7 +44,9 @@
 //    along the normals, averaged over the 1-ring, beyond 2.25 x what averaged noise would leave
 //    (the filter's shrinkage of detail and features is smooth, noise is not); and a vertex that
 //    moved with its ring by more than 2.5 x the noise, not as an outlier taken back to its ring,
-//    is moved back to that distance (a small feature the rounds absorbed into a corner);
+//    is moved back to that distance (a small feature the rounds absorbed into a corner, or a tip);
+//    by the filter's share of the rounds (after Taubin's pairs it gave noise back: the corpus
+//    torus at 0.1, Ea 1.06 -> 1.45 deg);
 //  - on a closed mesh the enclosed volume of the input is restored by one common offset along
 //    the vertex normals.
 // The measurements behind each part (bench/quality --ablation) are in README "The adaptive method".
@@ -79,6 +85,7 @@ struct AdaptiveOptions {
   bool use_curved_range = true;  // false: sigma_s on every mesh
   bool use_smooth_shapes = true;   // false: only coarse curved meshes widen the range sigma
   bool use_widened_cutoff = true;  // false: cut at range_cutoff x sigma_s where the sigma widens
+  bool use_curved_lowpass = true;  // false: the bilateral filter's rounds on coarse curved meshes too
   bool use_second_difference_noise =
       true;                          // false: noise from the first difference only (curvature inflates it)
   bool use_spike_removal = true;     // false: no impulse pre-pass

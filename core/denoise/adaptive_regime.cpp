@@ -185,6 +185,14 @@ constexpr double kFlatAngle = 2.0;                                            //
 constexpr double kFlatShareFrom = 0.34, kFlatShareTo = 0.42;                  // of the edges
 constexpr double kSmoothCreaseShareFrom = 0.01, kSmoothCreaseShareTo = 0.02;  // of the edges
 
+// Taubin's low-pass (the rounds of coarse curved meshes) rounds a crease a little in every pair,
+// where the bilateral filter keeps it: a capped cylinder of 48 x 8 at sigma 0.05-0.1 (coarse share
+// 0.07-0.09, 7.4 % of its edges creases, the caps' rims) came out at crease error 6.1-6.9 deg with
+// 9 % of each round Taubin's, 0.4-0.6 with none. So the low-pass's share falls off sooner, at
+// kLowpassCreaseShareTo: the bunny's creases are 2.8-3.2 % of its edges at sigma 0.1-0.3 (4.75 %
+// at 0.5), the corpus torus's at most 3 %, the bumpy spheres' at most 0.13 %.
+constexpr double kLowpassCreaseShareTo = 0.06;  // of the edges
+
 // 1 at or below `from`, 0 at or above `to`, linear between.
 double falling(double x, double from, double to) { return std::clamp((to - x) / (to - from), 0.0, 1.0); }
 
@@ -204,31 +212,35 @@ std::vector<double> dihedral_angles(const TriMesh& mesh, const Adjacency& adj,
 
 }  // namespace
 
-double curved_share(const TriMesh& input, const Adjacency& adj, bool smooth_shapes,
-                    const RunControl& control) {
+CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const RunControl& control) {
   std::vector<Vec3> smoothed = input.positions;
   TaubinOptions taubin;
   taubin.iterations = kCreaseIterations;
-  if (!taubin_smooth(smoothed, adj, taubin, control).ok()) return 0.0;
+  if (!taubin_smooth(smoothed, adj, taubin, control).ok()) return {};
   const std::vector<double> lightly = dihedral_angles(input, adj, smoothed);
-  if (lightly.empty()) return 0.0;
+  if (lightly.empty()) return {};
   const double creases = static_cast<double>(
       std::count_if(lightly.begin(), lightly.end(), [](double a) { return a > kCreaseAngle; }));
   taubin.iterations = kBendIterations - kCreaseIterations;
-  if (!taubin_smooth(smoothed, adj, taubin, control).ok()) return 0.0;
+  if (!taubin_smooth(smoothed, adj, taubin, control).ok()) return {};
   std::vector<double> angles = dihedral_angles(input, adj, smoothed);
   const auto p75 = angles.begin() + static_cast<std::ptrdiff_t>(angles.size() * 3 / 4);
   std::nth_element(angles.begin(), p75, angles.end());
   const double bent = std::clamp((*p75 - kCurvedBendFrom) / (kCurvedBendTo - kCurvedBendFrom), 0.0, 1.0);
   const double crease_share = creases / static_cast<double>(lightly.size());
-  const double coarse_curved = bent * falling(crease_share, kCreaseShareFrom, kCreaseShareTo);
-  if (!smooth_shapes) return coarse_curved;
   const double flat_share = static_cast<double>(std::count_if(angles.begin(), angles.end(),
                                                               [](double a) { return a <= kFlatAngle; })) /
                             static_cast<double>(angles.size());
-  const double smooth = falling(flat_share, kFlatShareFrom, kFlatShareTo) *
-                        falling(crease_share, kSmoothCreaseShareFrom, kSmoothCreaseShareTo);
-  return std::max(coarse_curved, smooth);
+  return {bent * falling(crease_share, kCreaseShareFrom, kCreaseShareTo),
+          falling(flat_share, kFlatShareFrom, kFlatShareTo) *
+              falling(crease_share, kSmoothCreaseShareFrom, kSmoothCreaseShareTo),
+          bent * falling(crease_share, kCreaseShareFrom, kLowpassCreaseShareTo)};
+}
+
+double curved_share(const TriMesh& input, const Adjacency& adj, bool smooth_shapes,
+                    const RunControl& control) {
+  const CurvedShares shares = curved_shares(input, adj, control);
+  return smooth_shapes ? std::max(shares.coarse, shares.smooth) : shares.coarse;
 }
 
 }  // namespace adaptive

@@ -41,9 +41,16 @@ double noise_of(const NoiseEstimates& e, bool use_second_difference);
 // mesh whose roughness at the ring's scale is partly shape. `unit`: the face spacing.
 double shape_share_of_target(const NoiseEstimates& e, double unit);
 
-// How far (0 to 1) the mesh is a coarse curved one without creases, or (with `smooth_shapes`) a
-// finer smooth one flat nowhere, where the range sigma widens from sigma_s to curved_sigma_s;
-// 0 when `control` cancels.
+// How far (0 to 1) the mesh is a coarse curved one without creases, how far a finer smooth one
+// flat nowhere, and how far its rounds are Taubin's low-pass (the coarse share, falling off
+// sooner with creases); 0 when `control` cancels.
+struct CurvedShares {
+  double coarse = 0, smooth = 0, lowpass = 0;
+};
+CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const RunControl& control);
+
+// The share where the range sigma widens from sigma_s to curved_sigma_s: the coarse one, or
+// (with `smooth_shapes`) the larger of the two.
 double curved_share(const TriMesh& input, const Adjacency& adj, bool smooth_shapes,
                     const RunControl& control);
 

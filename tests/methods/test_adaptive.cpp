@@ -73,13 +73,15 @@ TEST(Adaptive, StopsWhenTheMeshHasMovedByTheDiscrepancyTimesTheNoise) {
 // A 24 x 12 torus (15 and 30 degrees between rings) at noise 0.15: the two noise estimates differ
 // by a fifth there, and the stop made for noise alone leaves Ev and the crease error above the
 // input's; the shorter stop leaves every figure below it. (With the wider range sigma of coarse
-// curved meshes, which this torus also gets, both runs end below the input: the stop is
-// measured here on its own.)
+// curved meshes, which this torus also gets, both runs end below the input, and so they do with
+// the rounds of Taubin's low-pass, which keep its bends: the stop is measured here on the
+// bilateral filter's rounds with the narrow sigma.)
 TEST(Adaptive, StopsSoonerOnACoarseCurvedMeshWhoseRoughnessIsPartlyShape) {
   const TriMesh clean = test::torus(1.0, 0.4, 24, 12);
   const TriMesh noisy = test::add_noise(clean, 0.15, 52);
   AdaptiveOptions narrow_range;
   narrow_range.use_curved_range = false;
+  narrow_range.use_curved_lowpass = false;
   const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_shape_share, narrow_range);
   const QualityFigures input = evaluate_quality(noisy, clean), with = evaluate_quality(runs.with, clean),
                        without = evaluate_quality(runs.without, clean);
@@ -216,12 +218,16 @@ TEST(Adaptive, StopsWhenTheRoundsDriftAtASteadyRate) {
 // A coarse torus (a 36 x 18 grid: 10 and 20 degrees between rings, like the corpus torus) at
 // high noise: with the range sigma of flat parts the filter takes the shape's bends for
 // features and sharpens them into facets; with the wider sigma it averages them, and every
-// figure ends below the input's.
+// figure ends below the input's. (The filter's rounds: with Taubin's low-pass for rounds, which
+// such a mesh takes, the range sigma is not used.)
 TEST(Adaptive, WidensTheRangeOnACoarseCurvedShapeWithoutCreases) {
   const TriMesh clean = test::torus(1.0, 0.4, 36, 18);
+  AdaptiveOptions filter_rounds;
+  filter_rounds.use_curved_lowpass = false;
   for (double sigma : {0.3, 0.5}) {
     const TriMesh noisy = test::add_noise(clean, sigma, 54);
-    const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_curved_range);
+    const WithAndWithout runs =
+        run_with_and_without(noisy, &AdaptiveOptions::use_curved_range, filter_rounds);
     const QualityFigures input = evaluate_quality(noisy, clean), with = evaluate_quality(runs.with, clean),
                          without = evaluate_quality(runs.without, clean);
     std::printf(

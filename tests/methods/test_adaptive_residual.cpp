@@ -28,6 +28,7 @@ TEST(Adaptive, ResidualRestoreGivesBackDetailTheFilterFlattened) {
   const TriMesh noisy = test::add_noise(clean, 0.1, 37);
   AdaptiveOptions plain_stop;
   plain_stop.use_shape_share = false;
+  plain_stop.use_curved_lowpass = false;  // the filter's rounds, whose flattening the pass gives back
   const test::WithAndWithout runs =
       test::run_with_and_without(noisy, &AdaptiveOptions::use_residual_restore, plain_stop);
   ASSERT_FALSE(HasFailure());
