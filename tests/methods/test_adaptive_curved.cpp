@@ -58,10 +58,11 @@ TEST(Adaptive, SmoothShapesAndTheLowpassLeaveFlatAndCreasedMeshesAlone) {
 // Coarse tori (24 x 12 at 0.2, three seeds; 36 x 18 at 0.3 and 0.5) and a coarse sphere with four
 // wide bumps (512 triangles, at 0.2, two seeds), their coarse share 1: the bilateral filter's
 // rounds bend them towards the faces' averaged normals, Taubin's pairs keep their bends. Ea
-// 2.02 / 1.76 / 5.59, 2.39 / 2.71 and 4.14 / 3.86 deg with the low-pass, 4.80 / 4.09 / 6.12,
-// 3.65 / 5.74 and 5.35 / 4.54 without; every figure ends below the input's. (Ev and Hd_sym are
-// lower on 5 of the 7, higher on the 36 x 18 torus at 0.5: 3.76 against 2.76e-3, 16.29 against
-// 12.51e-3, and Hd_sym on the first torus with seed 3.)
+// 2.02 / 1.76 / 2.00, 2.39 / 2.71 and 4.14 / 3.86 deg with the low-pass, 4.80 / 4.09 / 3.90, 3.65
+// / 5.74 and 5.35 / 4.54 without; every figure ends below the input's. (Ev and Hd_sym are lower
+// on most, higher on the 36 x 18 torus at 0.5: 3.76 against 2.76e-3, 16.29 against 12.51e-3.) The
+// shape share of the stop is off: on the 24 x 12 torus at 0.2 it flips with the seed between a
+// stop after 1-2 rounds and one after 17-18, which would compare stops, not rounds.
 TEST(Adaptive, CoarseCurvedMeshesTakeTaubinsLowpassForRounds) {
   struct Case {
     TriMesh clean;
@@ -72,14 +73,17 @@ TEST(Adaptive, CoarseCurvedMeshesTakeTaubinsLowpassForRounds) {
                 bumps = shapes::bumped_sphere(3, 0.3, 0.4);
   const Case cases[] = {{torus, 0.2, 1},  {torus, 0.2, 2}, {torus, 0.2, 3}, {finer, 0.3, 54},
                         {finer, 0.5, 54}, {bumps, 0.2, 1}, {bumps, 0.2, 2}};
+  AdaptiveOptions whole_target;
+  whole_target.use_shape_share = false;
   for (const Case& c : cases) {
     const TriMesh noisy = test::add_noise(c.clean, c.sigma, c.seed);
     EXPECT_EQ(curved_share_of(noisy, false), 1.0) << "sigma " << c.sigma << " seed " << c.seed;
-    const test::WithAndWithout runs = test::run_with_and_without(noisy, &AdaptiveOptions::use_curved_lowpass);
+    const test::WithAndWithout runs =
+        test::run_with_and_without(noisy, &AdaptiveOptions::use_curved_lowpass, whole_target);
     const QualityFigures input = evaluate_quality(noisy, c.clean),
                          with = evaluate_quality(runs.with, c.clean),
                          without = evaluate_quality(runs.without, c.clean);
-    EXPECT_LT(with.ea_deg, 0.92 * without.ea_deg) << "sigma " << c.sigma << " seed " << c.seed;
+    EXPECT_LT(with.ea_deg, 0.9 * without.ea_deg) << "sigma " << c.sigma << " seed " << c.seed;
     EXPECT_LT(with.ea_deg, input.ea_deg) << "sigma " << c.sigma << " seed " << c.seed;
     EXPECT_LT(with.ev, input.ev) << "sigma " << c.sigma << " seed " << c.seed;
     EXPECT_LT(with.hd_sym, input.hd_sym) << "sigma " << c.sigma << " seed " << c.seed;
