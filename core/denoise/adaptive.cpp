@@ -84,17 +84,21 @@ void restore_volume(TriMesh& mesh, const Adjacency& adj, double target, int thre
 // before + (1 - w) (filter's move) + w (pair's move), so that no mesh near the boundary is sent
 // one way or the other by its noise. The pairs hold every boundary vertex, as taubin does.
 Status lowpass_round(const std::vector<Vec3>& before, double w, const Adjacency& adj,
-                     const RunControl& control, std::vector<Vec3>& lowpassed, std::vector<Vec3>& positions) {
+                     const RunControl& control, int team, std::vector<Vec3>& lowpassed,
+                     std::vector<Vec3>& positions) {
   lowpassed = before;
   TaubinOptions pair;
   pair.iterations = 1;
-  MD_RETURN_IF_ERROR(taubin_smooth(lowpassed, adj, pair, control));
+  RunControl round_control = control;  // the round's team, as the filter's passes take it
+  round_control.threads = team;
+  MD_RETURN_IF_ERROR(taubin_smooth(lowpassed, adj, pair, round_control));
   if (w >= 1.0) {
     positions.swap(lowpassed);
     return Status::Ok();
   }
-  for (std::size_t v = 0; v < positions.size(); ++v)
+  parallel_for(positions.size(), team, [&](std::size_t v) {
     positions[v] = before[v] + (1.0 - w) * (positions[v] - before[v]) + w * (lowpassed[v] - before[v]);
+  });
   return Status::Ok();
 }
 
@@ -506,7 +510,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     before = mesh.positions;
     if (lowpass < 1.0) filter.run(g, team, mesh);
     if (lowpass > 0.0)
-      MD_RETURN_IF_ERROR(lowpass_round(before, lowpass, adj, control, lowpassed, mesh.positions));
+      MD_RETURN_IF_ERROR(lowpass_round(before, lowpass, adj, control, team, lowpassed, mesh.positions));
     const double moved =
         o.use_discrepancy_stop ? rms_movement(start_positions, mesh.positions, adj, metric) : 0.0;
     const bool reached = o.use_discrepancy_stop && moved >= target;
