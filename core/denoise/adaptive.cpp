@@ -32,6 +32,7 @@ using adaptive::remove_spikes;
 using adaptive::rms_movement;
 using adaptive::shape_share_of_target;
 using adaptive::vertex_normals;
+using adaptive::widening_share;
 using Clock = std::chrono::steady_clock;
 // An outer iteration that moves the vertices by less than this x the noise on average has
 // reached the filter's fixed point: more would change nothing visible.
@@ -393,7 +394,7 @@ StatusOr<RunScales> measure_scales(const TriMesh& input, const AdaptiveOptions& 
   if (o.use_curved_range || o.use_plane_cut || o.use_curved_lowpass) {
     const CurvedShares shares = curved_shares(input, setup.adj, control);
     scales.lowpass = shares.lowpass;
-    scales.curved = o.use_smooth_shapes ? std::max(shares.coarse, shares.smooth) : shares.coarse;
+    scales.curved = widening_share(shares, o.use_smooth_shapes);
   }
   if (control.cancelled()) return Cancelled();
   const double widening = o.use_curved_range ? scales.curved : 0.0;

@@ -239,8 +239,7 @@ CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const Run
 
 double curved_share(const TriMesh& input, const Adjacency& adj, bool smooth_shapes,
                     const RunControl& control) {
-  const CurvedShares shares = curved_shares(input, adj, control);
-  return smooth_shapes ? std::max(shares.coarse, shares.smooth) : shares.coarse;
+  return widening_share(curved_shares(input, adj, control), smooth_shapes);
 }
 
 }  // namespace adaptive

@@ -51,8 +51,11 @@ CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const Run
 
 // The share where the range sigma widens from sigma_s to curved_sigma_s: the coarse one, or
 // (with `smooth_shapes`) the larger of the two.
+inline double widening_share(const CurvedShares& shares, bool smooth_shapes) {
+  return smooth_shapes && shares.smooth > shares.coarse ? shares.smooth : shares.coarse;
+}
 double curved_share(const TriMesh& input, const Adjacency& adj, bool smooth_shapes,
-                    const RunControl& control);
+                    const RunControl& control);  // widening_share of curved_shares
 
 }  // namespace adaptive
 }  // namespace md
