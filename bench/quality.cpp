@@ -165,6 +165,7 @@ void add_ablation_variants(std::vector<std::pair<std::string, Variant>>& variant
   const std::pair<const char*, bool md::AdaptiveOptions::*> parts[] = {
       {"adaptive -stop", &md::AdaptiveOptions::use_discrepancy_stop},
       {"adaptive -shape-share", &md::AdaptiveOptions::use_shape_share},
+      {"adaptive -white-share", &md::AdaptiveOptions::use_white_share},
       {"adaptive -curved-range", &md::AdaptiveOptions::use_curved_range},
       {"adaptive -smooth-shapes", &md::AdaptiveOptions::use_smooth_shapes},
       {"adaptive -widened-cutoff", &md::AdaptiveOptions::use_widened_cutoff},

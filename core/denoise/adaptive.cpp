@@ -481,7 +481,8 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   FilterSetup setup = prepare_filter(input, threads);
   const Adjacency& adj = setup.adj;
   MD_ASSIGN_OR_RETURN(const RunScales scales, measure_scales(input, o, setup, control));
-  const double noise = scales.noise, target = scales.target;
+  const double noise = scales.noise;
+  double target = scales.target;
   const double input_volume = signed_volume(input);
 
   TriMesh mesh = input;
@@ -493,7 +494,8 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   // How far the rounds are Taubin's low-pass rather than the bilateral filter (lowpass_round).
   const double lowpass = o.use_curved_lowpass ? scales.lowpass : 0.0;
   std::vector<Vec3> start_normals, lowpassed;
-  if (lowpass > 0.0) vertex_normals(mesh, adj, setup.geometry, threads, start_normals);
+  const bool white_share = o.use_discrepancy_stop && o.use_white_share;
+  if (lowpass > 0.0 || white_share) vertex_normals(mesh, adj, setup.geometry, threads, start_normals);
   const MoveMetric metric{&start_normals, lowpass};
   FaceGeometry& g = setup.geometry;
   FilterRound filter(setup, o, scales);
@@ -512,6 +514,9 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     if (lowpass < 1.0) filter.run(g, team, mesh);
     if (lowpass > 0.0)
       MD_RETURN_IF_ERROR(lowpass_round(before, lowpass, adj, control, team, lowpassed, mesh.positions));
+    if (it == 0 && white_share)  // what the first round took says how much of the target is noise
+      target *= adaptive::white_share_of_target(
+          adaptive::removal_correlation(start_positions, mesh.positions, start_normals, adj));
     const double moved =
         o.use_discrepancy_stop ? rms_movement(start_positions, mesh.positions, adj, metric) : 0.0;
     const bool reached = o.use_discrepancy_stop && moved >= target;

@@ -31,10 +31,12 @@
 //    where the first-difference estimate exceeds the second by more than their spread and that
 //    excess, the shape's part, bends the surface a lot between faces (the movement would take
 //    that shape away; on a fine smooth mesh the same excess is a smooth bend and the whole
-//    target stays); where the rounds diverge (their steps grow for five rounds in a row, as
-//    on long thin triangles under noise of about their short side), at the smallest step; and
-//    where they drift (the movement grows at a steady rate after the noise is gone, as the
-//    filter facets narrow curved strips), there;
+//    target stays); less again where the first round's removal along the normals agrees with
+//    its neighbours' (noise taken away leaves a removal that anticorrelates with its ring's;
+//    shape taken away, a bend rounded or a tip sunk, one that correlates); where the rounds
+//    diverge (their steps grow for five rounds in a row, as on long thin triangles under noise
+//    of about their short side), at the smallest step; and where they drift (the movement grows
+//    at a steady rate after the noise is gone, as the filter facets narrow curved strips), there;
 //  - faces that the noise folded over (a normal turned by more than 90 degrees from the side
 //    its neighbours agree on) are unfolded after the rounds by moving their vertices along the
 //    surface (within the tangent plane, along a crease, not at a corner), which neither the
@@ -85,6 +87,7 @@ struct AdaptiveOptions {
   bool use_curved_range = true;  // false: sigma_s on every mesh
   bool use_smooth_shapes = true;   // false: only coarse curved meshes widen the range sigma
   bool use_widened_cutoff = true;  // false: cut at range_cutoff x sigma_s where the sigma widens
+  bool use_white_share = true;     // false: the same target whatever the first round took
   bool use_curved_lowpass = true;  // false: the bilateral filter's rounds on coarse curved meshes too
   bool use_second_difference_noise =
       true;                          // false: noise from the first difference only (curvature inflates it)

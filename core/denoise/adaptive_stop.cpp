@@ -39,6 +39,55 @@ void land_on_target(const std::vector<Vec3>& input, const std::vector<Vec3>& bef
     positions[v] = before[v] + t * (positions[v] - before[v]);
 }
 
+double removal_correlation(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
+                           const std::vector<Vec3>& normals, const Adjacency& adj) {
+  const std::size_t n = from.size();
+  std::vector<double> removed(n);
+  double mean = 0.0;
+  for (std::size_t v = 0; v < n; ++v) {
+    removed[v] = normals[v].dot(from[v] - to[v]);
+    mean += removed[v];
+  }
+  if (n == 0) return 0.0;
+  mean /= static_cast<double>(n);
+  double across = 0.0, own = 0.0;  // serial sums: the same order for every thread count
+  for (std::size_t v = 0; v < n; ++v) {
+    const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
+    if (adj.fixed[v] || e == b) continue;
+    double ring = 0.0;
+    for (uint32_t s = b; s < e; ++s) ring += removed[adj.neighbors[s]] - mean;
+    across += (removed[v] - mean) * ring / static_cast<double>(e - b);
+    own += (removed[v] - mean) * (removed[v] - mean);
+  }
+  return own > 0.0 ? across / own : 0.0;
+}
+
+namespace {
+// A first round that takes noise away leaves, along the normals, the noise less its smoothed
+// copy: a high-pass signal whose removal anticorrelates with its ring's, -0.12 to -0.30 on every
+// case of the corpus and the bench (-0.12 the cylinder of 7.6:1 triangles, -0.2 most CAD shapes,
+// -0.21 to -0.27 the coarse bunny's Taubin pairs). A first round that also takes shape (a bend
+// the rounds round, a tip they sink: smooth at the ring's scale) adds a removal that agrees with
+// its ring: the bench's bunny subdivided once +0.21 at sigma 0.05 (-0.04 at 0.1), its sphere
+// with six tight bumps +0.55 and +0.32, the bumpy sphere of 512 triangles +0.11 at 0.1. There the
+// discrepancy target, which counts all movement as noise, flattens the detail: the subdivided
+// bunny at 0.05 left its edges bent over 30 degrees 3.9-4.8 degrees too flat on average (crease
+// error 5.00 -> 5.76 deg on the bench's draw, worse than the input on 19 of 20 draws). So the target shrinks
+// linearly from kNoiseCorrelation to nothing at kShapeCorrelation, beyond which the round took as much shape
+// as noise. Outputs of the bench worse than their input over 20 draws: 64 without; 18 / 25 / 27 / 30 / 35
+// with kShapeCorrelation 0.5 / 0.6 / 0.65 / 0.7 / 0.8, the lower ones by leaving the tight bumps at 0.05 as
+// they came (README "The adaptive method", step 4). The price is paid on smooth shapes at low noise whose
+// first round also takes some of their bends without harm: a sphere of 2,048 triangles with wide bumps (no
+// edge bent over 30 degrees) at 0.05 correlates 0.30, like the subdivided bunny, and ends at Ea 1.9-2.0 deg
+// where the whole target gives 1.3 (its input 2.8-3.0); from sigma 0.1 on it correlates about 0 and loses
+// nothing.
+constexpr double kNoiseCorrelation = -0.1, kShapeCorrelation = 0.65;
+}  // namespace
+
+double white_share_of_target(double correlation) {
+  return std::clamp((kShapeCorrelation - correlation) / (kShapeCorrelation - kNoiseCorrelation), 0.0, 1.0);
+}
+
 namespace {
 // The rounds of a filter that converges take shorter and shorter steps. On triangles much
 // thinner than the noise is high (the bench's cylinder of 7.6:1 triangles at sigma 0.2) the

@@ -32,6 +32,17 @@ double rms_movement(const std::vector<Vec3>& from, const std::vector<Vec3>& to, 
 void land_on_target(const std::vector<Vec3>& input, const std::vector<Vec3>& before, double target,
                     const Adjacency& adj, const MoveMetric& metric, std::vector<Vec3>& positions);
 
+// The correlation between each free vertex's removal along its normal in `normals` (from - to)
+// and the mean removal of its 1-ring, about the mean removal: negative where the rounds took
+// noise away, positive where they took a shape that is smooth at the ring's scale.
+double removal_correlation(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
+                           const std::vector<Vec3>& normals, const Adjacency& adj);
+
+// The share (0 to 1) of the discrepancy target to keep after a first round whose removal had
+// `correlation` (removal_correlation): 1 where that round took noise alone, less where it also
+// took a shape smooth at the ring's scale (adaptive_stop.cpp says how much).
+double white_share_of_target(double correlation);
+
 // Rounds whose steps grow (adaptive_stop.cpp says when).
 class DivergenceWatch {
  public:

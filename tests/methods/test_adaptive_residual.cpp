@@ -17,8 +17,9 @@ namespace {
 // A coarse sphere (512 triangles) with bumps of 15 % of its radius: most edges bend by over 10
 // degrees, and the filter flattens part of that as if it were noise. The residual pass gives the
 // smooth part of what was removed back: the output lies closer to the clean surface, its dihedral
-// angles closer to the clean ones. (With the shape share the stop comes so early on this mesh
-// that the filter flattens next to nothing: it is off here, so that there is something to give.)
+// angles closer to the clean ones. (With the shape share or the white share the stop comes so
+// early on this mesh that the filter flattens next to nothing: both are off here, so that there is
+// something to give.)
 TEST(Adaptive, ResidualRestoreGivesBackDetailTheFilterFlattened) {
   TriMesh clean = test::subdivided_octahedron(3);
   for (Vec3& p : clean.positions) {
@@ -28,6 +29,7 @@ TEST(Adaptive, ResidualRestoreGivesBackDetailTheFilterFlattened) {
   const TriMesh noisy = test::add_noise(clean, 0.1, 37);
   AdaptiveOptions plain_stop;
   plain_stop.use_shape_share = false;
+  plain_stop.use_white_share = false;
   plain_stop.use_curved_lowpass = false;  // the filter's rounds, whose flattening the pass gives back
   const test::WithAndWithout runs =
       test::run_with_and_without(noisy, &AdaptiveOptions::use_residual_restore, plain_stop);
@@ -98,8 +100,10 @@ TEST(Adaptive, AbsorbedFeatureReturnGivesBackATipTheRoundsSank) {
   ASSERT_EQ(tips.size(), 6u);
   for (uint32_t seed : {11u, 12u, 13u}) {
     const TriMesh noisy = test::add_noise(clean, 0.05, seed);
+    AdaptiveOptions whole_target;  // the rounds sink the tips (the white share would stop them first)
+    whole_target.use_white_share = false;
     const test::WithAndWithout runs =
-        test::run_with_and_without(noisy, &AdaptiveOptions::use_absorbed_feature_restore);
+        test::run_with_and_without(noisy, &AdaptiveOptions::use_absorbed_feature_restore, whole_target);
     ASSERT_FALSE(HasFailure());
     const double with = evaluate_quality(runs.with, clean).crease_mae_deg,
                  without = evaluate_quality(runs.without, clean).crease_mae_deg;
