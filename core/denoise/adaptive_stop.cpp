@@ -72,15 +72,15 @@ namespace {
 // with six tight bumps +0.55 and +0.32, the bumpy sphere of 512 triangles +0.11 at 0.1. There the
 // discrepancy target, which counts all movement as noise, flattens the detail: the subdivided
 // bunny at 0.05 left its edges bent over 30 degrees 3.9-4.8 degrees too flat on average (crease
-// error 5.00 -> 5.76 deg on the bench's draw, worse than the input on 19 of 20 draws). So the target shrinks
-// linearly from kNoiseCorrelation to nothing at kShapeCorrelation, beyond which the round took as much shape
-// as noise. Outputs of the bench worse than their input over 20 draws: 64 without; 18 / 25 / 27 / 30 / 35
-// with kShapeCorrelation 0.5 / 0.6 / 0.65 / 0.7 / 0.8, the lower ones by leaving the tight bumps at 0.05 as
-// they came (README "The adaptive method", step 4). The price is paid on smooth shapes at low noise whose
-// first round also takes some of their bends without harm: a sphere of 2,048 triangles with wide bumps (no
-// edge bent over 30 degrees) at 0.05 correlates 0.30, like the subdivided bunny, and ends at Ea 1.9-2.0 deg
-// where the whole target gives 1.3 (its input 2.8-3.0); from sigma 0.1 on it correlates about 0 and loses
-// nothing.
+// error 5.00 -> 5.76 deg on the bench's draw, worse than the input on 19 of 20 draws). So the
+// target shrinks linearly from kNoiseCorrelation to nothing at kShapeCorrelation, beyond which the
+// round took as much shape as noise. Outputs of the bench worse than their input over 20 draws: 64
+// without; 18 / 25 / 27 / 30 / 35 with kShapeCorrelation 0.5 / 0.6 / 0.65 / 0.7 / 0.8, the lower
+// ones by leaving the tight bumps at 0.05 as they came (README "The adaptive method", step 4). The
+// price is paid on smooth shapes at low noise whose first round also takes some of their bends
+// without harm: a sphere of 2,048 triangles with wide bumps (no edge bent over 30 degrees) at 0.05
+// correlates 0.30, like the subdivided bunny, and ends at Ea 1.9-2.0 deg where the whole target
+// gives 1.3 (its input 2.8-3.0); from sigma 0.1 on it correlates about 0 and loses nothing.
 constexpr double kNoiseCorrelation = -0.1, kShapeCorrelation = 0.65;
 }  // namespace
 
