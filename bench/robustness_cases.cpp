@@ -202,6 +202,12 @@ std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared
   // edges bent 37-62 degrees, half of the others below 5).
   for (double sigma : {0.05, 0.1})
     add(fine, "sphere with six tight bumps, 2,048 triangles", s::bumped_sphere(4, 0.3, 0.1), sigma);
+
+  // A fold below the bilateral filter's range cutoff (52 degrees), as CAD chamfers are, and wide
+  // bumps whose first round takes some of their bend with the noise, as the tight ones' does
+  // (added last).
+  add(fold, "sheet folded 45 deg", s::folded_sheet(24, 45), 0.1);
+  add(fine, "sphere with six wide bumps, 2,048 triangles", s::bumped_sphere(4, 0.15, 0.15), 0.05);
   return cases;
 }
 
