@@ -374,6 +374,7 @@ struct RunScales {
   double noise_distance = 0;    // the normal difference the noise explains (noise_cutoff)
   double curved = 0;            // curved_share of the input
   double lowpass = 0;           // how far the rounds are Taubin's low-pass (CurvedShares)
+  double sharp = 1;             // how far the mesh has sharp bends (CurvedShares)
 };
 
 // kCancelled when `control` cancels: each measure is a pass over the whole mesh (together about
@@ -390,10 +391,12 @@ StatusOr<RunScales> measure_scales(const TriMesh& input, const AdaptiveOptions& 
   scales.target =
       o.discrepancy * scales.noise * (o.use_shape_share ? shape_share_of_target(estimates, setup.unit) : 1.0);
   if (control.cancelled()) return Cancelled();
-  // Measured for the plane cut too, which stands only on meshes that are not curved.
-  if (o.use_curved_range || o.use_plane_cut || o.use_curved_lowpass) {
+  // Measured for the plane cut too, which stands only on meshes that are not curved, and for the
+  // white share, which stands only on meshes with sharp bends.
+  if (o.use_curved_range || o.use_plane_cut || o.use_curved_lowpass || o.use_white_share) {
     const CurvedShares shares = curved_shares(input, setup.adj, control);
     scales.lowpass = shares.lowpass;
+    scales.sharp = shares.sharp;
     scales.curved = widening_share(shares, o.use_smooth_shapes);
   }
   if (control.cancelled()) return Cancelled();
@@ -515,8 +518,8 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     if (lowpass > 0.0)
       MD_RETURN_IF_ERROR(lowpass_round(before, lowpass, adj, control, team, lowpassed, mesh.positions));
     if (it == 0 && white_share)  // what the first round took says how much of the target is noise
-      target *= adaptive::white_share_of_target(
-          adaptive::removal_correlation(start_positions, mesh.positions, start_normals, adj));
+      target *= 1.0 - scales.sharp * (1.0 - adaptive::white_share_of_target(adaptive::removal_correlation(
+                                                start_positions, mesh.positions, start_normals, adj)));
     const double moved =
         o.use_discrepancy_stop ? rms_movement(start_positions, mesh.positions, adj, metric) : 0.0;
     const bool reached = o.use_discrepancy_stop && moved >= target;

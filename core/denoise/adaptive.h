@@ -31,9 +31,10 @@
 //    where the first-difference estimate exceeds the second by more than their spread and that
 //    excess, the shape's part, bends the surface a lot between faces (the movement would take
 //    that shape away; on a fine smooth mesh the same excess is a smooth bend and the whole
-//    target stays); less again where the first round's removal along the normals agrees with
-//    its neighbours' (noise taken away leaves a removal that anticorrelates with its ring's;
-//    shape taken away, a bend rounded or a tip sunk, one that correlates); where the rounds
+//    target stays); less again on a mesh with sharp bends where the first round's removal along
+//    the normals agrees with its neighbours' (noise taken away leaves a removal that
+//    anticorrelates with its ring's; shape taken away, a bend rounded or a tip sunk, one that
+//    correlates); where the rounds
 //    diverge (their steps grow for five rounds in a row, as on long thin triangles under noise
 //    of about their short side), at the smallest step; and where they drift (the movement grows
 //    at a steady rate after the noise is gone, as the filter facets narrow curved strips), there;

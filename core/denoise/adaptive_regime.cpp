@@ -193,6 +193,16 @@ constexpr double kSmoothCreaseShareFrom = 0.01, kSmoothCreaseShareTo = 0.02;  //
 // at 0.5), the corpus torus's at most 3 %, the bumpy spheres' at most 0.13 %.
 constexpr double kLowpassCreaseShareTo = 0.06;  // of the edges
 
+// The white share of the stop keeps bends that the rounds flatten where the noise cannot explain
+// them: those of edges bent over kSharpAngle after the two pairs, the crease error's edges. A shape
+// without them loses to its first round's correlated removal a gentle bend, which costs less
+// normal error than the noise the whole target takes away: a sphere of 2,048 triangles with wide
+// bumps at 0.05 (no such edge) ended at Ea 1.96 deg with the share, 1.3 without. The subdivided
+// bunny has 0.65-0.69 % of its edges so bent, the sphere with six tight bumps 2.2-2.3 %, the bumpy
+// sphere of 512 triangles 0.5-0.7 %, the wide bumps and the 48 x 24 torus none.
+constexpr double kSharpAngle = 30.0;                              // degrees
+constexpr double kSharpShareFrom = 0.001, kSharpShareTo = 0.004;  // of the edges
+
 // 1 at or below `from`, 0 at or above `to`, linear between.
 double falling(double x, double from, double to) { return std::clamp((to - x) / (to - from), 0.0, 1.0); }
 
@@ -221,6 +231,8 @@ CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const Run
   if (lightly.empty()) return {};
   const double creases = static_cast<double>(
       std::count_if(lightly.begin(), lightly.end(), [](double a) { return a > kCreaseAngle; }));
+  const double sharp = static_cast<double>(
+      std::count_if(lightly.begin(), lightly.end(), [](double a) { return a > kSharpAngle; }));
   taubin.iterations = kBendIterations - kCreaseIterations;
   if (!taubin_smooth(smoothed, adj, taubin, control).ok()) return {};
   std::vector<double> angles = dihedral_angles(input, adj, smoothed);
@@ -234,7 +246,8 @@ CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const Run
   return {bent * falling(crease_share, kCreaseShareFrom, kCreaseShareTo),
           falling(flat_share, kFlatShareFrom, kFlatShareTo) *
               falling(crease_share, kSmoothCreaseShareFrom, kSmoothCreaseShareTo),
-          bent * falling(crease_share, kCreaseShareFrom, kLowpassCreaseShareTo)};
+          bent * falling(crease_share, kCreaseShareFrom, kLowpassCreaseShareTo),
+          1.0 - falling(sharp / static_cast<double>(lightly.size()), kSharpShareFrom, kSharpShareTo)};
 }
 
 double curved_share(const TriMesh& input, const Adjacency& adj, bool smooth_shapes,

@@ -42,10 +42,11 @@ double noise_of(const NoiseEstimates& e, bool use_second_difference);
 double shape_share_of_target(const NoiseEstimates& e, double unit);
 
 // How far (0 to 1) the mesh is a coarse curved one without creases, how far a finer smooth one
-// flat nowhere, and how far its rounds are Taubin's low-pass (the coarse share, falling off
-// sooner with creases); 0 when `control` cancels.
+// flat nowhere, how far its rounds are Taubin's low-pass (the coarse share, falling off sooner
+// with creases), and how far it has sharp bends, edges that two Taubin pairs leave bent by over
+// 30 degrees (what the white share of the stop keeps, adaptive_stop.h); 0 when `control` cancels.
 struct CurvedShares {
-  double coarse = 0, smooth = 0, lowpass = 0;
+  double coarse = 0, smooth = 0, lowpass = 0, sharp = 0;
 };
 CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const RunControl& control);
 

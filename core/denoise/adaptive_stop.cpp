@@ -76,11 +76,10 @@ namespace {
 // target shrinks linearly from kNoiseCorrelation to nothing at kShapeCorrelation, beyond which the
 // round took as much shape as noise. Outputs of the bench worse than their input over 20 draws: 64
 // without; 18 / 25 / 27 / 30 / 35 with kShapeCorrelation 0.5 / 0.6 / 0.65 / 0.7 / 0.8, the lower
-// ones by leaving the tight bumps at 0.05 as they came (README "The adaptive method", step 4). The
-// price is paid on smooth shapes at low noise whose first round also takes some of their bends
-// without harm: a sphere of 2,048 triangles with wide bumps (no edge bent over 30 degrees) at 0.05
-// correlates 0.30, like the subdivided bunny, and ends at Ea 1.9-2.0 deg where the whole target
-// gives 1.3 (its input 2.8-3.0); from sigma 0.1 on it correlates about 0 and loses nothing.
+// ones by leaving the tight bumps at 0.05 as they came (README "The adaptive method", step 4). It
+// stands down on shapes without sharp bends (CurvedShares::sharp), whose first round's correlated
+// removal is a gentle bend that costs less normal error than the noise the rest of the target
+// takes: a sphere with wide bumps at 0.05 correlates 0.30, like the subdivided bunny.
 constexpr double kNoiseCorrelation = -0.1, kShapeCorrelation = 0.65;
 }  // namespace
 

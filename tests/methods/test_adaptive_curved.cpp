@@ -21,9 +21,7 @@ double curved_share_of(const TriMesh& mesh, bool smooth_shapes) {
 // Its 75th percentile bend is below the coarse curved meshes' (their share 0), but few of its
 // edges are flat and none is a crease: a smooth shape, where the wide sigma ends closer to the
 // clean normals than the narrow one, which takes its bends for features (seeds 1-2 at 0.05 and
-// 0.1: Ea 1.31 / 1.33 / 2.03 / 1.92 deg against 1.56 / 1.55 / 2.18 / 2.04). Measured on the whole
-// target: the white share stops the narrow sigma's rounds before they sharpen much (its first
-// round, which takes the bends as well as the noise, correlates with its ring).
+// 0.1: Ea 1.31 / 1.33 / 2.03 / 1.92 deg against 1.56 / 1.55 / 2.18 / 2.04).
 TEST(Adaptive, ASmoothShapeFlatNowhereTakesTheWiderRangeSigma) {
   const TriMesh clean = shapes::bumped_sphere(4, 0.15, 0.15);  // 2,048 triangles
   for (double sigma : {0.05, 0.1})
@@ -31,10 +29,8 @@ TEST(Adaptive, ASmoothShapeFlatNowhereTakesTheWiderRangeSigma) {
       const TriMesh noisy = test::add_noise(clean, sigma, seed);
       EXPECT_EQ(curved_share_of(noisy, false), 0.0) << "sigma " << sigma << " seed " << seed;
       EXPECT_EQ(curved_share_of(noisy, true), 1.0) << "sigma " << sigma << " seed " << seed;
-      AdaptiveOptions whole_target;
-      whole_target.use_white_share = false;
       const test::WithAndWithout runs =
-          test::run_with_and_without(noisy, &AdaptiveOptions::use_smooth_shapes, whole_target);
+          test::run_with_and_without(noisy, &AdaptiveOptions::use_smooth_shapes);
       EXPECT_LT(mean_normal_error_deg(runs.with, clean), mean_normal_error_deg(runs.without, clean))
           << "sigma " << sigma << " seed " << seed;
     }

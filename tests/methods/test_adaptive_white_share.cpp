@@ -6,6 +6,7 @@
 #include <random>
 
 #include "denoise/adaptive.h"
+#include "denoise/adaptive_regime.h"
 #include "denoise/adaptive_stop.h"
 #include "eval/metrics.h"
 #include "helpers.h"
@@ -105,6 +106,28 @@ TEST(Adaptive, WhiteShareLeavesRoundsThatTookNoiseAlone) {
     const test::WithAndWithout runs = test::run_with_and_without(noisy, &AdaptiveOptions::use_white_share);
     ASSERT_FALSE(HasFailure());
     EXPECT_EQ(runs.with.positions, runs.without.positions) << clean.triangles.size() << " triangles";
+  }
+}
+
+// A shape without sharp bends (the sphere with six wide bumps, 0.15 of its radius high and wide:
+// no edge bent over 30 degrees) loses to its first round's correlated removal (0.30 at sigma 0.05)
+// a gentle bend, which costs less normal error than the noise the whole target takes away: the
+// share stands down there (Ea 1.2-1.3 deg, 1.9-2.0 with it), and stands on the tight bumps.
+TEST(Adaptive, WhiteShareLeavesShapesWithoutSharpBends) {
+  const TriMesh wide = shapes::bumped_sphere(4, 0.15, 0.15), tight = shapes::bumped_sphere(4, 0.3, 0.1);
+  for (uint32_t seed : {1u, 2u, 3u}) {
+    const TriMesh noisy_wide = test::add_noise(wide, 0.05, seed),
+                  noisy_tight = test::add_noise(tight, 0.05, seed);
+    EXPECT_EQ(adaptive::curved_shares(noisy_wide, build_adjacency(noisy_wide), {}).sharp, 0.0)
+        << "seed " << seed;
+    EXPECT_EQ(adaptive::curved_shares(noisy_tight, build_adjacency(noisy_tight), {}).sharp, 1.0)
+        << "seed " << seed;
+    const test::WithAndWithout runs =
+        test::run_with_and_without(noisy_wide, &AdaptiveOptions::use_white_share);
+    ASSERT_FALSE(HasFailure());
+    EXPECT_EQ(runs.with.positions, runs.without.positions) << "seed " << seed;
+    EXPECT_LT(mean_normal_error_deg(runs.with, wide), 0.5 * mean_normal_error_deg(noisy_wide, wide))
+        << "seed " << seed;
   }
 }
 
