@@ -34,10 +34,10 @@
 //    target stays); less again on a mesh with sharp bends where the first round's removal along
 //    the normals agrees with its neighbours' (noise taken away leaves a removal that
 //    anticorrelates with its ring's; shape taken away, a bend rounded or a tip sunk, one that
-//    correlates); where the rounds
-//    diverge (their steps grow for five rounds in a row, as on long thin triangles under noise
-//    of about their short side), at the smallest step; and where they drift (the movement grows
-//    at a steady rate after the noise is gone, as the filter facets narrow curved strips), there;
+//    correlates); where the rounds diverge (their steps grow for five rounds in a row, as on
+//    long thin triangles under noise of about their short side), at the smallest step; and where
+//    they drift (the movement grows at a steady rate after the noise is gone, as the filter
+//    facets narrow curved strips), there;
 //  - faces that the noise folded over (a normal turned by more than 90 degrees from the side
 //    its neighbours agree on) are unfolded after the rounds by moving their vertices along the
 //    surface (within the tangent plane, along a crease, not at a corner), which neither the
