@@ -497,7 +497,8 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   // How far the rounds are Taubin's low-pass rather than the bilateral filter (lowpass_round).
   const double lowpass = o.use_curved_lowpass ? scales.lowpass : 0.0;
   std::vector<Vec3> start_normals, lowpassed;
-  const bool white_share = o.use_discrepancy_stop && o.use_white_share;
+  // Without sharp bends the share is 1: no correlation to measure.
+  const bool white_share = o.use_discrepancy_stop && o.use_white_share && scales.sharp > 0.0;
   if (lowpass > 0.0 || white_share) vertex_normals(mesh, adj, setup.geometry, threads, start_normals);
   const MoveMetric metric{&start_normals, lowpass};
   FaceGeometry& g = setup.geometry;
@@ -518,8 +519,8 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
     if (lowpass > 0.0)
       MD_RETURN_IF_ERROR(lowpass_round(before, lowpass, adj, control, team, lowpassed, mesh.positions));
     if (it == 0 && white_share)  // what the first round took says how much of the target is noise
-      target *= 1.0 - scales.sharp * (1.0 - adaptive::white_share_of_target(adaptive::removal_correlation(
-                                                start_positions, mesh.positions, start_normals, adj)));
+      target *= adaptive::white_share_of_target(
+          adaptive::removal_correlation(start_positions, mesh.positions, start_normals, adj), scales.sharp);
     const double moved =
         o.use_discrepancy_stop ? rms_movement(start_positions, mesh.positions, adj, metric) : 0.0;
     const bool reached = o.use_discrepancy_stop && moved >= target;

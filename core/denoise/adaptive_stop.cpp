@@ -83,8 +83,10 @@ namespace {
 constexpr double kNoiseCorrelation = -0.1, kShapeCorrelation = 0.65;
 }  // namespace
 
-double white_share_of_target(double correlation) {
-  return std::clamp((kShapeCorrelation - correlation) / (kShapeCorrelation - kNoiseCorrelation), 0.0, 1.0);
+double white_share_of_target(double correlation, double sharp) {
+  const double share =
+      std::clamp((kShapeCorrelation - correlation) / (kShapeCorrelation - kNoiseCorrelation), 0.0, 1.0);
+  return 1.0 - sharp * (1.0 - share);
 }
 
 namespace {

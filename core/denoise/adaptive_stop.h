@@ -39,9 +39,10 @@ double removal_correlation(const std::vector<Vec3>& from, const std::vector<Vec3
                            const std::vector<Vec3>& normals, const Adjacency& adj);
 
 // The share (0 to 1) of the discrepancy target to keep after a first round whose removal had
-// `correlation` (removal_correlation): 1 where that round took noise alone, less where it also
-// took a shape smooth at the ring's scale (adaptive_stop.cpp says how much).
-double white_share_of_target(double correlation);
+// `correlation` (removal_correlation), on a mesh `sharp` (0 to 1) far with sharp bends
+// (CurvedShares::sharp): 1 where that round took noise alone or the mesh has no sharp bend, less
+// where it also took a shape smooth at the ring's scale (adaptive_stop.cpp says how much).
+double white_share_of_target(double correlation, double sharp);
 
 // Rounds whose steps grow (adaptive_stop.cpp says when).
 class DivergenceWatch {

@@ -61,12 +61,15 @@ TEST(AdaptiveStop, RemovalCorrelationTellsNoiseFromShape) {
   EXPECT_LT(std::abs(of_white), 0.05);
   EXPECT_LT(of_high_pass, -0.15);
   EXPECT_GT(of_smooth, 0.9);
-  EXPECT_GT(adaptive::white_share_of_target(of_white), 0.8);
-  EXPECT_EQ(adaptive::white_share_of_target(of_high_pass), 1.0);
-  EXPECT_EQ(adaptive::white_share_of_target(of_smooth), 0.0);
-  const double halfway = adaptive::white_share_of_target(0.3);
+  EXPECT_GT(adaptive::white_share_of_target(of_white, 1.0), 0.8);
+  EXPECT_EQ(adaptive::white_share_of_target(of_high_pass, 1.0), 1.0);
+  EXPECT_EQ(adaptive::white_share_of_target(of_smooth, 1.0), 0.0);
+  const double halfway = adaptive::white_share_of_target(0.3, 1.0);
   EXPECT_GT(halfway, 0.0);
   EXPECT_LT(halfway, 1.0);
+  // Without sharp bends nothing shrinks; half of them, half of the shrinking.
+  EXPECT_EQ(adaptive::white_share_of_target(of_smooth, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(adaptive::white_share_of_target(of_smooth, 0.5), 0.5);
 }
 
 // The sphere with six tight bumps (2,048 triangles, each bump a grid step wide) at sigma 0.1:
