@@ -178,6 +178,7 @@ void add_ablation_variants(std::vector<std::pair<std::string, Variant>>& variant
       {"adaptive -absorbed-return", &md::AdaptiveOptions::use_absorbed_feature_restore},
       {"adaptive -cutoff", &md::AdaptiveOptions::use_range_cutoff},
       {"adaptive -plane-cut", &md::AdaptiveOptions::use_plane_cut},
+      {"adaptive -fold-sides", &md::AdaptiveOptions::use_fold_sides},
       {"adaptive -boundary", &md::AdaptiveOptions::use_moving_boundary},
       {"adaptive -unfold", &md::AdaptiveOptions::use_fold_repair},
       {"adaptive -volume", &md::AdaptiveOptions::use_volume_correction}};

@@ -208,6 +208,12 @@ std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared
   // (added last).
   add(fold, "sheet folded 45 deg", s::folded_sheet(24, 45), 0.1);
   add(fine, "sphere with six wide bumps, 2,048 triangles", s::bumped_sphere(4, 0.15, 0.15), 0.05);
+
+  // Corner cuts of other sizes (added last): a finer cube cut nearer its corner, whose slanted
+  // creases' band of triangles the fold sides can take for a side, and a coarser one at low
+  // noise, where the input's Hausdorff distance is small beside the corners' rounding.
+  add(corners, "cube 20x20, corner cut at 1.8", s::cut_corner_cube(20, 1.8), 0.1);
+  add(corners, "cube 12x12, corner cut at 2.2", s::cut_corner_cube(12, 2.2), 0.05);
   return cases;
 }
 

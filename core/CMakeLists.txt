@@ -25,6 +25,7 @@ add_library(meshdenoise_core STATIC
   denoise/smoothing_methods.cpp
   denoise/normal_methods.cpp
   denoise/adaptive.cpp
+  denoise/adaptive_folds.cpp
   denoise/adaptive_regime.cpp
   denoise/adaptive_spikes.cpp
   denoise/adaptive_stop.cpp

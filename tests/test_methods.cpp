@@ -209,8 +209,10 @@ TEST(BilateralPass, AFaceOnAPlaneTakesNothingBeyondThePlaneLimit) {
   mesh.positions[lifted].z() += 0.1;  // a grid step is 0.25
   FaceGeometry g;
   compute_face_geometry(mesh, 1, g);
+  std::vector<double> agreement;
+  ring_agreement(ring, g.normals, 0.2, 1, agreement);
   std::vector<uint8_t> on_plane;
-  mark_faces_on_plane(ring, g.normals, 0.2, 0.75, 1, on_plane);
+  mark_faces_on_plane(agreement, 0.75, 1, on_plane);
   for (uint32_t s = adj.face_offsets[lifted]; s < adj.face_offsets[lifted + 1]; ++s)
     EXPECT_EQ(on_plane[adj.face_ids[s]], 0) << "face " << adj.face_ids[s] << " of the bump";
   BilateralBuffers buffers;

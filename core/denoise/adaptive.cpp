@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "denoise/adaptive_folds.h"
 #include "denoise/adaptive_regime.h"
 #include "denoise/adaptive_spikes.h"
 #include "denoise/adaptive_stop.h"
@@ -25,6 +26,7 @@ using adaptive::DivergenceWatch;
 using adaptive::DriftWatch;
 using adaptive::first_and_second_difference_noise;
 using adaptive::land_on_target;
+using adaptive::mark_fold_sides;
 using adaptive::MoveMetric;
 using adaptive::noise_of;
 using adaptive::NoiseEstimates;
@@ -46,8 +48,10 @@ constexpr double kNoiseFloor = 1e-6;
 // bench's cube with a corner cut at 0.1): the planes' faces averaged the band in and rounded
 // the crease, and 18 of 20 draws ended worse than their input. So a pair with a face whose ring
 // agrees with it within the noise cutoff (kPlaneShare of its neighbours or more: a face on a
-// plane) is cut at the noise cutoff alone. Off on curved meshes (coarse ones and smooth ones
-// flat nowhere), whose faces bend from each other by more than the noise (adaptive_regime.h).
+// plane) is cut at the noise cutoff alone, and so is one with a face beside a fold below the
+// floor, half its ring on either side (adaptive_folds.h). Off on curved meshes (coarse ones and
+// smooth ones flat nowhere), whose faces bend from each other by more than the noise
+// (adaptive_regime.h).
 constexpr double kPlaneShare = 0.75;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -438,8 +442,15 @@ class FilterRound {
   void run(const FaceGeometry& g, int team, TriMesh& mesh) {
     normals_ = g.normals;
     next_.resize(normals_.size());
-    if (plane_cut_)
-      mark_faces_on_plane(setup_.ring, normals_, scales_.noise_distance, kPlaneShare, team, on_plane_);
+    if (plane_cut_) {
+      ring_agreement(setup_.ring, normals_, scales_.noise_distance, team, agreement_);
+      mark_faces_on_plane(agreement_, kPlaneShare, team, on_plane_);
+      if (o_.use_fold_sides) {
+        if (input_normals_.empty()) input_normals_ = normals_;  // the first round's
+        mark_fold_sides(setup_.ring, normals_, input_normals_, agreement_, scales_.noise_distance, team,
+                        on_plane_);
+      }
+    }
     for (int p = 0; p < o_.normal_passes; ++p) {
       bilateral_normal_pass(setup_.ring, g, normals_, kernel_, team, normals_, next_, bilateral_);
       normals_.swap(next_);
@@ -454,6 +465,8 @@ class FilterRound {
   void release() {
     std::vector<Vec3>().swap(normals_);
     std::vector<Vec3>().swap(next_);
+    std::vector<Vec3>().swap(input_normals_);
+    std::vector<double>().swap(agreement_);
     bilateral_ = {};
     buffers_ = {};
   }
@@ -465,7 +478,8 @@ class FilterRound {
   BilateralKernel kernel_;
   bool plane_cut_ = false, moving_boundary_ = false;
   std::vector<uint8_t> on_plane_, boundary_, held_;
-  std::vector<Vec3> normals_, next_;
+  std::vector<double> agreement_;
+  std::vector<Vec3> normals_, next_, input_normals_;
   BilateralBuffers bilateral_;
   VertexUpdateBuffers buffers_;
 };

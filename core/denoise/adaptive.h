@@ -97,6 +97,7 @@ struct AdaptiveOptions {
   bool use_absorbed_feature_restore = true;  // false: the residual pass gives back the averaged removal only
   bool use_range_cutoff = true;              // false: every pair weighted by the Gaussians alone
   bool use_plane_cut = true;                 // false: faces on a plane cut at the range cutoff too
+  bool use_fold_sides = true;                // false: a face beside a fold is not on a plane (plane cut on)
   bool use_moving_boundary = true;           // false: every boundary vertex held fixed, as ntf holds it
   bool use_fold_repair = true;               // false: folded faces stay folded
   bool use_volume_correction = true;         // false: no final volume restoration

@@ -77,17 +77,23 @@ double mean_adjacent_centroid_distance(const TriMesh& mesh, const FaceRing& ring
   return count ? sum / static_cast<double>(count) : 1.0;
 }
 
-void mark_faces_on_plane(const FaceRing& ring, const std::vector<Vec3>& normals, double max_distance,
-                         double min_share, int threads, std::vector<uint8_t>& on_plane) {
+void ring_agreement(const FaceRing& ring, const std::vector<Vec3>& normals, double max_distance, int threads,
+                    std::vector<double>& agreement) {
   const double max_sq = max_distance * max_distance;
-  on_plane.resize(normals.size());
+  agreement.resize(normals.size());
   parallel_for(normals.size(), threads, [&](std::size_t f) {
     const uint32_t first = ring.offsets[f], last = ring.offsets[f + 1];
     const auto within = std::count_if(ring.faces.begin() + first, ring.faces.begin() + last, [&](uint32_t h) {
       return (normals[f] - normals[h]).squaredNorm() <= max_sq;
     });
-    on_plane[f] = last > first && static_cast<double>(within) >= min_share * (last - first);
+    agreement[f] = last > first ? static_cast<double>(within) / static_cast<double>(last - first) : 0.0;
   });
+}
+
+void mark_faces_on_plane(const std::vector<double>& agreement, double min_share, int threads,
+                         std::vector<uint8_t>& on_plane) {
+  on_plane.resize(agreement.size());
+  parallel_for(agreement.size(), threads, [&](std::size_t f) { on_plane[f] = agreement[f] >= min_share; });
 }
 
 void bilateral_normal_pass(const FaceRing& ring, const FaceGeometry& g, const std::vector<Vec3>& guide,

@@ -52,10 +52,15 @@ struct BilateralKernel {
   double plane_max_normal_distance = std::numeric_limits<double>::infinity();
 };
 
-// on_plane[f] = 1 where at least `min_share` of f's ring neighbours have normals within
-// `max_distance` of f's: f lies on a plane up to what that distance allows.
-void mark_faces_on_plane(const FaceRing& ring, const std::vector<Vec3>& normals, double max_distance,
-                         double min_share, int threads, std::vector<uint8_t>& on_plane);
+// agreement[f] = the share of f's ring neighbours whose normals lie within `max_distance` of
+// f's (0 for a face without neighbours).
+void ring_agreement(const FaceRing& ring, const std::vector<Vec3>& normals, double max_distance, int threads,
+                    std::vector<double>& agreement);
+
+// on_plane[f] = 1 where agreement[f] >= `min_share`: f lies on a plane up to what the distance
+// of the agreement allows.
+void mark_faces_on_plane(const std::vector<double>& agreement, double min_share, int threads,
+                         std::vector<uint8_t>& on_plane);
 
 // n_f <- normalize(sum_g area_g Ws(|c_f - c_g|) Wr(|guide_f - guide_g|) n_g) over f and its
 // neighbours (Zheng et al. 2011 Eq. 3; with guide = normals it is the plain bilateral filter).

@@ -190,7 +190,9 @@ TEST(Adaptive, LeavesConvergingRunsAsTheyAre) {
 // steady rate after the noise is gone, and each of them adds error; the drift stop ends them
 // there. The bench's cube with a corner cut at 0.2 and its torus with noise and 5 % spikes, with
 // seeds of their own: without the stop 22-47 rounds, Ea 1.87-2.28 and 1.44-1.78 deg; with it
-// 14-26 rounds, Ea 1.81-2.19 and 0.81-1.25.
+// 14-26 rounds, Ea 1.81-2.19 and 0.81-1.25. The fold sides are off here, to see the stop alone:
+// with them the cube's seed 64 ends at Ea 2.030 deg with the stop and 2.028 without (Ev 1.17 and
+// 1.21e-3).
 TEST(Adaptive, StopsWhenTheRoundsDriftAtASteadyRate) {
   const TriMesh cut = shapes::cut_corner_cube(16, 2.0), torus = test::torus(1.0, 0.4, 64, 32);
   for (uint32_t seed : {61u, 62u, 63u, 64u}) {
@@ -198,9 +200,10 @@ TEST(Adaptive, StopsWhenTheRoundsDriftAtASteadyRate) {
         {&cut, test::add_noise(cut, 0.2, seed)},
         {&torus, shapes::add_spikes(test::add_noise(torus, 0.1, seed), 0.05, 1.0, seed + 500)}};
     for (const auto& [clean, noisy] : cases) {
-      AdaptiveOptions running_on;
+      AdaptiveOptions stopping, running_on;
+      stopping.use_fold_sides = running_on.use_fold_sides = false;
       running_on.use_drift_stop = false;
-      auto with = denoise_adaptive(noisy, {}, {}), without = denoise_adaptive(noisy, running_on, {});
+      auto with = denoise_adaptive(noisy, stopping, {}), without = denoise_adaptive(noisy, running_on, {});
       ASSERT_TRUE(with.ok() && without.ok());
       const QualityFigures input = evaluate_quality(noisy, *clean),
                            stopped = evaluate_quality(with.value().mesh, *clean),

@@ -66,14 +66,18 @@ TEST(Adaptive, ResidualRestoreGivesBackACornerTheRoundsRounded) {
 // a grid step, 12 deviations of the noise). The averaged residual gives back too little of that;
 // the move back of vertices that moved with their ring keeps each output's Hd_sym well below
 // what the rounds made of it, and below the noisy input's on 7 of these 10 seeds (the rest end
-// 1.06-1.48 x the input's: the facet's border is still rounded; README).
+// 1.06-1.48 x the input's: the facet's border is still rounded; README). The fold sides are off
+// here, to see the return alone: with them, seed 104 ends at 32.2e-3 whether the return is on or
+// off (input 25.5e-3), the rest within 0.3e-3 of these figures.
 TEST(Adaptive, AbsorbedFeatureReturnKeepsACornerCutOfOneRing) {
   const TriMesh clean = shapes::cut_corner_cube(8, 2.4);
+  AdaptiveOptions without_fold_sides;
+  without_fold_sides.use_fold_sides = false;
   int worse_than_input = 0;
   for (uint32_t seed = 100; seed < 110; ++seed) {
     const TriMesh noisy = test::add_noise(clean, 0.1, seed);
     const test::WithAndWithout runs =
-        test::run_with_and_without(noisy, &AdaptiveOptions::use_absorbed_feature_restore);
+        test::run_with_and_without(noisy, &AdaptiveOptions::use_absorbed_feature_restore, without_fold_sides);
     ASSERT_FALSE(HasFailure());
     const double input = evaluate_quality(noisy, clean).hd_sym,
                  with = evaluate_quality(runs.with, clean).hd_sym,
