@@ -8,10 +8,10 @@ namespace adaptive {
 namespace {
 
 // The shares and ratios of the rule in adaptive_folds.h.
-constexpr double kSideShare = 0.5;    // of a ring that agrees with its face, on either side
-constexpr int kMinOthers = 3;         // faces of the other side in the ring
-constexpr double kLeastBend = 1.5;    // noise distances between the two sides' normals
-constexpr double kInputRatio = 0.5;   // distance to its own side over that to the other, in the input
+constexpr double kSideShare = 0.5;      // of a ring that agrees with its face, on either side
+constexpr int kMinOthers = 3;           // faces of the other side in the ring
+constexpr double kLeastBend = 1.5;      // noise distances between the two sides' normals
+constexpr double kInputRatio = 0.5;     // distance to its own side over that to the other, in the input
 constexpr double kOthersPassing = 0.5;  // share of the other side that came in on it
 
 // The normals of f's ring split at the noise distance from f's: f's side (f included) and the
@@ -56,11 +56,12 @@ bool on_fold_side(std::size_t f, const FaceRing& ring, const std::vector<Vec3>& 
 
 }  // namespace
 
-void mark_fold_sides(const FaceRing& ring, const std::vector<Vec3>& normals, const std::vector<Vec3>& input_normals,
-                     const std::vector<double>& agreement, double noise_distance, int threads,
-                     std::vector<uint8_t>& on_plane) {
+void mark_fold_sides(const FaceRing& ring, const std::vector<Vec3>& normals,
+                     const std::vector<Vec3>& input_normals, const std::vector<double>& agreement,
+                     double noise_distance, int threads, std::vector<uint8_t>& on_plane) {
   parallel_for(normals.size(), threads, [&](std::size_t f) {
-    if (!on_plane[f] && on_fold_side(f, ring, normals, input_normals, agreement, noise_distance)) on_plane[f] = 1;
+    if (!on_plane[f] && on_fold_side(f, ring, normals, input_normals, agreement, noise_distance))
+      on_plane[f] = 1;
   });
 }
 

@@ -25,9 +25,9 @@ namespace adaptive {
 //    were there in the input, and the rounds did not make them by pulling the band of triangles
 //    that a crease crossing the mesh's edges at a slant bends between two planes onto one side.
 // Each face writes only its own mark.
-void mark_fold_sides(const FaceRing& ring, const std::vector<Vec3>& normals, const std::vector<Vec3>& input_normals,
-                     const std::vector<double>& agreement, double noise_distance, int threads,
-                     std::vector<uint8_t>& on_plane);
+void mark_fold_sides(const FaceRing& ring, const std::vector<Vec3>& normals,
+                     const std::vector<Vec3>& input_normals, const std::vector<double>& agreement,
+                     double noise_distance, int threads, std::vector<uint8_t>& on_plane);
 
 }  // namespace adaptive
 }  // namespace md

@@ -22,7 +22,8 @@ constexpr double kNoiseDistance = 0.2;  // normals this close agree (a bend of 1
 struct Marks {
   std::vector<uint8_t> plane, with_folds;
 };
-Marks marks_of(const TriMesh& sheet, const std::vector<Vec3>& normals, const std::vector<Vec3>& input_normals) {
+Marks marks_of(const TriMesh& sheet, const std::vector<Vec3>& normals,
+               const std::vector<Vec3>& input_normals) {
   const Adjacency adj = build_adjacency(sheet);
   const FaceRing ring = build_face_ring(sheet, adj);
   std::vector<double> agreement;
