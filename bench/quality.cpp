@@ -176,6 +176,7 @@ void add_ablation_variants(std::vector<std::pair<std::string, Variant>>& variant
       {"adaptive -spikes", &md::AdaptiveOptions::use_spike_removal},
       {"adaptive -residual", &md::AdaptiveOptions::use_residual_restore},
       {"adaptive -absorbed-return", &md::AdaptiveOptions::use_absorbed_feature_restore},
+      {"adaptive -lone-return", &md::AdaptiveOptions::use_lone_move_return},
       {"adaptive -cutoff", &md::AdaptiveOptions::use_range_cutoff},
       {"adaptive -plane-cut", &md::AdaptiveOptions::use_plane_cut},
       {"adaptive -fold-sides", &md::AdaptiveOptions::use_fold_sides},

@@ -193,12 +193,28 @@ constexpr double kFaithfulSigmas = 2.5;
 // output's offset no case of the corpus changes.
 constexpr double kTipSigmas = 3.0;
 
-// Per vertex, the move back when it moved with a feature of its ring (above), else zero. The
-// move is along the whole displacement, not the normal: the rounds take such a vertex along the
-// surface as much as across it (with one seed, the corner cut's centre moved 12.6 deviations,
-// 1.3 of them along its output normal). `to` holds the positions after the rounds.
+// A vertex that moved alone, its ring staying, by more than this many deviations: further than
+// noise along the normal puts a vertex (beyond 4 deviations once in 16,000), unless it was an
+// outlier the noise put off its ring. Such are the vertices beside a crease that crosses the
+// mesh's triangles at a slant, which the rounds take 7-8 deviations along the surface onto the
+// crease line (the bench's cube of 20 cut at 1.8 at 0.1: outputs worse than their input on 16 of
+// 20 draws, crease error); they are moved back to that distance: 4 of 20. At 3.5: 0 of 20, but
+// the plain cubes' Hd_sym up by half (isotropic noise moves a crease vertex across the crease by
+// more); 4.5, 10 of 20 (README "The adaptive method", step 5).
+constexpr double kLoneSigmas = 4.0;
+
+// What the return of absorbed features moves back (AdaptiveOptions).
+struct ReturnParts {
+  bool absorbed_features = true;  // moves shared with the ring, beyond kFaithfulSigmas
+  bool lone_moves = true;         // moves the ring did not share, beyond kLoneSigmas
+};
+
+// Per vertex, the move back when it moved with a feature of its ring or alone (above), else
+// zero. The move is along the whole displacement, not the normal: the rounds take such a vertex
+// along the surface as much as across it (with one seed, the corner cut's centre moved 12.6
+// deviations, 1.3 of them along its output normal). `to` holds the positions after the rounds.
 Vec3 absorbed_feature_return(const std::vector<Vec3>& from, const std::vector<Vec3>& to, const Adjacency& adj,
-                             double noise, std::size_t v) {
+                             double noise, const ReturnParts& parts, std::size_t v) {
   const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
   const Vec3 removed = from[v] - to[v];
   const double length = removed.norm(), bound = kFaithfulSigmas * noise;
@@ -213,13 +229,20 @@ Vec3 absorbed_feature_return(const std::vector<Vec3>& from, const std::vector<Ve
   }
   const double count = static_cast<double>(e - b);
   ring /= count;
-  // The ring moved the same way, by more than averaged noise explains.
-  if (ring <= kResidualSigmas * noise / std::sqrt(count)) return Vec3::Zero();
+  // The ring moved the same way, by more than averaged noise explains; or the vertex alone,
+  // further than noise explains.
+  double kept = bound;
+  if (ring <= kResidualSigmas * noise / std::sqrt(count)) {
+    kept = kLoneSigmas * noise;
+    if (!parts.lone_moves || length <= kept) return Vec3::Zero();
+  } else if (!parts.absorbed_features) {
+    return Vec3::Zero();
+  }
   // An outlier the noise put off its ring, taken back towards it, is the filter's job; a tip
   // still off its ring after the rounds is not.
   const double offset_in = direction.dot(from[v] - centre / count), offset_out = offset_in - (length - ring);
   if (offset_in > bound && offset_out <= kTipSigmas * noise) return Vec3::Zero();
-  return (length - bound) * direction;
+  return (length - kept) * direction;
 }
 
 // Gives back what the filter removed beyond what the noise explains: the removed offsets along
@@ -229,8 +252,9 @@ Vec3 absorbed_feature_return(const std::vector<Vec3>& from, const std::vector<Ve
 // with an absorbed feature (absorbed_feature_return); `share` of it, the rest of the rounds being
 // Taubin's low-pass (lowpass_round). `g` is scratch (the mesh's face geometry is computed into it).
 void restore_structured_residual(const std::vector<Vec3>& from, const Adjacency& adj, double noise,
-                                 double share, bool absorbed_features, int threads, FaceGeometry& g,
+                                 double share, const ReturnParts& parts, int threads, FaceGeometry& g,
                                  TriMesh& mesh) {
+  const bool absorbed_features = parts.absorbed_features || parts.lone_moves;
   compute_face_geometry(mesh, threads, g);
   std::vector<Vec3> normals;
   vertex_normals(mesh, adj, g, threads, normals);
@@ -249,7 +273,7 @@ void restore_structured_residual(const std::vector<Vec3>& from, const Adjacency&
     const double threshold = kResidualSigmas * noise * gains[v], x = removed[v];
     const double back = x > threshold ? x - threshold : (x < -threshold ? x + threshold : 0.0);
     const Vec3 feature =
-        absorbed_features ? absorbed_feature_return(from, rounds, adj, noise, v) : Vec3::Zero();
+        absorbed_features ? absorbed_feature_return(from, rounds, adj, noise, parts, v) : Vec3::Zero();
     mesh.positions[v] += share * (feature.squaredNorm() > back * back ? feature : Vec3(back * normals[v]));
   });
 }
@@ -559,8 +583,8 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
   if (control.cancelled()) return Cancelled();
   if (o.use_fold_repair) unfold_faces(adj, setup.ring, threads, g, mesh);
   if (o.use_residual_restore && lowpass < 1.0)
-    restore_structured_residual(start_positions, adj, noise, 1.0 - lowpass, o.use_absorbed_feature_restore,
-                                threads, g, mesh);
+    restore_structured_residual(start_positions, adj, noise, 1.0 - lowpass,
+                                {o.use_absorbed_feature_restore, o.use_lone_move_return}, threads, g, mesh);
   if (o.use_volume_correction && is_closed(adj)) restore_volume(mesh, adj, input_volume, threads);
   return finish_result(std::move(mesh), std::move(convergence), since(start));
 }

@@ -47,7 +47,8 @@
 //    along the normals, averaged over the 1-ring, beyond 2.25 x what averaged noise would leave
 //    (the filter's shrinkage of detail and features is smooth, noise is not); and a vertex that
 //    moved with its ring by more than 2.5 x the noise, not as an outlier taken back to its ring,
-//    is moved back to that distance (a small feature the rounds absorbed into a corner, or a tip);
+//    is moved back to that distance (a small feature the rounds absorbed into a corner, or a tip),
+//    and so is one that moved alone by more than 4 x, further than the noise puts a vertex;
 //    by the filter's share of the rounds (after Taubin's pairs it gave noise back: the corpus
 //    torus at 0.1, Ea 1.06 -> 1.45 deg);
 //  - on a closed mesh the enclosed volume of the input is restored by one common offset along
@@ -95,12 +96,13 @@ struct AdaptiveOptions {
   bool use_spike_removal = true;     // false: no impulse pre-pass
   bool use_residual_restore = true;  // false: keep all the filter removed
   bool use_absorbed_feature_restore = true;  // false: the residual pass gives back the averaged removal only
-  bool use_range_cutoff = true;              // false: every pair weighted by the Gaussians alone
-  bool use_plane_cut = true;                 // false: faces on a plane cut at the range cutoff too
-  bool use_fold_sides = true;                // false: a face beside a fold is not on a plane (plane cut on)
-  bool use_moving_boundary = true;           // false: every boundary vertex held fixed, as ntf holds it
-  bool use_fold_repair = true;               // false: folded faces stay folded
-  bool use_volume_correction = true;         // false: no final volume restoration
+  bool use_lone_move_return = true;   // false: a vertex that moved alone, beyond the noise, keeps its move
+  bool use_range_cutoff = true;       // false: every pair weighted by the Gaussians alone
+  bool use_plane_cut = true;          // false: faces on a plane cut at the range cutoff too
+  bool use_fold_sides = true;         // false: a face beside a fold is not on a plane (plane cut on)
+  bool use_moving_boundary = true;    // false: every boundary vertex held fixed, as ntf holds it
+  bool use_fold_repair = true;        // false: folded faces stay folded
+  bool use_volume_correction = true;  // false: no final volume restoration
 };
 
 // Robust estimate of the noise along the normal, in length units. Two estimates, each the

@@ -17,16 +17,19 @@ namespace {
 // and these seeds ended with a crease error above the noisy input's (6.37 / 6.54 / 6.88 deg
 // against 5.97 / 5.87 / 5.74); with it every figure ends below the input's and below the run
 // without it (over seeds 40-59: Ea 1.38 -> 1.01 deg, Hd_sym 10.66 -> 8.05e-3). The fold sides
-// are off here, to see the cut alone: they take some of this band for the side of a fold, and
-// seed 46 ends at a crease error of 6.00 deg with them (test_adaptive_fold_sides.cpp).
+// and the return of lone moves are off here, to see the cut alone: the fold sides take some of
+// this band for the side of a fold (seed 46 ends at a crease error of 6.00 deg with them alone,
+// test_adaptive_fold_sides.cpp), and the lone moves' return keeps the band too (seed 46 without
+// the cut: 5.92 deg).
 TEST(Adaptive, PlaneCutKeepsACreaseThatCrossesTheTriangles) {
   const TriMesh clean = shapes::cut_corner_cube(16, 2.0);
-  AdaptiveOptions without_fold_sides;
-  without_fold_sides.use_fold_sides = false;
+  AdaptiveOptions the_cut_alone;
+  the_cut_alone.use_fold_sides = false;
+  the_cut_alone.use_lone_move_return = false;
   for (uint32_t seed : {46u, 47u, 48u}) {
     const TriMesh noisy = test::add_noise(clean, 0.1, seed);
     const test::WithAndWithout runs =
-        test::run_with_and_without(noisy, &AdaptiveOptions::use_plane_cut, without_fold_sides);
+        test::run_with_and_without(noisy, &AdaptiveOptions::use_plane_cut, the_cut_alone);
     const QualityFigures input = evaluate_quality(noisy, clean), with = evaluate_quality(runs.with, clean),
                          without = evaluate_quality(runs.without, clean);
     EXPECT_GT(without.crease_mae_deg, input.crease_mae_deg) << "seed " << seed;

@@ -66,18 +66,20 @@ TEST(Adaptive, ResidualRestoreGivesBackACornerTheRoundsRounded) {
 // a grid step, 12 deviations of the noise). The averaged residual gives back too little of that;
 // the move back of vertices that moved with their ring keeps each output's Hd_sym well below
 // what the rounds made of it, and below the noisy input's on 7 of these 10 seeds (the rest end
-// 1.06-1.48 x the input's: the facet's border is still rounded; README). The fold sides are off
-// here, to see the return alone: with them, seed 104 ends at 32.2e-3 whether the return is on or
-// off (input 25.5e-3), the rest within 0.3e-3 of these figures.
+// 1.06-1.48 x the input's: the facet's border is still rounded; README). The fold sides and the
+// return of lone moves are off here, to see this return alone: with the fold sides, seed 104
+// ends at 32.2e-3 whether the return is on or off (input 25.5e-3), the rest within 0.3e-3 of
+// these figures; with the lone moves, seed 109 ends at 17.39e-3 (input 17.28e-3; 17.09 without).
 TEST(Adaptive, AbsorbedFeatureReturnKeepsACornerCutOfOneRing) {
   const TriMesh clean = shapes::cut_corner_cube(8, 2.4);
-  AdaptiveOptions without_fold_sides;
-  without_fold_sides.use_fold_sides = false;
+  AdaptiveOptions this_return_alone;
+  this_return_alone.use_fold_sides = false;
+  this_return_alone.use_lone_move_return = false;
   int worse_than_input = 0;
   for (uint32_t seed = 100; seed < 110; ++seed) {
     const TriMesh noisy = test::add_noise(clean, 0.1, seed);
     const test::WithAndWithout runs =
-        test::run_with_and_without(noisy, &AdaptiveOptions::use_absorbed_feature_restore, without_fold_sides);
+        test::run_with_and_without(noisy, &AdaptiveOptions::use_absorbed_feature_restore, this_return_alone);
     ASSERT_FALSE(HasFailure());
     const double input = evaluate_quality(noisy, clean).hd_sym,
                  with = evaluate_quality(runs.with, clean).hd_sym,
@@ -158,6 +160,39 @@ TEST(Adaptive, ResidualRestoreGivesNoNoiseBackOnFlatFaces) {
   const double noise = test::normal_part_of_noise(clean, 0.2);
   EXPECT_LT(test::rms_distance(runs.with, runs.without), 0.05 * noise);
   EXPECT_LT(evaluate_quality(runs.with, clean).ea_deg, evaluate_quality(runs.without, clean).ea_deg + 0.05);
+}
+
+// A cube of 20 per side with the corner x + y + z > 1.8 cut off, at 0.1: the rounds take the
+// vertices beside the cut's slanted creases 7-8 deviations along the surface onto the crease line,
+// their rings staying, and the crease error ends above the input's (these seeds: 6.76 / 6.98 /
+// 6.25 deg against 6.13 / 6.44 / 5.76). Moved back to 4 deviations, it ends below (5.96 / 6.13 /
+// 5.71), and so do Ea and Hd_sym.
+TEST(Adaptive, LoneMoveReturnKeepsTheBandOfASlantedCrease) {
+  const TriMesh clean = shapes::cut_corner_cube(20, 1.8);
+  for (uint32_t seed : {80u, 82u, 83u}) {
+    const TriMesh noisy = test::add_noise(clean, 0.1, seed);
+    const test::WithAndWithout runs =
+        test::run_with_and_without(noisy, &AdaptiveOptions::use_lone_move_return);
+    const QualityFigures input = evaluate_quality(noisy, clean), with = evaluate_quality(runs.with, clean),
+                         without = evaluate_quality(runs.without, clean);
+    EXPECT_GT(without.crease_mae_deg, input.crease_mae_deg) << "seed " << seed;
+    EXPECT_LT(with.crease_mae_deg, input.crease_mae_deg) << "seed " << seed;
+    EXPECT_LT(with.ea_deg, without.ea_deg) << "seed " << seed;
+    EXPECT_LT(with.hd_sym, input.hd_sym) << "seed " << seed;
+  }
+}
+
+// Noise along the normal moves no vertex beyond 4 deviations alone, so on plain cubes with it
+// the return of lone moves changes nothing, bit for bit.
+TEST(Adaptive, LoneMoveReturnLeavesNoiseAlongTheNormal) {
+  for (int n : {12, 16}) {
+    for (uint32_t seed : {90u, 91u, 92u}) {
+      const TriMesh noisy = shapes::add_normal_noise(test::grid_cube(n), 0.1, seed);
+      const test::WithAndWithout runs =
+          test::run_with_and_without(noisy, &AdaptiveOptions::use_lone_move_return);
+      EXPECT_EQ(runs.with.positions, runs.without.positions) << n << " per side, seed " << seed;
+    }
+  }
 }
 
 }  // namespace
