@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "denoise/adaptive.h"
+#include "eval/metrics.h"
 #include "helpers.h"
 
 namespace md::test {
@@ -36,6 +37,19 @@ inline WithAndWithout run_with_and_without(const TriMesh& input, bool AdaptiveOp
   EXPECT_TRUE(b.ok()) << b.status().message();
   if (!a.ok() || !b.ok()) return {};
   return {std::move(a).value().mesh, std::move(b).value().mesh};
+}
+
+// The quality figures, against `clean`, of the noisy input and of both runs of
+// run_with_and_without.
+struct QualityWithAndWithout {
+  QualityFigures input, with, without;
+};
+inline QualityWithAndWithout quality_with_and_without(const TriMesh& clean, const TriMesh& noisy,
+                                                      bool AdaptiveOptions::*part,
+                                                      const AdaptiveOptions& options = {}) {
+  const WithAndWithout runs = run_with_and_without(noisy, part, options);
+  return {evaluate_quality(noisy, clean), evaluate_quality(runs.with, clean),
+          evaluate_quality(runs.without, clean)};
 }
 
 }  // namespace md::test

@@ -101,9 +101,8 @@ TEST(Adaptive, FoldSidesKeepAFoldBelowTheRangeCutoff) {
   const TriMesh clean = shapes::folded_sheet(24, 45);
   for (uint32_t seed : {71u, 72u, 73u}) {
     const TriMesh noisy = test::add_noise(clean, 0.1, seed);
-    const test::WithAndWithout runs = test::run_with_and_without(noisy, &AdaptiveOptions::use_fold_sides);
-    const QualityFigures input = evaluate_quality(noisy, clean), with = evaluate_quality(runs.with, clean),
-                         without = evaluate_quality(runs.without, clean);
+    const auto [input, with, without] =
+        test::quality_with_and_without(clean, noisy, &AdaptiveOptions::use_fold_sides);
     EXPECT_GT(without.crease_mae_deg, input.crease_mae_deg) << "seed " << seed;
     EXPECT_LT(with.crease_mae_deg, input.crease_mae_deg) << "seed " << seed;
     EXPECT_LT(with.ea_deg, input.ea_deg) << "seed " << seed;

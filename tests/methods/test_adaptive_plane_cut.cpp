@@ -28,10 +28,8 @@ TEST(Adaptive, PlaneCutKeepsACreaseThatCrossesTheTriangles) {
   the_cut_alone.use_lone_move_return = false;
   for (uint32_t seed : {46u, 47u, 48u}) {
     const TriMesh noisy = test::add_noise(clean, 0.1, seed);
-    const test::WithAndWithout runs =
-        test::run_with_and_without(noisy, &AdaptiveOptions::use_plane_cut, the_cut_alone);
-    const QualityFigures input = evaluate_quality(noisy, clean), with = evaluate_quality(runs.with, clean),
-                         without = evaluate_quality(runs.without, clean);
+    const auto [input, with, without] =
+        test::quality_with_and_without(clean, noisy, &AdaptiveOptions::use_plane_cut, the_cut_alone);
     EXPECT_GT(without.crease_mae_deg, input.crease_mae_deg) << "seed " << seed;
     EXPECT_LT(with.crease_mae_deg, input.crease_mae_deg) << "seed " << seed;
     EXPECT_LT(with.hd_sym, input.hd_sym) << "seed " << seed;

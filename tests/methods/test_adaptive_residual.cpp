@@ -171,10 +171,8 @@ TEST(Adaptive, LoneMoveReturnKeepsTheBandOfASlantedCrease) {
   const TriMesh clean = shapes::cut_corner_cube(20, 1.8);
   for (uint32_t seed : {80u, 82u, 83u}) {
     const TriMesh noisy = test::add_noise(clean, 0.1, seed);
-    const test::WithAndWithout runs =
-        test::run_with_and_without(noisy, &AdaptiveOptions::use_lone_move_return);
-    const QualityFigures input = evaluate_quality(noisy, clean), with = evaluate_quality(runs.with, clean),
-                         without = evaluate_quality(runs.without, clean);
+    const auto [input, with, without] =
+        test::quality_with_and_without(clean, noisy, &AdaptiveOptions::use_lone_move_return);
     EXPECT_GT(without.crease_mae_deg, input.crease_mae_deg) << "seed " << seed;
     EXPECT_LT(with.crease_mae_deg, input.crease_mae_deg) << "seed " << seed;
     EXPECT_LT(with.ea_deg, without.ea_deg) << "seed " << seed;
