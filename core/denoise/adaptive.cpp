@@ -196,11 +196,11 @@ constexpr double kTipSigmas = 3.0;
 // A vertex that moved alone, its ring staying, by more than this many deviations: further than
 // noise along the normal puts a vertex (beyond 4 deviations once in 16,000), unless it was an
 // outlier the noise put off its ring. Such are the vertices beside a crease that crosses the
-// mesh's triangles at a slant, which the rounds take 7-8 deviations along the surface onto the
-// crease line (the bench's cube of 20 cut at 1.8 at 0.1: outputs worse than their input on 16 of
-// 20 draws, crease error); they are moved back to that distance: 4 of 20. At 3.5: 0 of 20, but
+// mesh's triangles at a slant, which the rounds take up to 8 deviations along the surface onto
+// the crease line (the bench's cube of 20 cut at 1.8 at 0.1: outputs worse than their input on 16
+// of 20 draws, crease error); they are moved back to that distance: 4 of 20. At 3.5: 0 of 20, but
 // the plain cubes' Hd_sym up by half (isotropic noise moves a crease vertex across the crease by
-// more); 4.5, 10 of 20 (README "The adaptive method", step 5).
+// more); 4.5, 9 of 20 (README "The adaptive method", step 5).
 constexpr double kLoneSigmas = 4.0;
 
 // What the return of absorbed features moves back (AdaptiveOptions).
@@ -249,12 +249,13 @@ Vec3 absorbed_feature_return(const std::vector<Vec3>& from, const std::vector<Ve
 // the output's normals, averaged (noise averages out, the filter's smooth shrinkage of detail
 // and features does not), soft-thresholded at kResidualSigmas x the deviation averaged noise of
 // the estimated size would keep; or, where that is more, the move back of a vertex that moved
-// with an absorbed feature (absorbed_feature_return); `share` of it, the rest of the rounds being
-// Taubin's low-pass (lowpass_round). `g` is scratch (the mesh's face geometry is computed into it).
+// with an absorbed feature or alone (absorbed_feature_return); `share` of it, the rest of the
+// rounds being Taubin's low-pass (lowpass_round). `g` is scratch (the mesh's face geometry is
+// computed into it).
 void restore_structured_residual(const std::vector<Vec3>& from, const Adjacency& adj, double noise,
                                  double share, const ReturnParts& parts, int threads, FaceGeometry& g,
                                  TriMesh& mesh) {
-  const bool absorbed_features = parts.absorbed_features || parts.lone_moves;
+  const bool any_return = parts.absorbed_features || parts.lone_moves;
   compute_face_geometry(mesh, threads, g);
   std::vector<Vec3> normals;
   vertex_normals(mesh, adj, g, threads, normals);
@@ -266,14 +267,13 @@ void restore_structured_residual(const std::vector<Vec3>& from, const Adjacency&
     removed.swap(averaged);
   }
   const std::vector<double> gains = averaging_gains(adj, threads);
-  const std::vector<Vec3> rounds =
-      absorbed_features ? mesh.positions : std::vector<Vec3>();  // read, not written
+  const std::vector<Vec3> rounds = any_return ? mesh.positions : std::vector<Vec3>();  // read, not written
   parallel_for(removed.size(), threads, [&](std::size_t v) {
     if (adj.fixed[v]) return;
     const double threshold = kResidualSigmas * noise * gains[v], x = removed[v];
     const double back = x > threshold ? x - threshold : (x < -threshold ? x + threshold : 0.0);
     const Vec3 feature =
-        absorbed_features ? absorbed_feature_return(from, rounds, adj, noise, parts, v) : Vec3::Zero();
+        any_return ? absorbed_feature_return(from, rounds, adj, noise, parts, v) : Vec3::Zero();
     mesh.positions[v] += share * (feature.squaredNorm() > back * back ? feature : Vec3(back * normals[v]));
   });
 }
