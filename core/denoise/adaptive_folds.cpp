@@ -24,6 +24,7 @@ struct RingSides {
 bool on_fold_side(std::size_t f, const FaceRing& ring, const std::vector<Vec3>& normals,
                   const std::vector<Vec3>& input_normals, const std::vector<double>& agreement,
                   double noise_distance) {
+  if (agreement[f] < kSideShare) return false;  // most faces off a plane: no pass over the ring
   const double max_sq = noise_distance * noise_distance;
   const uint32_t first = ring.offsets[f], last = ring.offsets[f + 1];
   auto agrees = [&](uint32_t h) { return (normals[f] - normals[h]).squaredNorm() <= max_sq; };
@@ -38,7 +39,7 @@ bool on_fold_side(std::size_t f, const FaceRing& ring, const std::vector<Vec3>& 
       ++sides.others;
     }
   }
-  if (sides.others < kMinOthers || agreement[f] < kSideShare) return false;
+  if (sides.others < kMinOthers) return false;
   const Vec3 own = sides.own.normalized(), other = sides.other.normalized();
   if ((other - normals[f]).norm() <= kLeastBend * noise_distance) return false;
   const Vec3& came_in = input_normals[f];
