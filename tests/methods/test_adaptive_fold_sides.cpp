@@ -18,20 +18,20 @@ namespace {
 constexpr double kNoiseDistance = 0.2;  // normals this close agree (a bend of 11.5 degrees)
 
 // The marks of the plane cut (kPlaneShare 0.75) and of the fold sides on a sheet with the face
-// normals `normals`, which came in as `input_normals`.
+// normals `normals`, which came in as `input_normals`, at the noise distance `noise_distance`.
 struct Marks {
   std::vector<uint8_t> plane, with_folds;
 };
-Marks marks_of(const TriMesh& sheet, const std::vector<Vec3>& normals,
-               const std::vector<Vec3>& input_normals) {
+Marks marks_of(const TriMesh& sheet, const std::vector<Vec3>& normals, const std::vector<Vec3>& input_normals,
+               double noise_distance = kNoiseDistance) {
   const Adjacency adj = build_adjacency(sheet);
   const FaceRing ring = build_face_ring(sheet, adj);
   std::vector<double> agreement;
-  ring_agreement(ring, normals, kNoiseDistance, 1, agreement);
+  ring_agreement(ring, normals, noise_distance, 1, agreement);
   Marks marks;
   mark_faces_on_plane(agreement, 0.75, 1, marks.plane);
   marks.with_folds = marks.plane;
-  adaptive::mark_fold_sides(ring, normals, input_normals, agreement, kNoiseDistance, 1, marks.with_folds);
+  adaptive::mark_fold_sides(ring, normals, input_normals, agreement, noise_distance, 1, marks.with_folds);
   return marks;
 }
 
@@ -68,10 +68,14 @@ TEST(AdaptiveFolds, TheSidesOfAFoldAlongTheEdgesAreHeldToThemselves) {
 }
 
 // The same normals now, but the other side came in halfway between the two: the band of
-// triangles a slanted crease bends, which the rounds pulled onto one side. It is not a side.
+// triangles a slanted crease bends, which the rounds pulled onto one side. It is not a side,
+// though the same normals, come in as they are, are.
 TEST(AdaptiveFolds, ABandTheRoundsPulledOntoOneSideIsNotASide) {
   const TriMesh sheet = shapes::folded_sheet(12, 45);
   const std::vector<Vec3> normals = face_normals(sheet);
+  const Marks as_they_came = marks_of(sheet, normals, normals);
+  ASSERT_NE(as_they_came.with_folds, as_they_came.plane)
+      << "the fold's sides are not marked: the test shows nothing";
   std::vector<Vec3> input = normals;
   const Vec3 flat(0, 0, 1);
   for (uint32_t f = 0; f < sheet.face_count(); ++f)
@@ -82,10 +86,13 @@ TEST(AdaptiveFolds, ABandTheRoundsPulledOntoOneSideIsNotASide) {
 }
 
 // A bend of 17 degrees (a normal difference of 0.30, under 1.5 noise distances) is one the
-// noise can put between faces: no face beside it is taken for a side.
+// noise can put between faces: no face beside it is taken for a side. At a noise distance of
+// 0.15 (1.5 of them 0.225) the same bend is a fold.
 TEST(AdaptiveFolds, ABendTheNoiseCouldMakeIsNoFold) {
   const TriMesh sheet = shapes::folded_sheet(12, 17);
   const std::vector<Vec3> normals = face_normals(sheet);
+  const Marks at_less_noise = marks_of(sheet, normals, normals, 0.15);
+  ASSERT_NE(at_less_noise.with_folds, at_less_noise.plane) << "no fold at less noise: the test shows nothing";
   const Marks marks = marks_of(sheet, normals, normals);
   int off_plane = 0;
   for (uint32_t f : faces_on_the_fold(sheet)) off_plane += !marks.plane[f];
