@@ -170,6 +170,7 @@ void add_ablation_variants(std::vector<std::pair<std::string, Variant>>& variant
       {"adaptive -smooth-shapes", &md::AdaptiveOptions::use_smooth_shapes},
       {"adaptive -widened-cutoff", &md::AdaptiveOptions::use_widened_cutoff},
       {"adaptive -curved-lowpass", &md::AdaptiveOptions::use_curved_lowpass},
+      {"adaptive -crease-lines", &md::AdaptiveOptions::use_crease_lines},
       {"adaptive -divergence-stop", &md::AdaptiveOptions::use_divergence_stop},
       {"adaptive -drift-stop", &md::AdaptiveOptions::use_drift_stop},
       {"adaptive -second-difference", &md::AdaptiveOptions::use_second_difference_noise},

@@ -214,6 +214,10 @@ std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared
   // noise, where the input's Hausdorff distance is small beside the corners' rounding.
   add(corners, "cube 20x20, corner cut at 1.8", s::cut_corner_cube(20, 1.8), 0.1);
   add(corners, "cube 12x12, corner cut at 2.2", s::cut_corner_cube(12, 2.2), 0.05);
+
+  // A capped cylinder with more rings than the 7.6:1 one (added last): bent 15 degrees between
+  // faces around, with too few crease edges to tell it from a coarse organic mesh but for its rims.
+  add(thin, "capped cylinder 24 x 12, 3:1 triangles", s::capped_cylinder(24, 12, 1.0), 0.1);
   return cases;
 }
 

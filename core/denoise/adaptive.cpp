@@ -422,7 +422,7 @@ StatusOr<RunScales> measure_scales(const TriMesh& input, const AdaptiveOptions& 
   // Measured for the plane cut too, which stands only on meshes that are not curved, and for the
   // white share, which stands only on meshes with sharp bends.
   if (o.use_curved_range || o.use_plane_cut || o.use_curved_lowpass || o.use_white_share) {
-    const CurvedShares shares = curved_shares(input, setup.adj, control);
+    const CurvedShares shares = curved_shares(input, setup.adj, control, o.use_crease_lines);
     scales.lowpass = shares.lowpass;
     scales.sharp = shares.sharp;
     scales.curved = widening_share(shares, o.use_smooth_shapes);

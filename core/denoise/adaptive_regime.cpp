@@ -203,32 +203,65 @@ constexpr double kLowpassCreaseShareTo = 0.06;  // of the edges
 constexpr double kSharpAngle = 30.0;                              // degrees
 constexpr double kSharpShareFrom = 0.001, kSharpShareTo = 0.004;  // of the edges
 
+// A coarse curved mesh's edges bent by over kCreaseAngle are a few scattered ones (the bunny's
+// ears and folds), while a CAD mesh's run in lines: a capped cylinder of 24 around and 12 rings
+// has as few of them as the bunny (5.1 % of its edges against 2.9-4.8 %), and rims bent by 90
+// degrees, which Taubin's low-pass rounds off (crease error 10.6 -> 52.5 deg at sigma 0.1). So the
+// shares of a coarse curved mesh also fall with the edges bent by over kLineAngle after the two
+// pairs whose two ends each meet another such edge: at most 0.29 % of the edges on the corpus
+// bunny and torus at every noise level, 1.4-5.1 % on capped cylinders of 24-32 around with 12-32
+// rings, none on the bumpy spheres.
+constexpr double kLineAngle = 70.0;                             // degrees
+constexpr double kLineShareFrom = 0.004, kLineShareTo = 0.008;  // of the edges
+
 // 1 at or below `from`, 0 at or above `to`, linear between.
 double falling(double x, double from, double to) { return std::clamp((to - x) / (to - from), 0.0, 1.0); }
 
-// The angles (degrees) between the two faces of each interior edge, at `positions`.
-std::vector<double> dihedral_angles(const TriMesh& mesh, const Adjacency& adj,
-                                    const std::vector<Vec3>& positions) {
+// The angles (degrees) between the two faces of each interior edge, at `positions`; with `ends`,
+// also the edge's two vertices, in the same order.
+std::vector<double> dihedral_angles(const TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& positions,
+                                    std::vector<std::array<uint32_t, 2>>* ends = nullptr) {
   const auto normal = [&](uint32_t f) {
     const Triangle& t = mesh.triangles[f];
     return (positions[t[1]] - positions[t[0]]).cross(positions[t[2]] - positions[t[0]]).normalized();
   };
   std::vector<double> angles;
-  for_each_interior_edge(mesh, adj, [&](uint32_t, uint32_t, uint32_t f0, uint32_t f1) {
+  for_each_interior_edge(mesh, adj, [&](uint32_t v0, uint32_t v1, uint32_t f0, uint32_t f1) {
     angles.push_back(std::acos(std::clamp(normal(f0).dot(normal(f1)), -1.0, 1.0)) * 180.0 / M_PI);
+    if (ends) ends->push_back({v0, v1});
   });
   return angles;
 }
 
+// The share of the edges bent by over kLineAngle whose two ends each meet another such edge.
+double crease_line_share(std::size_t vertex_count, const std::vector<double>& angles,
+                         const std::vector<std::array<uint32_t, 2>>& ends) {
+  std::vector<uint32_t> bent_edges(vertex_count, 0);  // per vertex
+  for (std::size_t e = 0; e < angles.size(); ++e)
+    if (angles[e] > kLineAngle) {
+      ++bent_edges[ends[e][0]];
+      ++bent_edges[ends[e][1]];
+    }
+  std::size_t in_lines = 0;
+  for (std::size_t e = 0; e < angles.size(); ++e)
+    in_lines += angles[e] > kLineAngle && bent_edges[ends[e][0]] >= 2 && bent_edges[ends[e][1]] >= 2;
+  return static_cast<double>(in_lines) / static_cast<double>(angles.size());
+}
+
 }  // namespace
 
-CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const RunControl& control) {
+CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const RunControl& control,
+                           bool crease_lines) {
   std::vector<Vec3> smoothed = input.positions;
   TaubinOptions taubin;
   taubin.iterations = kCreaseIterations;
   if (!taubin_smooth(smoothed, adj, taubin, control).ok()) return {};
-  const std::vector<double> lightly = dihedral_angles(input, adj, smoothed);
+  std::vector<std::array<uint32_t, 2>> ends;
+  const std::vector<double> lightly = dihedral_angles(input, adj, smoothed, &ends);
   if (lightly.empty()) return {};
+  const double no_lines =
+      crease_lines ? falling(crease_line_share(input.vertex_count(), lightly, ends), kLineShareFrom, kLineShareTo)
+                   : 1.0;
   const double creases = static_cast<double>(
       std::count_if(lightly.begin(), lightly.end(), [](double a) { return a > kCreaseAngle; }));
   const double sharp = static_cast<double>(
@@ -243,10 +276,10 @@ CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const Run
   const double flat_share = static_cast<double>(std::count_if(angles.begin(), angles.end(),
                                                               [](double a) { return a <= kFlatAngle; })) /
                             static_cast<double>(angles.size());
-  return {bent * falling(crease_share, kCreaseShareFrom, kCreaseShareTo),
+  return {bent * no_lines * falling(crease_share, kCreaseShareFrom, kCreaseShareTo),
           falling(flat_share, kFlatShareFrom, kFlatShareTo) *
               falling(crease_share, kSmoothCreaseShareFrom, kSmoothCreaseShareTo),
-          bent * falling(crease_share, kCreaseShareFrom, kLowpassCreaseShareTo),
+          bent * no_lines * falling(crease_share, kCreaseShareFrom, kLowpassCreaseShareTo),
           1.0 - falling(sharp / static_cast<double>(lightly.size()), kSharpShareFrom, kSharpShareTo)};
 }
 

@@ -45,10 +45,13 @@ double shape_share_of_target(const NoiseEstimates& e, double unit);
 // flat nowhere, how far its rounds are Taubin's low-pass (the coarse share, falling off sooner
 // with creases), and how far it has sharp bends, edges that two Taubin pairs leave bent by over
 // 30 degrees (what the white share of the stop keeps, adaptive_stop.h); 0 when `control` cancels.
+// With `crease_lines`, sharp bends that run in lines (a CAD mesh's rims) keep a mesh from reading
+// as coarse curved.
 struct CurvedShares {
   double coarse = 0, smooth = 0, lowpass = 0, sharp = 0;
 };
-CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const RunControl& control);
+CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const RunControl& control,
+                           bool crease_lines = true);
 
 // The share where the range sigma widens from sigma_s to curved_sigma_s: the coarse one, or
 // (with `smooth_shapes`) the larger of the two.

@@ -90,6 +90,34 @@ TEST(Adaptive, CoarseCurvedMeshesTakeTaubinsLowpassForRounds) {
   }
 }
 
+// Capped cylinders of 24 around with 12 rings and of 32 with 32: bent 11-15 degrees between faces
+// around, with too few crease edges (2.0-5.1 %) to tell them from the coarse bunny, they read as
+// coarse curved, and Taubin's low-pass rounds off their rims (seeds 1-2 at 0.1: crease error
+// 50.1 / 52.6 and 49.5 / 53.0 deg against the input's 13.5 / 11.1 and 9.9 / 10.7). Their rims are
+// lines of edges bent over 70 degrees, which the coarse curved meshes do not have: with them the
+// shares are 0, and the crease error 2.2 / 2.5 and 2.9 / 2.5.
+TEST(Adaptive, CreaseLinesKeepACappedCylinderFromTheLowpass) {
+  const TriMesh cylinders[] = {shapes::capped_cylinder(24, 12, 1.0), shapes::capped_cylinder(32, 32, 2.0)};
+  for (const TriMesh& clean : cylinders)
+    for (uint32_t seed : {1u, 2u}) {
+      const TriMesh noisy = test::add_noise(clean, 0.1, seed);
+      const Adjacency adj = build_adjacency(noisy);
+      const adaptive::CurvedShares with_lines = adaptive::curved_shares(noisy, adj, {}, true),
+                                   without_lines = adaptive::curved_shares(noisy, adj, {}, false);
+      EXPECT_EQ(with_lines.coarse, 0.0) << "seed " << seed;
+      EXPECT_EQ(with_lines.lowpass, 0.0) << "seed " << seed;
+      EXPECT_GT(without_lines.coarse, 0.7) << "seed " << seed;
+      EXPECT_GT(without_lines.lowpass, 0.7) << "seed " << seed;
+      const test::QualityWithAndWithout q =
+          test::quality_with_and_without(clean, noisy, &AdaptiveOptions::use_crease_lines);
+      EXPECT_GT(q.without.crease_mae_deg, 3.0 * q.input.crease_mae_deg) << "seed " << seed;
+      EXPECT_LT(q.with.crease_mae_deg, 0.4 * q.input.crease_mae_deg) << "seed " << seed;
+      EXPECT_LT(q.with.ea_deg, 0.3 * q.input.ea_deg) << "seed " << seed;
+      EXPECT_LT(q.with.ev, q.input.ev) << "seed " << seed;
+      EXPECT_LT(q.with.hd_sym, q.input.hd_sym) << "seed " << seed;
+    }
+}
+
 // A torus of 24 x 12, bent 15-30 degrees between faces: with the narrow cutoff (52 degrees)
 // inside the wide sigma, noise put some of its bends over the cut and others not, and the
 // rounds sharpened those into facets (seeds 1-3 at 0.2: crease error 4.15 / 2.64 / 8.08 deg, Ea
