@@ -416,18 +416,25 @@ StatusOr<RunScales> measure_scales(const TriMesh& input, const AdaptiveOptions& 
   const NoiseEstimates estimates =
       first_and_second_difference_noise(input, setup.adj, setup.geometry, control.threads);
   scales.noise = std::max(noise_of(estimates, o.use_second_difference_noise), kNoiseFloor * setup.unit);
-  scales.target =
-      o.discrepancy * scales.noise * (o.use_shape_share ? shape_share_of_target(estimates, setup.unit) : 1.0);
   if (control.cancelled()) return Cancelled();
-  // Measured for the plane cut too, which stands only on meshes that are not curved, and for the
-  // white share, which stands only on meshes with sharp bends.
-  if (o.use_curved_range || o.use_plane_cut || o.use_curved_lowpass || o.use_white_share) {
+  // Measured for the plane cut too, which stands only on meshes that are not curved, for the
+  // white share, which stands only on meshes with sharp bends, and for the shape share, which
+  // stands down on creased ones.
+  double uncreased = 1.0;
+  if (o.use_curved_range || o.use_plane_cut || o.use_curved_lowpass || o.use_white_share || o.use_shape_share) {
     const CurvedShares shares = curved_shares(input, setup.adj, control, o.use_crease_lines);
     scales.lowpass = shares.lowpass;
     scales.sharp = shares.sharp;
     scales.curved = widening_share(shares, o.use_smooth_shapes);
+    uncreased = shares.uncreased;
   }
   if (control.cancelled()) return Cancelled();
+  // A creased mesh's first difference is inflated by its creases, not by shape between them: a
+  // 512-triangle octahedron (a third of its vertices on creases) with uniform noise of 0.2 read
+  // shape shares of 0.12-0.53 and stopped after 1-3 rounds (five draws: Ea 11.94 -> 5.89 deg,
+  // bilateral-normal 1.52). So the share stands down as the mesh reads creased: 0.63 deg.
+  const double shape_share = o.use_shape_share ? shape_share_of_target(estimates, setup.unit) : 1.0;
+  scales.target = o.discrepancy * scales.noise * (1.0 - uncreased * (1.0 - shape_share));
   const double widening = o.use_curved_range ? scales.curved : 0.0;
   scales.sigma_s = o.sigma_s + widening * std::max(0.0, o.curved_sigma_s - o.sigma_s);
   scales.noise_distance = o.noise_cutoff * scales.noise / setup.unit;

@@ -276,11 +276,12 @@ CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const Run
   const double flat_share = static_cast<double>(std::count_if(angles.begin(), angles.end(),
                                                               [](double a) { return a <= kFlatAngle; })) /
                             static_cast<double>(angles.size());
-  return {bent * no_lines * falling(crease_share, kCreaseShareFrom, kCreaseShareTo),
+  const double uncreased = no_lines * falling(crease_share, kCreaseShareFrom, kCreaseShareTo);
+  return {bent * uncreased,
           falling(flat_share, kFlatShareFrom, kFlatShareTo) *
               falling(crease_share, kSmoothCreaseShareFrom, kSmoothCreaseShareTo),
           bent * no_lines * falling(crease_share, kCreaseShareFrom, kLowpassCreaseShareTo),
-          1.0 - falling(sharp / static_cast<double>(lightly.size()), kSharpShareFrom, kSharpShareTo)};
+          1.0 - falling(sharp / static_cast<double>(lightly.size()), kSharpShareFrom, kSharpShareTo), uncreased};
 }
 
 double curved_share(const TriMesh& input, const Adjacency& adj, bool smooth_shapes,

@@ -49,6 +49,7 @@ double shape_share_of_target(const NoiseEstimates& e, double unit);
 // as coarse curved.
 struct CurvedShares {
   double coarse = 0, smooth = 0, lowpass = 0, sharp = 0;
+  double uncreased = 0;  // how far it is free of creases (the coarse share's crease measures)
 };
 CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const RunControl& control,
                            bool crease_lines = true);

@@ -9,6 +9,8 @@
 #include <utility>
 
 #include "denoise/adaptive.h"
+#include "denoise/adaptive_regime.h"
+#include "denoise/face_ops.h"
 #include "eval/metrics.h"
 #include "helpers.h"
 #include "mesh/adjacency.h"
@@ -124,6 +126,36 @@ TEST(Adaptive, KeepsTheWholeDiscrepancyTargetWhereTheRoughnessIsNoise) {
             0.7 * estimate_normal_noise(smooth, smooth_adj, false));
   const WithAndWithout smooth_runs = run_with_and_without(smooth, &AdaptiveOptions::use_shape_share);
   EXPECT_EQ(smooth_runs.with.positions, smooth_runs.without.positions) << "48 x 24 torus at noise 0.05";
+}
+
+// A mesh whose creases inflate its first difference: a 512-triangle octahedron at 0.2 (seeds 2
+// and 3) reads shape shares of 0.35 and 0.38, and a target shrunk by them stops at Ea 4.59 / 4.39
+// deg (input 10.62 / 11.13), crease error 5.75 / 6.51. It reads creased, so the share stands down:
+// the output is the one without it, bit for bit, at Ea 0.36 / 0.69 and crease error 0.42 / 0.71.
+TEST(Adaptive, TheShapeShareStandsDownOnACreasedMesh) {
+  const TriMesh clean = test::subdivided_octahedron(3);
+  for (uint32_t seed : {2u, 3u}) {
+    const TriMesh noisy = test::add_noise(clean, 0.2, seed);
+    const FilterSetup setup = prepare_filter(noisy, 1);
+    const double share = adaptive::shape_share_of_target(
+        adaptive::first_and_second_difference_noise(noisy, setup.adj, setup.geometry, 1), setup.unit);
+    EXPECT_LT(share, 0.5) << "seed " << seed;
+    EXPECT_EQ(adaptive::curved_shares(noisy, setup.adj, {}).uncreased, 0.0) << "seed " << seed;
+    const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_shape_share);
+    EXPECT_EQ(runs.with.positions, runs.without.positions) << "seed " << seed;
+    AdaptiveOptions shrunk;
+    shrunk.use_shape_share = false;
+    shrunk.discrepancy *= share;
+    auto shrunk_run = denoise_adaptive(noisy, shrunk, {});
+    ASSERT_TRUE(shrunk_run.ok()) << shrunk_run.status().message();
+    const QualityFigures input = evaluate_quality(noisy, clean), with = evaluate_quality(runs.with, clean),
+                         shrunk_stop = evaluate_quality(shrunk_run.value().mesh, clean);
+    EXPECT_GT(shrunk_stop.ea_deg, 4.0 * with.ea_deg) << "seed " << seed;
+    EXPECT_LT(with.ea_deg, 0.1 * input.ea_deg) << "seed " << seed;
+    EXPECT_LT(with.crease_mae_deg, 0.1 * input.crease_mae_deg) << "seed " << seed;
+    EXPECT_LT(with.hd_sym, input.hd_sym) << "seed " << seed;
+    EXPECT_LT(with.ev, input.ev) << "seed " << seed;
+  }
 }
 
 // The longest run of rounds whose step is over 1.2 x the smallest step before it.
