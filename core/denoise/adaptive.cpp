@@ -421,7 +421,8 @@ StatusOr<RunScales> measure_scales(const TriMesh& input, const AdaptiveOptions& 
   // white share, which stands only on meshes with sharp bends, and for the shape share, which
   // stands down on creased ones.
   double uncreased = 1.0;
-  if (o.use_curved_range || o.use_plane_cut || o.use_curved_lowpass || o.use_white_share || o.use_shape_share) {
+  if (o.use_curved_range || o.use_plane_cut || o.use_curved_lowpass || o.use_white_share ||
+      o.use_shape_share) {
     const CurvedShares shares = curved_shares(input, setup.adj, control, o.use_crease_lines);
     scales.lowpass = shares.lowpass;
     scales.sharp = shares.sharp;

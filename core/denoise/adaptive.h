@@ -91,7 +91,7 @@ struct AdaptiveOptions {
   bool use_widened_cutoff = true;  // false: cut at range_cutoff x sigma_s where the sigma widens
   bool use_white_share = true;     // false: the same target whatever the first round took
   bool use_curved_lowpass = true;  // false: the bilateral filter's rounds on coarse curved meshes too
-  bool use_crease_lines = true;    // false: sharp bends in lines do not keep a mesh from reading as coarse curved
+  bool use_crease_lines = true;    // false: rims and other crease lines leave a mesh coarse curved
   bool use_second_difference_noise =
       true;                          // false: noise from the first difference only (curvature inflates it)
   bool use_spike_removal = true;     // false: no impulse pre-pass

@@ -219,7 +219,8 @@ double falling(double x, double from, double to) { return std::clamp((to - x) / 
 
 // The angles (degrees) between the two faces of each interior edge, at `positions`; with `ends`,
 // also the edge's two vertices, in the same order.
-std::vector<double> dihedral_angles(const TriMesh& mesh, const Adjacency& adj, const std::vector<Vec3>& positions,
+std::vector<double> dihedral_angles(const TriMesh& mesh, const Adjacency& adj,
+                                    const std::vector<Vec3>& positions,
                                     std::vector<std::array<uint32_t, 2>>* ends = nullptr) {
   const auto normal = [&](uint32_t f) {
     const Triangle& t = mesh.triangles[f];
@@ -259,9 +260,9 @@ CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const Run
   std::vector<std::array<uint32_t, 2>> ends;
   const std::vector<double> lightly = dihedral_angles(input, adj, smoothed, &ends);
   if (lightly.empty()) return {};
-  const double no_lines =
-      crease_lines ? falling(crease_line_share(input.vertex_count(), lightly, ends), kLineShareFrom, kLineShareTo)
-                   : 1.0;
+  const double no_lines = crease_lines ? falling(crease_line_share(input.vertex_count(), lightly, ends),
+                                                 kLineShareFrom, kLineShareTo)
+                                       : 1.0;
   const double creases = static_cast<double>(
       std::count_if(lightly.begin(), lightly.end(), [](double a) { return a > kCreaseAngle; }));
   const double sharp = static_cast<double>(
@@ -281,7 +282,8 @@ CurvedShares curved_shares(const TriMesh& input, const Adjacency& adj, const Run
           falling(flat_share, kFlatShareFrom, kFlatShareTo) *
               falling(crease_share, kSmoothCreaseShareFrom, kSmoothCreaseShareTo),
           bent * no_lines * falling(crease_share, kCreaseShareFrom, kLowpassCreaseShareTo),
-          1.0 - falling(sharp / static_cast<double>(lightly.size()), kSharpShareFrom, kSharpShareTo), uncreased};
+          1.0 - falling(sharp / static_cast<double>(lightly.size()), kSharpShareFrom, kSharpShareTo),
+          uncreased};
 }
 
 double curved_share(const TriMesh& input, const Adjacency& adj, bool smooth_shapes,
