@@ -218,6 +218,10 @@ std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared
   // A capped cylinder with more rings than the 7.6:1 one (added last): bent 15 degrees between
   // faces around, with too few crease edges to tell it from a coarse organic mesh but for its rims.
   add(thin, "capped cylinder 24 x 12, 3:1 triangles", s::capped_cylinder(24, 12, 1.0), 0.1);
+
+  // A cone (added last): an apex of 32 faces and a rim whose base fan's faces are far larger than
+  // the side's, which the fold test must not take for folded.
+  add(corners, "cone 32 x 8", s::cone(32, 8), 0.1);
   return cases;
 }
 

@@ -322,17 +322,35 @@ void hold_vertices(const Adjacency& adj, const std::vector<uint8_t>& boundary,
 // (which moves vertices along the normals only) undoes them.
 constexpr double kRingAgreement = 0.5;
 constexpr int kUnfoldPasses = 10;  // the passes stop once no face is folded: 2-3 do it on the corpus
+// A ring face weighs its area up to kRingAreaCap x the ring's median face area. Where the ring
+// takes in a fan across a crease, its few long faces would outweigh the face's own side: a cone's
+// rim faces (32 around, 8 rings, the base a fan) read as folded, and the unfolding pulled the rim
+// towards the base's centre (at 0.1, five draws: crease error 4.22 -> 12.18 deg, Hd_sym above the
+// input's on all five; with the cap 0.93 and none). A cap of 4 still failed the cone at 0.2.
+constexpr double kRingAreaCap = 2.0;
 
-// Marks the folded faces of the mesh whose geometry `g` holds; returns their number.
+// Marks the folded faces of `mesh`, whose geometry `g` holds; returns their number.
 std::size_t mark_folded_faces(const FaceRing& ring, const FaceGeometry& g, int threads,
                               std::vector<uint8_t>& folded) {
   folded.resize(g.normals.size());
   parallel_for(folded.size(), threads, [&](std::size_t f) {
+    const uint32_t b = ring.offsets[f], e = ring.offsets[f + 1];
+    if (b == e) {
+      folded[f] = 0;
+      return;
+    }
+    thread_local std::vector<double> areas;
+    areas.clear();
+    for (uint32_t s = b; s < e; ++s) areas.push_back(g.areas[ring.faces[s]]);
+    const auto middle = areas.begin() + static_cast<std::ptrdiff_t>(areas.size() / 2);
+    std::nth_element(areas.begin(), middle, areas.end());
+    const double cap = kRingAreaCap * *middle;
     Vec3 around = Vec3::Zero();
     double area = 0.0;
-    for (uint32_t s = ring.offsets[f]; s < ring.offsets[f + 1]; ++s) {
-      around += g.areas[ring.faces[s]] * g.normals[ring.faces[s]];
-      area += g.areas[ring.faces[s]];
+    for (uint32_t s = b; s < e; ++s) {
+      const double weight = std::min(g.areas[ring.faces[s]], cap);
+      around += weight * g.normals[ring.faces[s]];
+      area += weight;
     }
     folded[f] = g.normals[f].dot(around) < 0.0 && around.norm() > kRingAgreement * area;
   });

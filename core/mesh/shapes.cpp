@@ -190,6 +190,29 @@ TriMesh capped_cylinder(int around, int rings, double length) {
   return m;
 }
 
+TriMesh cone(int around, int rings) {
+  TriMesh m;
+  m.positions.emplace_back(0, 0, 1);  // the apex
+  for (int k = 1; k <= rings; ++k) {
+    for (int j = 0; j < around; ++j) {
+      const double t = static_cast<double>(k) / rings, a = 2 * M_PI * j / around;
+      m.positions.emplace_back(t * std::cos(a), t * std::sin(a), 1 - t);
+    }
+  }
+  auto id = [&](int k, int j) { return static_cast<uint32_t>(1 + (k - 1) * around + (j + around) % around); };
+  const uint32_t base = static_cast<uint32_t>(m.positions.size());
+  m.positions.emplace_back(0, 0, 0);
+  for (int j = 0; j < around; ++j) {
+    m.triangles.push_back({0, id(1, j), id(1, j + 1)});
+    for (int k = 1; k < rings; ++k) {
+      m.triangles.push_back({id(k, j), id(k + 1, j), id(k + 1, j + 1)});
+      m.triangles.push_back({id(k, j), id(k + 1, j + 1), id(k, j + 1)});
+    }
+    m.triangles.push_back({base, id(rings, j + 1), id(rings, j)});
+  }
+  return m;
+}
+
 TriMesh cut_corner_cube(int n, double plane) {
   TriMesh m = grid_cube(n);
   for (Vec3& p : m.positions) {

@@ -32,6 +32,11 @@ TriMesh folded_sheet(int n, double fold_deg);
 // and fan-triangulated caps (sharp circular rims).
 TriMesh capped_cylinder(int around, int rings, double length);
 
+// A closed cone of base radius 1 and height 1: its apex a corner of `around` triangles, `rings`
+// rings of side triangles and a fan-triangulated base (a sharp circular rim of 135 degrees between
+// the normals, the base's faces far larger than the side's).
+TriMesh cone(int around, int rings);
+
 // The grid cube (n per side) with the corner x + y + z > plane cut off flat (plane in (1, 3)):
 // three corners of non-square angles where the cut meets the cube, beside the cube's own square
 // corners; the nearer plane is to 3, the smaller the cut.

@@ -537,15 +537,36 @@ TEST(Adaptive, UnfoldsAlongTheSurfaceOfACoarseCurvedMesh) {
 }
 
 // A face on a crease or at a corner has neighbours on its own side: a 30 degree blade, an
-// octahedron's apexes and a cube's corners, under noise, come out as without the pass.
+// octahedron's apexes, a cube's corners and the rims of a capped cylinder, whose caps' long faces
+// would outweigh a rim face's own side by area, under noise, come out as without the pass.
 TEST(Adaptive, TakesNoFeatureForAFold) {
-  const TriMesh meshes[] = {shapes::folded_sheet(16, 150), test::subdivided_octahedron(3),
-                            test::grid_cube(8)};
+  const TriMesh meshes[] = {shapes::folded_sheet(16, 150), test::subdivided_octahedron(3), test::grid_cube(8),
+                            shapes::capped_cylinder(24, 12, 1.0)};
   for (const TriMesh& mesh : meshes) {
     const WithAndWithout runs =
         run_with_and_without(test::add_noise(mesh, 0.1, 46), &AdaptiveOptions::use_fold_repair);
     ASSERT_FALSE(HasFailure());
     EXPECT_EQ(runs.with.positions, runs.without.positions);
+  }
+}
+
+// A cone's rim faces (135 degrees between the normals) have its base's long faces in their ring:
+// weighed by their whole area those outweighed the faces' own side, the rim read as folded, and
+// the unfolding pulled it towards the base's centre (seed 700 at 0.1: crease error 5.09 -> 12.27
+// deg, Hd_sym 18.52 -> 25.04e-3). The noise folds a few of its faces too (2-5 on these seeds): the
+// pass unfolds those and leaves the rim as the rounds left it.
+TEST(Adaptive, UnfoldsAConesFoldsWithoutTakingItsRimForOne) {
+  const TriMesh clean = shapes::cone(32, 8);
+  for (uint32_t seed : {46u, 48u, 50u}) {
+    const TriMesh noisy = test::add_noise(clean, 0.1, seed);
+    const test::QualityWithAndWithout q =
+        test::quality_with_and_without(clean, noisy, &AdaptiveOptions::use_fold_repair);
+    EXPECT_GT(q.without.flipped_faces, 0u) << "seed " << seed;
+    EXPECT_EQ(q.with.flipped_faces, 0u) << "seed " << seed;
+    EXPECT_LT(q.with.crease_mae_deg, q.without.crease_mae_deg + 0.1) << "seed " << seed;
+    EXPECT_LT(q.with.crease_mae_deg, 0.5 * q.input.crease_mae_deg) << "seed " << seed;
+    EXPECT_LT(q.with.hd_sym, 1.01 * q.without.hd_sym) << "seed " << seed;
+    EXPECT_LT(q.with.hd_sym, q.input.hd_sym) << "seed " << seed;
   }
 }
 
