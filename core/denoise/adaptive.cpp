@@ -329,7 +329,7 @@ constexpr int kUnfoldPasses = 10;  // the passes stop once no face is folded: 2-
 // input's on all five; with the cap 0.93 and none). A cap of 4 still failed the cone at 0.2.
 constexpr double kRingAreaCap = 2.0;
 
-// Marks the folded faces of `mesh`, whose geometry `g` holds; returns their number.
+// Marks the folded faces of the mesh whose geometry `g` holds; returns their number.
 std::size_t mark_folded_faces(const FaceRing& ring, const FaceGeometry& g, int threads,
                               std::vector<uint8_t>& folded) {
   folded.resize(g.normals.size());

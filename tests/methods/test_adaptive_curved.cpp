@@ -95,7 +95,7 @@ TEST(Adaptive, CoarseCurvedMeshesTakeTaubinsLowpassForRounds) {
 // coarse curved, and Taubin's low-pass rounds off their rims (seeds 1-2 at 0.1: crease error
 // 50.1 / 52.6 and 49.5 / 53.0 deg against the input's 13.5 / 11.1 and 9.9 / 10.7). Their rims are
 // lines of edges bent over 70 degrees, which the coarse curved meshes do not have: with them the
-// shares are 0, and the crease error 2.2 / 2.5 and 2.9 / 2.5.
+// shares are 0, and the crease error 2.3 / 2.5 and 2.9 / 2.4.
 TEST(Adaptive, CreaseLinesKeepACappedCylinderFromTheLowpass) {
   const TriMesh cylinders[] = {shapes::capped_cylinder(24, 12, 1.0), shapes::capped_cylinder(32, 32, 2.0)};
   for (const TriMesh& clean : cylinders)
