@@ -136,7 +136,12 @@ TEST_F(ServerFaults, AFullDiskGives507AndLosesNoJob) {
   if (!disk.mounted)
     GTEST_SKIP() << "cannot mount a tmpfs here (" << disk.why << "): needs root or CAP_SYS_ADMIN";
   ASSERT_NO_FATAL_FAILURE(start({}, disk.dir));
-  std::vector<std::string> accepted;
+  // One job's result is stored before the disk fills, whatever the speed of the jobs against the
+  // uploads (under the sanitizers the uploads fill it before any job of the loop ends).
+  const auto [first_status, first] = submit();
+  ASSERT_EQ(first_status, 202);
+  ASSERT_EQ(wait_done(first)["state"], "succeeded");
+  std::vector<std::string> accepted = {first};
   int refused = 0;
   for (int i = 0; i < 200 && refused == 0; ++i) {
     const auto [status, id] = submit();
