@@ -174,6 +174,7 @@ void add_ablation_variants(std::vector<std::pair<std::string, Variant>>& variant
       {"adaptive -divergence-stop", &md::AdaptiveOptions::use_divergence_stop},
       {"adaptive -drift-stop", &md::AdaptiveOptions::use_drift_stop},
       {"adaptive -second-difference", &md::AdaptiveOptions::use_second_difference_noise},
+      {"adaptive -face-pairs", &md::AdaptiveOptions::use_face_pair_noise},
       {"adaptive -spikes", &md::AdaptiveOptions::use_spike_removal},
       {"adaptive -residual", &md::AdaptiveOptions::use_residual_restore},
       {"adaptive -absorbed-return", &md::AdaptiveOptions::use_absorbed_feature_restore},

@@ -222,6 +222,11 @@ std::vector<RobustnessCase> robustness_cases(const std::filesystem::path& shared
   // A cone (added last): an apex of 32 faces and a rim whose base fan's faces are far larger than
   // the side's, which the fold test must not take for folded.
   add(corners, "cone 32 x 8", s::cone(32, 8), 0.1);
+
+  // A star prism (added last): tips bent by 122 degrees, past a right angle, which the fold test
+  // must not take for folds, and two vertices in three on a crease, which the noise estimate must
+  // not take for noise.
+  add(corners, "star prism of 12 tips, sides of 2 faces", s::star_prism(12, 2, 8, 0.7), 0.1);
   return cases;
 }
 

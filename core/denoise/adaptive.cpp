@@ -4,8 +4,6 @@
 #include <chrono>
 #include <cmath>
 
-#include <Eigen/Eigenvalues>
-
 #include "denoise/adaptive_folds.h"
 #include "denoise/adaptive_regime.h"
 #include "denoise/adaptive_spikes.h"
@@ -24,15 +22,16 @@ using adaptive::curved_shares;
 using adaptive::CurvedShares;
 using adaptive::DivergenceWatch;
 using adaptive::DriftWatch;
-using adaptive::first_and_second_difference_noise;
 using adaptive::land_on_target;
 using adaptive::mark_fold_sides;
 using adaptive::MoveMetric;
+using adaptive::noise_estimates;
 using adaptive::noise_of;
 using adaptive::NoiseEstimates;
 using adaptive::remove_spikes;
 using adaptive::rms_movement;
 using adaptive::shape_share_of_target;
+using adaptive::unfold_faces;
 using adaptive::vertex_normals;
 using adaptive::widening_share;
 using Clock = std::chrono::steady_clock;
@@ -109,10 +108,10 @@ Status lowpass_round(const std::vector<Vec3>& before, double w, const Adjacency&
 
 }  // namespace
 
-double estimate_normal_noise(const TriMesh& mesh, const Adjacency& adj, bool use_second_difference) {
+double estimate_normal_noise(const TriMesh& mesh, const Adjacency& adj, NoiseParts parts) {
   FaceGeometry g;
   compute_face_geometry(mesh, 1, g);
-  return noise_of(first_and_second_difference_noise(mesh, adj, g, 1), use_second_difference);
+  return noise_of(noise_estimates(mesh, adj, g, 1), parts);
 }
 
 namespace {
@@ -312,102 +311,8 @@ void hold_vertices(const Adjacency& adj, const std::vector<uint8_t>& boundary,
   });
 }
 
-// A fold: a face whose normal has turned by more than 90 degrees from the area-weighted sum of
-// the normals of its ring (the faces sharing a vertex with it), where that ring agrees on a side
-// (the sum at least kRingAgreement x the ring's area). No surface feature looks like that: a face
-// on a crease or at a corner has neighbours on its own side, and where a sharp blade's two sides
-// cancel in a small ring (at its end on a border) the ring does not agree. Noise of about half the
-// edge length on a coarse curved mesh makes folds, by pushing a vertex past its neighbours along
-// the surface; neither the filter (the range weight keeps the folded normal) nor the vertex update
-// (which moves vertices along the normals only) undoes them.
-constexpr double kRingAgreement = 0.5;
-constexpr int kUnfoldPasses = 10;  // the passes stop once no face is folded: 2-3 do it on the corpus
-// A ring face weighs its area up to kRingAreaCap x the ring's median face area. Where the ring
-// takes in a fan across a crease, its few long faces would outweigh the face's own side: a cone's
-// rim faces (32 around, 8 rings, the base a fan) read as folded, and the unfolding pulled the rim
-// towards the base's centre (at 0.1, five draws: crease error 4.22 -> 12.18 deg, Hd_sym above the
-// input's on all five; with the cap 0.93 and none). A cap of 4 still failed the cone at 0.2.
-constexpr double kRingAreaCap = 2.0;
-
-// Marks the folded faces of the mesh whose geometry `g` holds; returns their number.
-std::size_t mark_folded_faces(const FaceRing& ring, const FaceGeometry& g, int threads,
-                              std::vector<uint8_t>& folded) {
-  folded.resize(g.normals.size());
-  parallel_for(folded.size(), threads, [&](std::size_t f) {
-    const uint32_t b = ring.offsets[f], e = ring.offsets[f + 1];
-    if (b == e) {
-      folded[f] = 0;
-      return;
-    }
-    thread_local std::vector<double> areas;
-    areas.clear();
-    for (uint32_t s = b; s < e; ++s) areas.push_back(g.areas[ring.faces[s]]);
-    const auto middle = areas.begin() + static_cast<std::ptrdiff_t>(areas.size() / 2);
-    std::nth_element(areas.begin(), middle, areas.end());
-    const double cap = kRingAreaCap * *middle;
-    Vec3 around = Vec3::Zero();
-    double area = 0.0;
-    for (uint32_t s = b; s < e; ++s) {
-      const double weight = std::min(g.areas[ring.faces[s]], cap);
-      around += weight * g.normals[ring.faces[s]];
-      area += weight;
-    }
-    folded[f] = g.normals[f].dot(around) < 0.0 && around.norm() > kRingAgreement * area;
-  });
-  return static_cast<std::size_t>(std::count(folded.begin(), folded.end(), uint8_t{1}));
-}
-
-// The unfolding move of a vertex of a folded face: towards the centroid of its 1-ring, along
-// the directions that none of its unfolded faces' planes holds. Those are the directions that
-// carry less than kHeldShare of the tensor sum_f n_f n_f^T / count over those faces: the tangent
-// plane on a smooth surface, the crease line on a crease, none at a corner, so that the move
-// never cuts into a feature. It counts faces rather than area, since a fold squeezes faces to
-// slivers (by area, an edge vertex of the corpus cube at sigma 0.2 was pulled 0.05 off its
-// crease); the folded faces themselves are left out, their planes being the noise's.
-constexpr double kHeldShare = 0.2;
-
-Vec3 unfolding_move(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g,
-                    const std::vector<uint8_t>& folded, std::size_t v) {
-  Eigen::Matrix3d tensor = Eigen::Matrix3d::Zero();
-  int unfolded = 0;
-  for (uint32_t s = adj.face_offsets[v]; s < adj.face_offsets[v + 1]; ++s) {
-    const uint32_t f = adj.face_ids[s];
-    if (folded[f]) continue;
-    tensor.noalias() += g.normals[f] * g.normals[f].transpose();
-    ++unfolded;
-  }
-  if (unfolded == 0) return Vec3::Zero();
-  const uint32_t b = adj.neighbor_offsets[v], e = adj.neighbor_offsets[v + 1];
-  Vec3 centroid = Vec3::Zero();
-  for (uint32_t s = b; s < e; ++s) centroid += mesh.positions[adj.neighbors[s]];
-  Vec3 move = centroid / static_cast<double>(e - b) - mesh.positions[v];
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-  solver.computeDirect(tensor / static_cast<double>(unfolded));
-  for (int k = 0; k < 3; ++k) {
-    const Vec3 direction = solver.eigenvectors().col(k);
-    if (solver.eigenvalues()(k) > kHeldShare) move -= direction.dot(move) * direction;
-  }
-  return move;
-}
-
-// Moves each free vertex of a folded face by its unfolding move, in Jacobi passes until no face
-// is folded. The move is along the surface: the folded faces' normals come right while the
-// distance to the surface stays as it was.
-void unfold_faces(const Adjacency& adj, const FaceRing& ring, int threads, FaceGeometry& g, TriMesh& mesh) {
-  std::vector<uint8_t> folded;
-  std::vector<Vec3> next;
-  for (int pass = 0; pass < kUnfoldPasses; ++pass) {
-    compute_face_geometry(mesh, threads, g);
-    if (mark_folded_faces(ring, g, threads, folded) == 0) return;
-    next = mesh.positions;
-    parallel_for(mesh.vertex_count(), threads, [&](std::size_t v) {
-      const auto first = adj.face_ids.begin() + adj.face_offsets[v],
-                 last = adj.face_ids.begin() + adj.face_offsets[v + 1];
-      if (!adj.fixed[v] && std::any_of(first, last, [&](uint32_t f) { return folded[f] != 0; }))
-        next[v] = mesh.positions[v] + unfolding_move(mesh, adj, g, folded, v);
-    });
-    mesh.positions.swap(next);
-  }
+NoiseParts noise_parts(const AdaptiveOptions& o) {
+  return {o.use_second_difference_noise, o.use_face_pair_noise};
 }
 
 // The scales a run works in, measured on its input.
@@ -431,9 +336,8 @@ StatusOr<RunScales> measure_scales(const TriMesh& input, const AdaptiveOptions& 
   RunScales scales;
   // The floor (a millionth of the face spacing) keeps the rules below defined on a noise-free
   // mesh, whose estimate can be exactly 0; it moves nothing visible.
-  const NoiseEstimates estimates =
-      first_and_second_difference_noise(input, setup.adj, setup.geometry, control.threads);
-  scales.noise = std::max(noise_of(estimates, o.use_second_difference_noise), kNoiseFloor * setup.unit);
+  const NoiseEstimates estimates = noise_estimates(input, setup.adj, setup.geometry, control.threads);
+  scales.noise = std::max(noise_of(estimates, noise_parts(o)), kNoiseFloor * setup.unit);
   if (control.cancelled()) return Cancelled();
   // Measured for the plane cut too, which stands only on meshes that are not curved, for the
   // white share, which stands only on meshes with sharp bends, and for the shape share, which
@@ -554,7 +458,7 @@ StatusOr<DenoiseResult> denoise_adaptive(const TriMesh& input, const AdaptiveOpt
 
   TriMesh mesh = input;
   if (o.use_spike_removal &&
-      remove_spikes(mesh, adj, {noise, kNoiseFloor * setup.unit, o.use_second_difference_noise}, control) > 0)
+      remove_spikes(mesh, adj, {noise, kNoiseFloor * setup.unit, noise_parts(o)}, control) > 0)
     compute_face_geometry(mesh, threads, setup.geometry);
   if (control.cancelled()) return Cancelled();
   const std::vector<Vec3> start_positions = mesh.positions;  // the discrepancy is measured from here

@@ -1,11 +1,13 @@
 // Internal to the adaptive method (adaptive.cpp): the faces on one side of a fold that the
-// range cutoff's floor lets through, which the plane cut then holds to their own side.
+// range cutoff's floor lets through, which the plane cut then holds to their own side, and the
+// repair of faces that the noise folded over.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include "denoise/face_ops.h"
+#include "mesh/adjacency.h"
 #include "mesh/tri_mesh.h"
 
 namespace md {
@@ -28,6 +30,11 @@ namespace adaptive {
 void mark_fold_sides(const FaceRing& ring, const std::vector<Vec3>& normals,
                      const std::vector<Vec3>& input_normals, const std::vector<double>& agreement,
                      double noise_distance, int threads, std::vector<uint8_t>& on_plane);
+
+// Moves the free vertices of folded faces (a normal turned by more than 90 degrees from the side
+// its ring agrees on, with no side of its own) along the surface until none is folded, up to
+// 10 Jacobi passes; `g` is left holding the last pass's geometry.
+void unfold_faces(const Adjacency& adj, const FaceRing& ring, int threads, FaceGeometry& g, TriMesh& mesh);
 
 }  // namespace adaptive
 }  // namespace md

@@ -2,6 +2,7 @@
 #include "denoise/adaptive_regime.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "denoise/methods.h"
@@ -90,10 +91,68 @@ std::vector<double> second_differences(const Adjacency& adj, const std::vector<d
   return z;
 }
 
+// The face-pair statistic of the interior edge {p, q} between faces f and g: the part of
+// n_f - n_g across the edge, squared, over its gain on i.i.d. noise h along the normal at the
+// four vertices. Two planes through one line differ only across it, and a height h at vertex k
+// of a face turns its normal by h n x e_k / (2A), e_k the edge facing k (to first order), so the
+// gain is sum_k (w_k . u)^2 over the coefficients w_k that the two faces give vertex k, u the unit
+// vector across the edge in the pair's mean plane. Noise alone makes the statistic sigma^2 times
+// a chi-square of one degree. Negative where the pair has a degenerate face; `gain_out` gets the
+// gain.
+double face_pair_statistic(const TriMesh& mesh, const FaceGeometry& g, uint32_t p, uint32_t q, uint32_t f,
+                           uint32_t h, double& gain_out) {
+  if (!(g.areas[f] > 0.0) || !(g.areas[h] > 0.0)) return -1.0;
+  const Vec3 mean = (g.normals[f] + g.normals[h]).normalized();
+  const Vec3 across = mean.cross(mesh.positions[q] - mesh.positions[p]).normalized();
+  std::array<uint32_t, 4> vertices{p, q, p, p};
+  std::array<double, 4> coefficients{};  // w_k . u for p, q and the two far vertices
+  int count = 2;
+  auto add_face = [&](uint32_t face, double sign) {
+    const Triangle& t = mesh.triangles[face];
+    const Vec3& n = g.normals[face];
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 facing = mesh.positions[t[(k + 1) % 3]] - mesh.positions[t[(k + 2) % 3]];
+      const double w = sign * n.cross(facing).dot(across) / (2.0 * g.areas[face]);
+      const auto slot = std::find(vertices.begin(), vertices.begin() + count, t[k]) - vertices.begin();
+      if (slot == count) vertices[static_cast<std::size_t>(count++)] = t[k];
+      coefficients[static_cast<std::size_t>(slot)] += w;
+    }
+  };
+  add_face(f, 1.0);
+  add_face(h, -1.0);
+  double gain = 0.0;
+  for (int k = 0; k < count; ++k)
+    gain += coefficients[static_cast<std::size_t>(k)] * coefficients[static_cast<std::size_t>(k)];
+  if (!(gain > 0.0) || !std::isfinite(gain)) return -1.0;
+  const double d = (g.normals[f] - g.normals[h]).dot(across);
+  gain_out = gain;
+  return d * d / gain;
+}
+
+// The noise from the face-pair statistics: their median over that of a chi-square of one degree
+// (0.6745^2). Creases make outliers of their pairs, so it holds while they are fewer than half the
+// edges, where the vertex estimates read high when most vertices sit on a crease. With it, the
+// turn that noise of that sigma gives the median pair to first order (sigma x the root of the
+// median gain, radians): where that is large the normals saturate and the estimate reads low.
+FacePairNoise face_pair_noise(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g) {
+  std::vector<double> statistics, gains;
+  for_each_interior_edge(mesh, adj, [&](uint32_t p, uint32_t q, uint32_t f, uint32_t h) {
+    double gain = 0.0;
+    const double s = face_pair_statistic(mesh, g, p, q, f, h, gain);
+    if (s < 0.0) return;
+    statistics.push_back(s);
+    gains.push_back(gain);
+  });
+  if (statistics.empty()) return {};
+  constexpr double kHalfNormalMedian = 0.6744897501960817;  // Phi^-1(0.75)
+  const double sigma = std::sqrt(median_of(statistics)) / kHalfNormalMedian;
+  return {sigma, sigma * std::sqrt(median_of(gains))};
+}
+
 }  // namespace
 
-NoiseEstimates first_and_second_difference_noise(const TriMesh& mesh, const Adjacency& adj,
-                                                 const FaceGeometry& g, int threads) {
+NoiseEstimates noise_estimates(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g,
+                               int threads) {
   std::vector<Vec3> normals;
   vertex_normals(mesh, adj, g, threads, normals);
   const std::size_t n = mesh.vertex_count();
@@ -112,12 +171,16 @@ NoiseEstimates first_and_second_difference_noise(const TriMesh& mesh, const Adja
   }
   std::vector<double> second = second_differences(adj, r, usable);
   const std::size_t samples = first.size();
-  return {robust_sigma(first), robust_sigma(second), samples};
+  return {robust_sigma(first), robust_sigma(second), face_pair_noise(mesh, adj, g), samples};
 }
 
-double noise_of(const NoiseEstimates& e, bool use_second_difference) {
-  if (!use_second_difference) return e.first;
-  return std::min(e.first, e.second);  // each errs only upwards (curvature, creases): take the lower
+double noise_of(const NoiseEstimates& e, NoiseParts parts) {
+  // Each vertex estimate errs only upwards (curvature, creases): take the lower.
+  double noise = parts.second_difference ? std::min(e.first, e.second) : e.first;
+  if (!parts.face_pairs || !(e.pairs.sigma > 0.0)) return noise;
+  const double linear =
+      std::clamp((kNonlinearTurn - e.pairs.turn) / (kNonlinearTurn - kLinearTurn), 0.0, 1.0);
+  return (1.0 - linear) * noise + linear * std::min(noise, kFacePairCap * e.pairs.sigma);
 }
 
 // The share of the discrepancy target that the stop keeps on a coarse curved mesh, the coarse

@@ -356,9 +356,8 @@ std::size_t remove_spikes(TriMesh& mesh, const Adjacency& adj, const SpikeNoise&
     moved += found;
     if (found == 0 || control.cancelled()) break;
     compute_face_geometry(mesh, threads, g);
-    const double without = std::max(
-        noise_of(first_and_second_difference_noise(mesh, adj, g, threads), spike_noise.use_second_difference),
-        spike_noise.floor);
+    const double without =
+        std::max(noise_of(noise_estimates(mesh, adj, g, threads), spike_noise.parts), spike_noise.floor);
     if (!(without < kSpikeNoiseFall * noise)) break;
     noise = without;
   }

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 
+#include "denoise/adaptive.h"
 #include "denoise/run_control.h"
 #include "mesh/adjacency.h"
 #include "mesh/tri_mesh.h"
@@ -14,9 +15,9 @@ namespace adaptive {
 
 // The noise the spikes are measured in.
 struct SpikeNoise {
-  double noise;                // along the normal, in length units, as estimate_normal_noise gives it
-  double floor;                // the least noise a search works in (the estimate can fall to 0)
-  bool use_second_difference;  // how the noise is estimated again once spikes are gone
+  double noise;      // along the normal, in length units, as estimate_normal_noise gives it
+  double floor;      // the least noise a search works in (the estimate can fall to 0)
+  NoiseParts parts;  // how the noise is estimated again once spikes are gone
 };
 
 // Moves every spike, a vertex far off the surface its surroundings continue (in deviations of

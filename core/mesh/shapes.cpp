@@ -190,6 +190,27 @@ TriMesh capped_cylinder(int around, int rings, double length) {
   return m;
 }
 
+TriMesh star_prism(int tips, int per_side, int rings, double inner) {
+  const int around = 2 * tips * per_side;
+  TriMesh m = capped_cylinder(around, rings, 2.0);
+  // Side vertex j of each ring lies on the straight side from corner j / per_side to the next.
+  auto corner = [&](int k) {
+    const double a = 2 * M_PI * k / (2 * tips), r = k % 2 == 0 ? 1.0 : inner;
+    return Vec3(r * std::cos(a), r * std::sin(a), 0.0);
+  };
+  for (int k = 0; k <= rings; ++k) {
+    for (int j = 0; j < around; ++j) {
+      const int side = j / per_side;
+      const double t = static_cast<double>(j % per_side) / per_side;
+      const Vec3 p = (1.0 - t) * corner(side) + t * corner(side + 1);
+      Vec3& q = m.positions[static_cast<std::size_t>(k * around + j)];
+      q.x() = p.x();
+      q.y() = p.y();
+    }
+  }
+  return m;
+}
+
 TriMesh cone(int around, int rings) {
   TriMesh m;
   m.positions.emplace_back(0, 0, 1);  // the apex

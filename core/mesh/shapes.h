@@ -37,6 +37,12 @@ TriMesh capped_cylinder(int around, int rings, double length);
 // the normals, the base's faces far larger than the side's).
 TriMesh cone(int around, int rings);
 
+// A closed prism of length 2 over a star of `tips` points (radius 1, the notches between them at
+// radius `inner`), each straight side between a tip and a notch `per_side` faces wide, `rings`
+// rings along, fan-triangulated caps. With 12 tips and inner 0.7 the tips bend the normals by
+// 122 degrees, past a right angle, and the notches by 92.
+TriMesh star_prism(int tips, int per_side, int rings, double inner);
+
 // The grid cube (n per side) with the corner x + y + z > plane cut off flat (plane in (1, 3)):
 // three corners of non-square angles where the cut meets the cube, beside the cube's own square
 // corners; the nearer plane is to 3, the smaller the cut.

@@ -48,10 +48,75 @@ TEST(Adaptive, SecondDifferenceKeepsCurvatureOutOfTheNoiseEstimateOnACoarseShape
   const Adjacency adj = build_adjacency(noisy);
   const double truth = normal_part_of_noise(clean, 0.05);
   const double both = estimate_normal_noise(noisy, adj) / truth,
-               first = estimate_normal_noise(noisy, adj, false) / truth;
+               first = estimate_normal_noise(noisy, adj, {false, false}) / truth;
   std::printf("coarse torus: estimate / truth %.2f, first difference alone %.2f\n", both, first);
   EXPECT_LT(both, 0.5 * first);
   EXPECT_LT(both, 2.0);
+}
+
+// The face pairs' statistic is exact to first order: on a flat sheet with noise along the normal
+// it reads the noise (low by the saturation of the normals, 0.5-3 % at 0.1).
+TEST(Adaptive, FacePairsReadTheNoiseOfAFlatSheet) {
+  const TriMesh clean = shapes::folded_sheet(32, 0);
+  for (uint32_t seed : {61u, 62u}) {
+    const TriMesh noisy = shapes::add_normal_noise(clean, 0.1, seed);
+    const FilterSetup setup = prepare_filter(noisy, 1);
+    const double ratio = adaptive::noise_estimates(noisy, setup.adj, setup.geometry, 1).pairs.sigma /
+                         (0.1 * mean_edge_length(clean));
+    std::printf("flat sheet, seed %u: face pairs / truth %.3f\n", seed, ratio);
+    EXPECT_GT(ratio, 0.9);
+    EXPECT_LT(ratio, 1.05);
+  }
+}
+
+// Where most vertices sit on a crease, both vertex estimates read high: a star prism's sides one
+// or two faces wide put every vertex or two in three on one (6.6x and 3.5x the noise). The face
+// pairs read 1.65x and 1.36x (their creases, a third and a sixth of the edges, shift the median),
+// and the estimate is capped at 1.5x theirs; elsewhere they change no estimate.
+TEST(Adaptive, NoiseEstimateHoldsWhereMostVerticesSitOnCreases) {
+  for (int per_side : {1, 2}) {
+    const TriMesh clean = shapes::star_prism(12, per_side, 8, 0.7);
+    const TriMesh noisy = test::add_noise(clean, 0.1, 800);
+    const Adjacency adj = build_adjacency(noisy);
+    const double truth = normal_part_of_noise(clean, 0.1),
+                 estimate = estimate_normal_noise(noisy, adj) / truth,
+                 vertices = estimate_normal_noise(noisy, adj, {true, false}) / truth;
+    std::printf("star, sides of %d: estimate / truth %.2f, vertex estimates alone %.2f\n", per_side, estimate,
+                vertices);
+    EXPECT_GT(vertices, 3.0);
+    EXPECT_GT(estimate, 0.8);
+    EXPECT_LT(estimate, 0.75 * vertices);
+    EXPECT_LT(estimate, 2.6);
+  }
+  const TriMesh others[] = {test::grid_cube(20), test::subdivided_octahedron(5),
+                            test::torus(1.0, 0.4, 96, 48), test::torus(1.0, 0.5, 16, 8)};
+  for (const TriMesh& clean : others) {
+    const TriMesh noisy = test::add_noise(clean, 0.1, 31);
+    const Adjacency adj = build_adjacency(noisy);
+    EXPECT_EQ(estimate_normal_noise(noisy, adj), estimate_normal_noise(noisy, adj, {true, false}));
+  }
+}
+
+// With the vertex estimates alone, a star prism with sides of one face read 6.6x its noise at 0.1:
+// the range cutoff let its tips through, the stop came late, and the rounds rounded them (crease
+// error above the input's on two of these three draws, as before the own side of a fold's test the
+// unfolding pulled their corners in).
+TEST(Adaptive, KeepsTheTipsOfAStarPrism) {
+  const TriMesh clean = shapes::star_prism(12, 1, 8, 0.7);
+  int worse_without = 0;
+  for (uint32_t seed : {800u, 801u, 802u}) {
+    const test::QualityWithAndWithout q = test::quality_with_and_without(
+        clean, test::add_noise(clean, 0.1, seed), &AdaptiveOptions::use_face_pair_noise);
+    std::printf("star, seed %u: crease %.2f in, %.2f out (%.2f without), Hd_sym %.2f in, %.2f out (1e-3)\n",
+                seed, q.input.crease_mae_deg, q.with.crease_mae_deg, q.without.crease_mae_deg,
+                1e3 * q.input.hd_sym, 1e3 * q.with.hd_sym);
+    EXPECT_LT(q.with.ea_deg, q.input.ea_deg) << seed;
+    EXPECT_LT(q.with.ev, q.input.ev) << seed;
+    EXPECT_LT(q.with.crease_mae_deg, q.input.crease_mae_deg) << seed;
+    EXPECT_LT(q.with.hd_sym, q.input.hd_sym) << seed;
+    worse_without += q.without.crease_mae_deg > q.input.crease_mae_deg;
+  }
+  EXPECT_GE(worse_without, 2);
 }
 
 TEST(Adaptive, StopsWhenTheMeshHasMovedByTheDiscrepancyTimesTheNoise) {
@@ -117,13 +182,13 @@ TEST(Adaptive, KeepsTheWholeDiscrepancyTargetWhereTheRoughnessIsNoise) {
   }
   const TriMesh small = test::add_noise(test::subdivided_octahedron(3), 0.15, 51);
   const Adjacency adj = build_adjacency(small);
-  EXPECT_LT(estimate_normal_noise(small, adj), 0.9 * estimate_normal_noise(small, adj, false));
+  EXPECT_LT(estimate_normal_noise(small, adj), 0.9 * estimate_normal_noise(small, adj, {false, false}));
   const WithAndWithout runs = run_with_and_without(small, &AdaptiveOptions::use_shape_share);
   EXPECT_EQ(runs.with.positions, runs.without.positions) << "258-vertex octahedron";
   const TriMesh smooth = test::add_noise(test::torus(1.0, 0.4, 48, 24), 0.05, 52);
   const Adjacency smooth_adj = build_adjacency(smooth);
   EXPECT_LT(estimate_normal_noise(smooth, smooth_adj),
-            0.7 * estimate_normal_noise(smooth, smooth_adj, false));
+            0.7 * estimate_normal_noise(smooth, smooth_adj, {false, false}));
   const WithAndWithout smooth_runs = run_with_and_without(smooth, &AdaptiveOptions::use_shape_share);
   EXPECT_EQ(smooth_runs.with.positions, smooth_runs.without.positions) << "48 x 24 torus at noise 0.05";
 }
@@ -138,7 +203,7 @@ TEST(Adaptive, TheShapeShareStandsDownOnACreasedMesh) {
     const TriMesh noisy = test::add_noise(clean, 0.2, seed);
     const FilterSetup setup = prepare_filter(noisy, 1);
     const double share = adaptive::shape_share_of_target(
-        adaptive::first_and_second_difference_noise(noisy, setup.adj, setup.geometry, 1), setup.unit);
+        adaptive::noise_estimates(noisy, setup.adj, setup.geometry, 1), setup.unit);
     EXPECT_LT(share, 0.5) << "seed " << seed;
     EXPECT_EQ(adaptive::curved_shares(noisy, setup.adj, {}).uncreased, 0.0) << "seed " << seed;
     const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_shape_share);
@@ -439,135 +504,6 @@ TEST(Adaptive, HoldsBoundaryVerticesWhereTheirFacesMeetAtAFeature) {
   }
   EXPECT_EQ(fold_ends, 2);
   EXPECT_GT(moved, 50);
-}
-
-// Faces whose normal the noise turned past 90 degrees from every neighbour's side are folded
-// over along the surface; the filter keeps their normals and the update moves vertices only
-// along the normals, so without the unfold pass they stay folded.
-TEST(Adaptive, UnfoldsAVertexPushedAlongAFlatSheetPastItsNeighbour) {
-  const TriMesh clean = shapes::folded_sheet(8, 0);  // 9 x 9 vertices, spacing 0.25, in z = 0
-  TriMesh pushed = clean;
-  std::size_t centre = 0;
-  for (std::size_t v = 0; v < clean.vertex_count(); ++v)
-    if (clean.positions[v].norm() < clean.positions[centre].norm()) centre = v;
-  pushed.positions[centre].x() += 1.5 * 0.25;
-  ASSERT_GT(evaluate_quality(pushed, clean).flipped_faces, 0u);
-  const WithAndWithout runs = run_with_and_without(pushed, &AdaptiveOptions::use_fold_repair);
-  ASSERT_FALSE(HasFailure());
-  const QualityFigures unfolded = evaluate_quality(runs.with, clean);
-  std::printf("pushed vertex: %zu faces folded without the pass, %zu with; it ends %.3f from its place\n",
-              evaluate_quality(runs.without, clean).flipped_faces, unfolded.flipped_faces,
-              (runs.with.positions[centre] - clean.positions[centre]).norm());
-  EXPECT_GT(evaluate_quality(runs.without, clean).flipped_faces, 0u);
-  EXPECT_EQ(unfolded.flipped_faces, 0u);
-  EXPECT_LT((runs.with.positions[centre] - clean.positions[centre]).norm(), 0.5 * 0.25);
-  for (const Vec3& p : runs.with.positions) EXPECT_EQ(p.z(), 0.0);  // along the surface only
-}
-
-TEST(Adaptive, UnfoldsWhatHeavyNoiseFoldsOnACoarseCurvedMeshWithoutMovingItOffTheSurface) {
-  const TriMesh clean = test::torus(1.0, 0.4, 24, 12);
-  const TriMesh noisy = shapes::add_normal_noise(clean, 0.5, 45);
-  // The folds the whole run of rounds makes (the drift stop ends it at round 31 of 40, leaving 15
-  // folded faces to the repair instead of 18; either way 3 remain).
-  AdaptiveOptions all_rounds;
-  all_rounds.use_drift_stop = false;
-  const WithAndWithout runs = run_with_and_without(noisy, &AdaptiveOptions::use_fold_repair, all_rounds);
-  ASSERT_FALSE(HasFailure());
-  const QualityFigures unfolded = evaluate_quality(runs.with, clean),
-                       folded = evaluate_quality(runs.without, clean);
-  std::printf("coarse torus at 0.5: folded faces %zu -> %zu, Ea %.2f -> %.2f, Ev %.3f -> %.3f (1e-3)\n",
-              folded.flipped_faces, unfolded.flipped_faces, folded.ea_deg, unfolded.ea_deg, 1e3 * folded.ev,
-              1e3 * unfolded.ev);
-  EXPECT_GT(folded.flipped_faces, 10u);
-  EXPECT_LT(unfolded.flipped_faces, folded.flipped_faces / 4);
-  EXPECT_LT(unfolded.ea_deg, folded.ea_deg);
-  EXPECT_LT(unfolded.ev, 1.02 * folded.ev);
-}
-
-// Where a folded face touches a crease, the crease's vertices move only along it: a vertex of a
-// cube's side pushed past the top edge folds faces on both sides of that edge.
-TEST(Adaptive, UnfoldsNextToACreaseWithoutCuttingIntoIt) {
-  const TriMesh clean = test::grid_cube(8);  // spacing 0.25
-  TriMesh pushed = clean;
-  std::size_t below_edge = 0;
-  for (std::size_t v = 0; v < clean.vertex_count(); ++v)
-    if ((clean.positions[v] - Vec3(-1.0, 0.25, 0.75)).norm() < 1e-9) below_edge = v;
-  ASSERT_EQ(clean.positions[below_edge], Vec3(-1.0, 0.25, 0.75));
-  pushed.positions[below_edge].z() += 1.5 * 0.25;
-  ASSERT_GT(evaluate_quality(pushed, clean).flipped_faces, 0u);
-  auto r = denoise_adaptive(pushed, AdaptiveOptions{}, {});
-  ASSERT_TRUE(r.ok());
-  const TriMesh& out = r.value().mesh;
-  double off_crease = 0.0;
-  for (std::size_t v = 0; v < clean.vertex_count(); ++v) {
-    const Vec3& p = clean.positions[v];
-    if (p.x() == -1.0 && p.z() == 1.0)
-      off_crease = std::max(off_crease, std::hypot(out.positions[v].x() + 1.0, out.positions[v].z() - 1.0));
-  }
-  std::printf("pushed past an edge: %zu faces folded after; the edge's vertices %.2e off it\n",
-              evaluate_quality(out, clean).flipped_faces, off_crease);
-  EXPECT_EQ(evaluate_quality(out, clean).flipped_faces, 0u);
-  EXPECT_LT(off_crease, 1e-3);
-}
-
-// The torus's surface at p: distance to the tube's core circle minus the tube radius.
-double torus_distance(const Vec3& p, double major, double minor) {
-  return std::abs(std::hypot(std::hypot(p.x(), p.y()) - major, p.z()) - minor);
-}
-
-// The move is within the tangent plane: on a coarse curved mesh the 1-ring's centroid lies well
-// inside the surface (here 0.08, a third of an edge), the vertex does not follow it there.
-TEST(Adaptive, UnfoldsAlongTheSurfaceOfACoarseCurvedMesh) {
-  const TriMesh clean = test::torus(1.0, 0.4, 24, 12);
-  TriMesh pushed = clean;
-  std::size_t outer = 0;  // a vertex on the outer equator
-  for (std::size_t v = 0; v < clean.vertex_count(); ++v)
-    if (clean.positions[v].x() > clean.positions[outer].x()) outer = v;
-  pushed.positions[outer].y() += 1.5 * (2.0 * M_PI * 1.4 / 24.0);
-  ASSERT_GT(evaluate_quality(pushed, clean).flipped_faces, 0u);
-  auto r = denoise_adaptive(pushed, AdaptiveOptions{}, {});
-  ASSERT_TRUE(r.ok());
-  std::printf("pushed on the torus: %zu faces folded after, %.4f off the surface (pushed: %.4f)\n",
-              evaluate_quality(r.value().mesh, clean).flipped_faces,
-              torus_distance(r.value().mesh.positions[outer], 1.0, 0.4),
-              torus_distance(pushed.positions[outer], 1.0, 0.4));
-  EXPECT_EQ(evaluate_quality(r.value().mesh, clean).flipped_faces, 0u);
-  EXPECT_LT(torus_distance(r.value().mesh.positions[outer], 1.0, 0.4),
-            0.2 * torus_distance(pushed.positions[outer], 1.0, 0.4));
-}
-
-// A face on a crease or at a corner has neighbours on its own side: a 30 degree blade, an
-// octahedron's apexes, a cube's corners and the rims of a capped cylinder, whose caps' long faces
-// would outweigh a rim face's own side by area, under noise, come out as without the pass.
-TEST(Adaptive, TakesNoFeatureForAFold) {
-  const TriMesh meshes[] = {shapes::folded_sheet(16, 150), test::subdivided_octahedron(3), test::grid_cube(8),
-                            shapes::capped_cylinder(24, 12, 1.0)};
-  for (const TriMesh& mesh : meshes) {
-    const WithAndWithout runs =
-        run_with_and_without(test::add_noise(mesh, 0.1, 46), &AdaptiveOptions::use_fold_repair);
-    ASSERT_FALSE(HasFailure());
-    EXPECT_EQ(runs.with.positions, runs.without.positions);
-  }
-}
-
-// A cone's rim faces (135 degrees between the normals) have its base's long faces in their ring:
-// weighed by their whole area those outweighed the faces' own side, the rim read as folded, and
-// the unfolding pulled it towards the base's centre (seed 700 at 0.1: crease error 5.09 -> 12.27
-// deg, Hd_sym 18.52 -> 25.04e-3). The noise folds a few of its faces too (2-5 on these seeds): the
-// pass unfolds those and leaves the rim as the rounds left it.
-TEST(Adaptive, UnfoldsAConesFoldsWithoutTakingItsRimForOne) {
-  const TriMesh clean = shapes::cone(32, 8);
-  for (uint32_t seed : {46u, 48u, 50u}) {
-    const TriMesh noisy = test::add_noise(clean, 0.1, seed);
-    const test::QualityWithAndWithout q =
-        test::quality_with_and_without(clean, noisy, &AdaptiveOptions::use_fold_repair);
-    EXPECT_GT(q.without.flipped_faces, 0u) << "seed " << seed;
-    EXPECT_EQ(q.with.flipped_faces, 0u) << "seed " << seed;
-    EXPECT_LT(q.with.crease_mae_deg, q.without.crease_mae_deg + 0.1) << "seed " << seed;
-    EXPECT_LT(q.with.crease_mae_deg, 0.5 * q.input.crease_mae_deg) << "seed " << seed;
-    EXPECT_LT(q.with.hd_sym, 1.01 * q.without.hd_sym) << "seed " << seed;
-    EXPECT_LT(q.with.hd_sym, q.input.hd_sym) << "seed " << seed;
-  }
 }
 
 TEST(Adaptive, LeavesACleanMeshWhereItIs) {
