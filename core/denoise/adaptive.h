@@ -93,11 +93,10 @@ struct AdaptiveOptions {
   bool use_curved_lowpass = true;  // false: the bilateral filter's rounds on coarse curved meshes too
   bool use_crease_lines = true;    // false: rims and other crease lines leave a mesh coarse curved
   bool use_second_difference_noise =
-      true;  // false: noise from the first difference only (curvature inflates it)
-  bool use_face_pair_noise =
-      true;                       // false: the vertex estimates alone (most vertices on creases inflate them)
-  bool use_spike_removal = true;  // false: no impulse pre-pass
-  bool use_residual_restore = true;          // false: keep all the filter removed
+      true;                          // false: noise from the first difference only (curvature inflates it)
+  bool use_face_pair_noise = true;   // false: the vertex estimates alone (creases inflate them)
+  bool use_spike_removal = true;     // false: no impulse pre-pass
+  bool use_residual_restore = true;  // false: keep all the filter removed
   bool use_absorbed_feature_restore = true;  // false: the residual pass gives back the averaged removal only
   bool use_lone_move_return = true;   // false: a vertex that moved alone, beyond the noise, keeps its move
   bool use_range_cutoff = true;       // false: every pair weighted by the Gaussians alone
@@ -116,7 +115,7 @@ struct AdaptiveOptions {
 // upwards, so the lower is returned (the first alone when `second_difference` is false). Where
 // most vertices sit on creases both read high; the normal differences of edge-adjacent faces,
 // over their gain on i.i.d. noise, do not while creases are fewer than half the edges, and the
-// estimate is at most twice theirs (unless `face_pairs` is false).
+// estimate is at most 1.5x theirs where that gain holds (unless `face_pairs` is false).
 struct NoiseParts {
   bool second_difference = true, face_pairs = true;
 };

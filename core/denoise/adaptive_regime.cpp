@@ -91,10 +91,10 @@ std::vector<double> second_differences(const Adjacency& adj, const std::vector<d
   return z;
 }
 
-// The face-pair statistic of the interior edge {p, q} between faces f and g: the part of
-// n_f - n_g across the edge, squared, over its gain on i.i.d. noise h along the normal at the
-// four vertices. Two planes through one line differ only across it, and a height h at vertex k
-// of a face turns its normal by h n x e_k / (2A), e_k the edge facing k (to first order), so the
+// The face-pair statistic of the interior edge {p, q} between faces f and h: the part of
+// n_f - n_h across the edge, squared, over its gain on i.i.d. noise along the normal at the four
+// vertices. Two planes through one line differ only across it, and a height t at vertex k of a
+// face turns its normal by t n x e_k / (2A), e_k the edge facing k (to first order), so the
 // gain is sum_k (w_k . u)^2 over the coefficients w_k that the two faces give vertex k, u the unit
 // vector across the edge in the pair's mean plane. Noise alone makes the statistic sigma^2 times
 // a chi-square of one degree. Negative where the pair has a degenerate face; `gain_out` gets the

@@ -45,12 +45,12 @@ NoiseEstimates noise_estimates(const TriMesh& mesh, const Adjacency& adj, const 
 // kFacePairCap x the face pairs' where their first-order gain holds. A star prism's sides one
 // face wide read 6.6x its noise by the vertex estimates at 0.1, its sides two faces wide 3.5x;
 // the face pairs 1.65x and 1.36x (their creases, a third and a sixth of the edges, shift the
-// median), a turn of 0.30 and 0.24 rad, and the estimate 2.5x and 2.0x. On the corpus and the other cases of
-// bench/robustness the vertex estimates read at most 1.36x the pairs' but on the 7.6:1 cylinder, 2.1x
-// and 1.6x at 0.1 and 0.2, where a turn of 0.54 and 0.90 rad saturates its normals and the pairs read low
-// (0.44-0.62x the noise on a cylinder of such triangles). The cap stands from a turn of kLinearTurn and is
-// gone at kNonlinearTurn. A cap of 2 left a star with sides of one face above its input's crease error; 1.25
-// above its Hd_sym on a draw.
+// median), a turn of 0.30 and 0.24 rad, and the estimate 2.5x and 2.0x. On the corpus and the
+// other cases of bench/robustness the vertex estimates read at most 1.36x the pairs', but on the
+// 7.6:1 cylinder 2.1x and 1.6x at 0.1 and 0.2, where a turn of 0.54 and 0.90 rad saturates its
+// normals and the pairs read low (0.44-0.62x the noise on a cylinder of such triangles). The cap
+// stands fully up to a turn of kLinearTurn and is gone at kNonlinearTurn. A cap of 2 left a star
+// with sides of one face above its input's crease error, 1.25 above its Hd_sym on a draw.
 constexpr double kFacePairCap = 1.5;
 constexpr double kLinearTurn = 0.35, kNonlinearTurn = 0.5;
 double noise_of(const NoiseEstimates& e, NoiseParts parts);
