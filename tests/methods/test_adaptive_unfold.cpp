@@ -170,5 +170,20 @@ TEST(Adaptive, TakesNoTipOfAStarForAFold) {
   }
 }
 
+// A face alone (no face shares a vertex with it) has an empty ring, which the fold test passes by
+// (the median of an empty ring, read once, brought the server down on a one-triangle upload:
+// ServerTest.ErrorsAreProblemDocumentsThatSayWhatToFix). The lone triangle stays where it is.
+TEST(Adaptive, UnfoldsBesideALoneTriangle) {
+  TriMesh mesh = test::add_noise(test::grid_cube(8), 0.3, 47);
+  const uint32_t first = static_cast<uint32_t>(mesh.vertex_count());
+  mesh.positions.insert(mesh.positions.end(), {Vec3(3, 0, 0), Vec3(4, 0, 0), Vec3(3, 1, 0)});
+  mesh.triangles.push_back({first, first + 1, first + 2});
+  auto r = denoise_adaptive(mesh, AdaptiveOptions{}, {});
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  for (uint32_t v = first; v < first + 3; ++v) EXPECT_EQ(r.value().mesh.positions[v], mesh.positions[v]);
+  const TriMesh lone = {{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)}, {{0, 1, 2}}};
+  EXPECT_TRUE(denoise_adaptive(lone, AdaptiveOptions{}, {}).ok());
+}
+
 }  // namespace
 }  // namespace md
