@@ -134,15 +134,39 @@ double face_pair_statistic(const TriMesh& mesh, const FaceGeometry& g, uint32_t 
 // edges, where the vertex estimates read high when most vertices sit on a crease. With it, the
 // turn that noise of that sigma gives the median pair to first order (sigma x the root of the
 // median gain, radians): where that is large the normals saturate and the estimate reads low.
-FacePairNoise face_pair_noise(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g) {
-  std::vector<double> statistics, gains;
-  for_each_interior_edge(mesh, adj, [&](uint32_t p, uint32_t q, uint32_t f, uint32_t h) {
-    double gain = 0.0;
-    const double s = face_pair_statistic(mesh, g, p, q, f, h, gain);
-    if (s < 0.0) return;
-    statistics.push_back(s);
-    gains.push_back(gain);
+constexpr std::size_t kPairSamples = 262144;
+
+FacePairNoise face_pair_noise(const TriMesh& mesh, const Adjacency& adj, const FaceGeometry& g, int threads) {
+  // The edges {v, j}, v < j, of every stride-th vertex v (all of them up to kPairSamples edges:
+  // the median of that many reads sigma to about 0.2 %, and the pass over all 1.5M edges
+  // cost 0.25 s at 1M triangles). One slot per ring slot of those vertices, count then fill, so
+  // that each writes its own (the median does not depend on the thread count); the slots of
+  // edges that are not theirs stay negative.
+  const std::size_t edges = adj.neighbors.size() / 2;
+  const std::size_t stride = std::max<std::size_t>(1, edges / kPairSamples);
+  const std::size_t sampled = (mesh.vertex_count() + stride - 1) / stride;
+  std::vector<std::size_t> first(sampled + 1, 0);
+  for (std::size_t k = 0; k < sampled; ++k)
+    first[k + 1] = first[k] + adj.neighbor_offsets[k * stride + 1] - adj.neighbor_offsets[k * stride];
+  std::vector<double> statistics(first[sampled], -1.0), gains(first[sampled], 0.0);
+  parallel_for(sampled, threads, [&](std::size_t k) {
+    const auto v = static_cast<uint32_t>(k * stride);
+    const uint32_t b = adj.neighbor_offsets[v];
+    for (uint32_t s = b; s < adj.neighbor_offsets[v + 1]; ++s) {
+      uint32_t faces[2];
+      const std::size_t slot = first[k] + (s - b);
+      if (adj.neighbors[s] > v && faces_of_edge(mesh, adj, v, s, faces))
+        statistics[slot] = face_pair_statistic(mesh, g, v, adj.neighbors[s], faces[0], faces[1], gains[slot]);
+    }
   });
+  std::size_t kept = 0;
+  for (std::size_t s = 0; s < statistics.size(); ++s) {
+    if (!(statistics[s] >= 0.0)) continue;
+    statistics[kept] = statistics[s];
+    gains[kept++] = gains[s];
+  }
+  statistics.resize(kept);
+  gains.resize(kept);
   if (statistics.empty()) return {};
   constexpr double kHalfNormalMedian = 0.6744897501960817;  // Phi^-1(0.75)
   const double sigma = std::sqrt(median_of(statistics)) / kHalfNormalMedian;
@@ -171,7 +195,7 @@ NoiseEstimates noise_estimates(const TriMesh& mesh, const Adjacency& adj, const 
   }
   std::vector<double> second = second_differences(adj, r, usable);
   const std::size_t samples = first.size();
-  return {robust_sigma(first), robust_sigma(second), face_pair_noise(mesh, adj, g), samples};
+  return {robust_sigma(first), robust_sigma(second), face_pair_noise(mesh, adj, g, threads), samples};
 }
 
 double noise_of(const NoiseEstimates& e, NoiseParts parts) {

@@ -69,6 +69,22 @@ TEST(Adaptive, FacePairsReadTheNoiseOfAFlatSheet) {
   }
 }
 
+// Above 262,144 edges the face pairs are those of every stride-th vertex (here every 3rd, of a
+// 529,200-triangle cube): the same figure on any thread count, and still the noise.
+TEST(Adaptive, FacePairsSampleALargeMeshAlikeOnAnyThreadCount) {
+  const TriMesh clean = test::grid_cube(210);
+  const TriMesh noisy = shapes::add_normal_noise(clean, 0.1, 63);
+  const FilterSetup setup = prepare_filter(noisy, 2);
+  const adaptive::FacePairNoise one = adaptive::noise_estimates(noisy, setup.adj, setup.geometry, 1).pairs,
+                                two = adaptive::noise_estimates(noisy, setup.adj, setup.geometry, 2).pairs;
+  const double ratio = one.sigma / (0.1 * mean_edge_length(clean));
+  std::printf("529k-triangle cube: face pairs / truth %.4f\n", ratio);
+  EXPECT_EQ(one.sigma, two.sigma);
+  EXPECT_EQ(one.turn, two.turn);
+  EXPECT_GT(ratio, 0.9);
+  EXPECT_LT(ratio, 1.05);
+}
+
 // Where most vertices sit on a crease, both vertex estimates read high: a star prism's sides one
 // or two faces wide put every vertex or two in three on one (6.6x and 3.5x the noise). The face
 // pairs read 1.65x and 1.36x (their creases, a third and a sixth of the edges, shift the median),
