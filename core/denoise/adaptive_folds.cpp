@@ -1,4 +1,5 @@
-// The sides of folds below the range cutoff's floor (adaptive_folds.h).
+// The sides of folds below the range cutoff's floor, and the unfolding of folded faces
+// (adaptive_folds.h).
 #include "denoise/adaptive_folds.h"
 
 #include <algorithm>
@@ -81,7 +82,7 @@ namespace {
 // vertices along the normals only) undoes them. A face on a crease or at a corner has neighbours
 // on its own side, and the ring's sum leans to that side, but for a feature bent past a right
 // angle whose sides are narrow: at a star prism's tips (122 degrees, sides one or two faces wide)
-// a side face's ring holds more of the other side, and its sum turns from the face by 90-95
+// a side face's ring holds more of the other side, and its sum turns from the face by 90-101
 // degrees. There the face keeps **a side of its own**, which a fold does not: the face is turned
 // by less than kSideTurn, it is not squeezed (at least kSqueezedArea x the ring's median face
 // area: a fold squeezes faces to slivers), and the ring's faces that are within kOwnSideAngle of
