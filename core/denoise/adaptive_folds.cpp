@@ -7,6 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "denoise/adaptive_regime.h"
 #include "util/parallel.h"
 
 namespace md {
@@ -108,10 +109,7 @@ double ring_median_area(const FaceRing& ring, const FaceGeometry& g, std::size_t
   thread_local std::vector<double> areas;
   areas.clear();
   for (uint32_t s = ring.offsets[f]; s < ring.offsets[f + 1]; ++s) areas.push_back(g.areas[ring.faces[s]]);
-  if (areas.empty()) return 0.0;
-  const auto middle = areas.begin() + static_cast<std::ptrdiff_t>(areas.size() / 2);
-  std::nth_element(areas.begin(), middle, areas.end());
-  return *middle;
+  return median_of(areas);
 }
 
 // How f's normal has turned from its ring's (area-capped) sum: the cosine of the angle, or 1
