@@ -115,8 +115,7 @@ TEST(Adaptive, NoiseEstimateHoldsWhereMostVerticesSitOnCreases) {
 
 // With the vertex estimates alone, a star prism with sides of one face read 6.6x its noise at 0.1:
 // the range cutoff let its tips through, the stop came late, and the rounds rounded them (crease
-// error above the input's on two of these three draws, as before the own side of a fold's test the
-// unfolding pulled their corners in).
+// error above the input's on two of these three draws).
 TEST(Adaptive, KeepsTheTipsOfAStarPrism) {
   const TriMesh clean = shapes::star_prism(12, 1, 8, 0.7);
   int worse_without = 0;
